@@ -1,0 +1,1 @@
+//! Learners for the dual-timescale hierarchical MARL problem.

@@ -1,0 +1,85 @@
+//! Rewards of both levels (section III of the paper; the weights are ours, see
+//! `docs/ALGORITHMS.md`).
+
+use crate::scenario::Reward as RewardConfig;
+
+/// What happened to one AUV in one slice, as far as its reward is concerned.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SliceEvents {
+    /// Whether the team's D(P0‖P1) stayed within 2ε² this slice (shared by the team).
+    pub team_covert: bool,
+    /// Reduction of the distance to the sub-target this slice, m (negative when moving away).
+    pub progress_m: f64,
+    /// Whether the AUV reached its sub-target area for the first time this slice.
+    pub first_arrival: bool,
+    /// Upload delay fixed at that arrival, s (0 otherwise).
+    pub upload_delay_s: f64,
+    /// Battery deficit ReLU(−E) after the slice, J.
+    pub deficit_j: f64,
+}
+
+/// Low-level reward R_n(t,τ) = w_c 1[D ≤ 2ε²] − w_breach 1[D > 2ε²] + w_p Δd + w_b 1[arrival]
+/// − w_u T^up/100 s − w_e ReLU(−E)/1 kJ.
+///
+/// The paper's reward has the covertness, progress, arrival and energy terms. The breach penalty
+/// spells out its "rewards or penalties"; the upload term is an addition (the only way the power
+/// chosen at arrival reaches the low level).
+pub fn low_level(events: &SliceEvents, w: &RewardConfig) -> f64 {
+    covertness(events.team_covert, w) + individual(events, w)
+}
+
+/// The shared covertness term: +w_c when the team is covert this slice, −w_breach otherwise.
+pub fn covertness(team_covert: bool, w: &RewardConfig) -> f64 {
+    if team_covert { w.covert_bonus } else { -w.breach_penalty }
+}
+
+/// The AUV's own terms: progress, arrival (with its upload penalty) and energy deficit.
+pub fn individual(events: &SliceEvents, w: &RewardConfig) -> f64 {
+    let arrival = if events.first_arrival {
+        w.arrival_bonus - w.upload_per_100s * events.upload_delay_s / 100.0
+    } else {
+        0.0
+    };
+    w.progress_per_m * events.progress_m + arrival - w.deficit_per_kj * events.deficit_j / 1000.0
+}
+
+/// High-level reward R_global = Δ1 ς + Δ2 T_task/scale + Δ3 avg(R), with avg(R) the mean
+/// low-level reward per agent-slice of the slot.
+pub fn high_level(coverage: f64, task_time_s: f64, mean_low_reward: f64, w: &RewardConfig) -> f64 {
+    w.coverage_weight * coverage
+        + w.task_time_weight * task_time_s / w.task_time_scale_s
+        + w.low_reward_weight * mean_low_reward
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn low_level_terms_add_up() {
+        let w = RewardConfig::default();
+        let e = SliceEvents {
+            team_covert: true,
+            progress_m: 4.0,
+            first_arrival: true,
+            upload_delay_s: 50.0,
+            deficit_j: 0.0,
+        };
+        // 0.05 + 0.05·4 + 5 − 1·0.5 = 4.75
+        assert!((low_level(&e, &w) - 4.75).abs() < 1e-12);
+        let breach = SliceEvents {
+            team_covert: false,
+            deficit_j: 2000.0,
+            ..SliceEvents::default()
+        };
+        // −0.5 − 2
+        assert!((low_level(&breach, &w) + 2.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn high_level_terms_add_up() {
+        let w = RewardConfig::default();
+        // 10·0.3 − 1·60/100 + 1·0.2 = 2.6
+        assert!((high_level(0.3, 60.0, 0.2, &w) - 2.6).abs() < 1e-12);
+    }
+}

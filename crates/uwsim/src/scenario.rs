@@ -1,0 +1,708 @@
+//! The scenario: every physical and task parameter of the simulator (Tables I and II of the paper
+//! plus the calibration documented in `docs/MODEL.md`), with one [`Scenario::validate`].
+//!
+//! Every field carries its unit in its name or doc comment. Defaults are the paper scenario.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{FieldIssue, Result, UwsimError};
+use crate::noise;
+
+/// A point or vector in metres, `[x, y, z]`, z up (the surface is z = 0).
+pub type Vec3 = [f64; 3];
+
+/// The complete scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Scenario {
+    /// The box, the central AUV and the eavesdropper.
+    pub geometry: Geometry,
+    /// Carrier, propagation, noise and receiver parameters.
+    pub acoustics: Acoustics,
+    /// The covertness requirement.
+    pub covert: Covert,
+    /// The team of AUVs.
+    pub fleet: Fleet,
+    /// Target areas, sub-targets, scanning and data.
+    pub task: Task,
+    /// The Lamb–Oseen vortex ocean current.
+    pub current: Current,
+    /// The AUV energy model.
+    pub energy: Energy,
+    /// Time structure of an episode.
+    pub episode: Episode,
+    /// Reward weights of both levels.
+    pub reward: Reward,
+}
+
+/// The simulation box and the two fixed nodes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Geometry {
+    /// Lower corner of the box, m. Default (−100, −100, −200).
+    pub box_min_m: Vec3,
+    /// Upper corner of the box, m. Default (100, 100, 0).
+    pub box_max_m: Vec3,
+    /// Position of the central AUV (the receiver of every uplink), m. Default (0, 0, −20).
+    pub central_m: Vec3,
+    /// Position of the stationary eavesdropper, m. Default (70, 70, −10).
+    pub eavesdropper_m: Vec3,
+}
+
+impl Default for Geometry {
+    fn default() -> Self {
+        Self {
+            box_min_m: [-100.0, -100.0, -200.0],
+            box_max_m: [100.0, 100.0, 0.0],
+            central_m: [0.0, 0.0, -20.0],
+            eavesdropper_m: [70.0, 70.0, -10.0],
+        }
+    }
+}
+
+/// How the receiver noise power σ² of Eve and of the central AUV is obtained.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum NoiseModel {
+    /// σ² = `noise_power_w`, fixed (the recommended calibration; s and w are reported only).
+    #[default]
+    Calibrated,
+    /// σ² = `noise_psd_scale` × N(f, s, w) with N the linear ambient-noise PSD (µPa²/Hz), so the
+    /// sea state moves the covert radius.
+    PsdScaled,
+}
+
+/// Acoustic link parameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Acoustics {
+    /// Carrier frequency f, kHz (Table I: 30).
+    pub freq_khz: f64,
+    /// Spreading exponent k (Table I: 1.5).
+    pub spreading_k: f64,
+    /// Bandwidth B of every link, Hz (Table I: 10 MHz).
+    pub bandwidth_hz: f64,
+    /// Speed of sound v_u, m/s (not in the paper; 1500).
+    pub sound_speed_mps: f64,
+    /// Shipping activity s in [0, 1] (not in the paper; 0.5).
+    pub shipping: f64,
+    /// Wind speed w, m/s (not in the paper; 0).
+    pub wind_mps: f64,
+    /// Which receiver noise model is used.
+    pub noise_model: NoiseModel,
+    /// Calibrated receiver noise power σ², W-equivalent (0.0153975: one AUV at P_max is exactly on
+    /// the covert boundary at 80 m for ε = 0.05). Used when `noise_model = "calibrated"`.
+    pub noise_power_w: f64,
+    /// β: σ² = β·N(f,s,w), W per (µPa²/Hz) (1.1496e-4 reproduces `noise_power_w` at s = 0.5,
+    /// w = 0). Used when `noise_model = "psd_scaled"`.
+    pub noise_psd_scale: f64,
+    /// Transmit power of the central AUV's command dispatch P_c, W (not in the paper; 1).
+    pub central_power_w: f64,
+    /// Count the central AUV's dispatch transmissions in Eve's SNR (paper: no).
+    pub include_central_in_eve_snr: bool,
+    /// Split B equally among the selected AUVs' uplinks instead of giving each the full B.
+    pub split_bandwidth: bool,
+}
+
+impl Default for Acoustics {
+    fn default() -> Self {
+        Self {
+            freq_khz: 30.0,
+            spreading_k: 1.5,
+            bandwidth_hz: 10.0e6,
+            sound_speed_mps: 1500.0,
+            shipping: 0.5,
+            wind_mps: 0.0,
+            noise_model: NoiseModel::Calibrated,
+            noise_power_w: 0.015_397_5,
+            noise_psd_scale: 1.1496e-4,
+            central_power_w: 1.0,
+            include_central_in_eve_snr: false,
+            split_bandwidth: false,
+        }
+    }
+}
+
+impl Acoustics {
+    /// The receiver noise power σ² in W-equivalent, by the selected noise model.
+    pub fn receiver_noise_power_w(&self) -> f64 {
+        match self.noise_model {
+            NoiseModel::Calibrated => self.noise_power_w,
+            NoiseModel::PsdScaled => {
+                self.noise_psd_scale
+                    * noise::ambient(self.freq_khz, self.shipping, self.wind_mps).total_linear()
+            }
+        }
+    }
+}
+
+/// The covertness requirement D(P0‖P1) ≤ 2ε² (constraint 15a).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Covert {
+    /// ε, the tolerated loss of Eve's detection error (Table I: 0.05). 0 < ε < 1.
+    pub epsilon: f64,
+}
+
+impl Default for Covert {
+    fn default() -> Self {
+        Self { epsilon: 0.05 }
+    }
+}
+
+/// The team of AUVs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Fleet {
+    /// Number of task AUVs N (Table I: 5).
+    pub num_auvs: usize,
+    /// Minimum transmit power P_min, W (Table I: 0.01).
+    pub p_min_w: f64,
+    /// Maximum transmit power P_max, W (Table I: 2).
+    pub p_max_w: f64,
+    /// Maximum thrust speed through the water V_max, m/s (Table I: 5).
+    pub v_max_mps: f64,
+    /// Lower bound of the initial energy E^i, in units of `energy_unit_j` (Table I: 10000).
+    pub initial_energy_min_units: f64,
+    /// Upper bound of the initial energy E^i, in units of `energy_unit_j` (Table I: 20000).
+    pub initial_energy_max_units: f64,
+    /// Joules per unit of Table I's E^i (10; see `docs/MODEL.md` for why not 1).
+    pub energy_unit_j: f64,
+    /// Lower bound of the sensing capability C_n (Table I: C_m = 5).
+    pub capability_min: f64,
+    /// Upper bound of the sensing capability C_n (5: a homogeneous team).
+    pub capability_max: f64,
+    /// Reference capability C (Table I: 10).
+    pub capability_ref: f64,
+}
+
+impl Default for Fleet {
+    fn default() -> Self {
+        Self {
+            num_auvs: 5,
+            p_min_w: 0.01,
+            p_max_w: 2.0,
+            v_max_mps: 5.0,
+            initial_energy_min_units: 10_000.0,
+            initial_energy_max_units: 20_000.0,
+            energy_unit_j: 10.0,
+            capability_min: 5.0,
+            capability_max: 5.0,
+            capability_ref: 10.0,
+        }
+    }
+}
+
+/// Target areas, sub-targets, scanning and data.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Task {
+    /// Length l of a target area along x, m (Table I's ambiguous L = 0.5 read as 0.5 hm: 50).
+    pub area_length_m: f64,
+    /// Width w of a target area along y, m (50).
+    pub area_width_m: f64,
+    /// Base exploration radius r_b, m (Table I: 5).
+    pub base_radius_m: f64,
+    /// Radius growth δ of r_n = r_b + δ ln(C_n/C + 1), m (not in the paper; 5).
+    pub radius_growth_m: f64,
+    /// Sonar rotation rate ϖ, rad/s; the scan takes 2π/ϖ (not in the paper; 0.2π → 10 s).
+    pub scan_rate_rad_per_s: f64,
+    /// Data density φ collected per scanned area, bit/m² (not in the paper; 5e4).
+    pub data_density_bit_per_m2: f64,
+    /// Size of one dispatch command d, bit (not in the paper; 8000).
+    pub command_bits: f64,
+    /// Shortest distance kept between a target area's depth and the box's top or bottom, m (10).
+    pub depth_margin_m: f64,
+}
+
+impl Default for Task {
+    fn default() -> Self {
+        Self {
+            area_length_m: 50.0,
+            area_width_m: 50.0,
+            base_radius_m: 5.0,
+            radius_growth_m: 5.0,
+            scan_rate_rad_per_s: 0.2 * std::f64::consts::PI,
+            data_density_bit_per_m2: 5.0e4,
+            command_bits: 8000.0,
+            depth_margin_m: 10.0,
+        }
+    }
+}
+
+/// The superposed Lamb–Oseen vortex field, drawn per episode from the seed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Current {
+    /// Number of vortices (0 disables the current; default 4).
+    pub num_vortices: usize,
+    /// Lower bound of |Γ|, the circulation, m²/s (100).
+    pub circulation_min_m2_per_s: f64,
+    /// Upper bound of |Γ|, m²/s (300).
+    pub circulation_max_m2_per_s: f64,
+    /// Lower bound of the core radius δ, m (15).
+    pub core_radius_min_m: f64,
+    /// Upper bound of the core radius δ, m (40).
+    pub core_radius_max_m: f64,
+    /// Depth e-folding scale H of the factor e^{z/H}, m; 0 means no decay with depth (default 0).
+    pub depth_decay_m: f64,
+}
+
+impl Default for Current {
+    fn default() -> Self {
+        Self {
+            num_vortices: 4,
+            circulation_min_m2_per_s: 100.0,
+            circulation_max_m2_per_s: 300.0,
+            core_radius_min_m: 15.0,
+            core_radius_max_m: 40.0,
+            depth_decay_m: 0.0,
+        }
+    }
+}
+
+/// The AUV energy model (Eq. 13 corrected, plus exploration and upload energy).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Energy {
+    /// Seawater density ρ, kg/m³ (1025).
+    pub water_density_kg_per_m3: f64,
+    /// AUV cross-section A, m² (Table I: 0.1).
+    pub area_m2: f64,
+    /// Drag coefficient C_d (Table I: 0.8).
+    pub drag_coefficient: f64,
+    /// Net (apparent) weight in water G, N (not in the paper; 10).
+    pub net_weight_n: f64,
+    /// Exploration energy per scanned area κ, J/m² (not in the paper; 1).
+    pub scan_energy_j_per_m2: f64,
+    /// Electro-acoustic efficiency Υ of the transmitter (not in the paper; 0.5).
+    pub transmit_efficiency: f64,
+    /// Clamp the climb power G·V_z at 0 (thrusters do not regenerate while descending).
+    pub clamp_climb: bool,
+    /// Also charge P·Δτ/Υ for the transmissions of every slice (the paper does not).
+    pub count_slice_transmit_energy: bool,
+}
+
+impl Default for Energy {
+    fn default() -> Self {
+        Self {
+            water_density_kg_per_m3: 1025.0,
+            area_m2: 0.1,
+            drag_coefficient: 0.8,
+            net_weight_n: 10.0,
+            scan_energy_j_per_m2: 1.0,
+            transmit_efficiency: 0.5,
+            clamp_climb: true,
+            count_slice_transmit_energy: false,
+        }
+    }
+}
+
+/// Time structure: slots of T slices of Δτ seconds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Episode {
+    /// Slice length Δτ, s (Table I: 2).
+    pub slice_s: f64,
+    /// Slices per slot T (Table II: low-level steps 100).
+    pub slices_per_slot: usize,
+    /// Slots per episode (Table II: high-level steps 10).
+    pub slots_per_episode: usize,
+}
+
+impl Default for Episode {
+    fn default() -> Self {
+        Self {
+            slice_s: 2.0,
+            slices_per_slot: 100,
+            slots_per_episode: 10,
+        }
+    }
+}
+
+/// Reward weights. The paper names the terms but gives no weights; these are ours (see
+/// `docs/ALGORITHMS.md`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Reward {
+    /// w_c: reward for a slice in which the team is covert.
+    pub covert_bonus: f64,
+    /// Penalty for a slice in which the team's D exceeds 2ε² (the "penalty" side of w_c).
+    pub breach_penalty: f64,
+    /// w_p: reward per metre of progress towards the sub-target, 1/m.
+    pub progress_per_m: f64,
+    /// w_b: one-off reward when the AUV first reaches its sub-target area.
+    pub arrival_bonus: f64,
+    /// Penalty per 100 s of upload delay, charged at arrival (an addition: it is the only term
+    /// through which the power chosen at arrival reaches the low level).
+    pub upload_per_100s: f64,
+    /// w_e: penalty per kJ of energy below zero, ReLU(−E).
+    pub deficit_per_kj: f64,
+    /// Δ1: weight of the coverage ς in the high-level reward.
+    pub coverage_weight: f64,
+    /// Δ2: weight of T_task in the high-level reward, per `task_time_scale_s` (negative).
+    pub task_time_weight: f64,
+    /// Time unit of the T_task term, s (100).
+    pub task_time_scale_s: f64,
+    /// Δ3: weight of the mean low-level reward per agent-slice in the high-level reward.
+    pub low_reward_weight: f64,
+}
+
+impl Default for Reward {
+    fn default() -> Self {
+        Self {
+            covert_bonus: 0.05,
+            breach_penalty: 0.5,
+            progress_per_m: 0.05,
+            arrival_bonus: 5.0,
+            upload_per_100s: 1.0,
+            deficit_per_kj: 1.0,
+            coverage_weight: 10.0,
+            task_time_weight: -1.0,
+            task_time_scale_s: 100.0,
+            low_reward_weight: 1.0,
+        }
+    }
+}
+
+/// Collects `field: reason` issues during validation.
+#[derive(Default)]
+pub(crate) struct Checker {
+    issues: Vec<FieldIssue>,
+}
+
+impl Checker {
+    pub(crate) fn fail(&mut self, field: &str, reason: impl Into<String>) {
+        self.issues.push(FieldIssue {
+            field: field.to_string(),
+            reason: reason.into(),
+        });
+    }
+
+    /// Finite and strictly positive. Returns whether it passed.
+    pub(crate) fn positive(&mut self, field: &str, value: f64) -> bool {
+        if !self.finite(field, value) {
+            return false;
+        }
+        if value <= 0.0 {
+            self.fail(field, format!("must be > 0, got {value}"));
+            return false;
+        }
+        true
+    }
+
+    /// Finite and ≥ 0.
+    pub(crate) fn non_negative(&mut self, field: &str, value: f64) -> bool {
+        if !self.finite(field, value) {
+            return false;
+        }
+        if value < 0.0 {
+            self.fail(field, format!("must be >= 0, got {value}"));
+            return false;
+        }
+        true
+    }
+
+    /// Finite (not NaN, not infinite).
+    pub(crate) fn finite(&mut self, field: &str, value: f64) -> bool {
+        if !value.is_finite() {
+            self.fail(field, format!("must be a finite number, got {value}"));
+            return false;
+        }
+        true
+    }
+
+    /// Finite and inside the closed range `[lo, hi]`.
+    pub(crate) fn within(&mut self, field: &str, value: f64, lo: f64, hi: f64) -> bool {
+        if !self.finite(field, value) {
+            return false;
+        }
+        if value < lo || value > hi {
+            self.fail(field, format!("must be in [{lo}, {hi}], got {value}"));
+            return false;
+        }
+        true
+    }
+
+    /// `lo_value < hi_value` (or `<=` when `allow_equal`), both assumed already checked finite.
+    pub(crate) fn ordered(
+        &mut self,
+        lo: (&str, f64),
+        hi: (&str, f64),
+        allow_equal: bool,
+    ) -> bool {
+        let ok = if allow_equal { lo.1 <= hi.1 } else { lo.1 < hi.1 };
+        if !ok {
+            let rel = if allow_equal { "<=" } else { "<" };
+            self.fail(lo.0, format!("must be {rel} {} ({}), got {}", hi.0, hi.1, lo.1));
+        }
+        ok
+    }
+
+    /// A whole number at least `min`.
+    pub(crate) fn count_at_least(&mut self, field: &str, value: usize, min: usize) -> bool {
+        if value < min {
+            self.fail(field, format!("must be >= {min}, got {value}"));
+            return false;
+        }
+        true
+    }
+
+    /// Every component finite.
+    pub(crate) fn finite_vec(&mut self, field: &str, v: Vec3) -> bool {
+        let mut ok = true;
+        for (i, c) in v.iter().enumerate() {
+            ok &= self.finite(&format!("{field}[{i}]"), *c);
+        }
+        ok
+    }
+
+    pub(crate) fn finish(self) -> Result<()> {
+        if self.issues.is_empty() {
+            Ok(())
+        } else {
+            Err(UwsimError::InvalidScenario(self.issues))
+        }
+    }
+}
+
+impl Geometry {
+    /// Whether `p` lies inside the closed box.
+    pub fn contains(&self, p: Vec3) -> bool {
+        (0..3).all(|i| p[i] >= self.box_min_m[i] && p[i] <= self.box_max_m[i])
+    }
+
+    fn check(&self, c: &mut Checker) {
+        let lo_ok = c.finite_vec("geometry.box_min_m", self.box_min_m);
+        let hi_ok = c.finite_vec("geometry.box_max_m", self.box_max_m);
+        if lo_ok && hi_ok {
+            for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+                if self.box_min_m[i] >= self.box_max_m[i] {
+                    c.fail(
+                        &format!("geometry.box_min_m[{i}]"),
+                        format!(
+                            "box {axis} range is empty: min {} must be < max {}",
+                            self.box_min_m[i], self.box_max_m[i]
+                        ),
+                    );
+                }
+            }
+        }
+        for (name, p) in [
+            ("geometry.central_m", self.central_m),
+            ("geometry.eavesdropper_m", self.eavesdropper_m),
+        ] {
+            if c.finite_vec(name, p) && lo_ok && hi_ok && !self.contains(p) {
+                c.fail(name, format!("{p:?} lies outside the box"));
+            }
+        }
+    }
+}
+
+impl Scenario {
+    /// Checks every field's range and every relation between fields, and reports all problems at
+    /// once as `field: reason`.
+    pub fn validate(&self) -> Result<()> {
+        let mut c = Checker::default();
+        self.geometry.check(&mut c);
+        self.check_acoustics(&mut c);
+        if c.finite("covert.epsilon", self.covert.epsilon)
+            && !(self.covert.epsilon > 0.0 && self.covert.epsilon < 1.0)
+        {
+            c.fail(
+                "covert.epsilon",
+                format!("must be in (0, 1), got {}", self.covert.epsilon),
+            );
+        }
+        self.check_fleet(&mut c);
+        self.check_task(&mut c);
+        self.check_current(&mut c);
+        self.check_energy(&mut c);
+        self.check_episode(&mut c);
+        self.check_reward(&mut c);
+        c.finish()
+    }
+
+    fn check_acoustics(&self, c: &mut Checker) {
+        let a = &self.acoustics;
+        c.positive("acoustics.freq_khz", a.freq_khz);
+        c.positive("acoustics.spreading_k", a.spreading_k);
+        c.positive("acoustics.bandwidth_hz", a.bandwidth_hz);
+        c.positive("acoustics.sound_speed_mps", a.sound_speed_mps);
+        c.within("acoustics.shipping", a.shipping, 0.0, 1.0);
+        c.non_negative("acoustics.wind_mps", a.wind_mps);
+        c.positive("acoustics.noise_power_w", a.noise_power_w);
+        c.positive("acoustics.noise_psd_scale", a.noise_psd_scale);
+        c.positive("acoustics.central_power_w", a.central_power_w);
+    }
+
+    fn check_fleet(&self, c: &mut Checker) {
+        let f = &self.fleet;
+        c.count_at_least("fleet.num_auvs", f.num_auvs, 1);
+        if f.num_auvs > 64 {
+            c.fail(
+                "fleet.num_auvs",
+                format!("must be <= 64, got {}", f.num_auvs),
+            );
+        }
+        if c.positive("fleet.p_min_w", f.p_min_w) & c.positive("fleet.p_max_w", f.p_max_w) {
+            c.ordered(("fleet.p_min_w", f.p_min_w), ("fleet.p_max_w", f.p_max_w), false);
+        }
+        c.positive("fleet.v_max_mps", f.v_max_mps);
+        let lo = ("fleet.initial_energy_min_units", f.initial_energy_min_units);
+        let hi = ("fleet.initial_energy_max_units", f.initial_energy_max_units);
+        if c.positive(lo.0, lo.1) & c.positive(hi.0, hi.1) {
+            c.ordered(lo, hi, true);
+        }
+        c.positive("fleet.energy_unit_j", f.energy_unit_j);
+        let lo = ("fleet.capability_min", f.capability_min);
+        let hi = ("fleet.capability_max", f.capability_max);
+        if c.non_negative(lo.0, lo.1) & c.non_negative(hi.0, hi.1) {
+            c.ordered(lo, hi, true);
+        }
+        c.positive("fleet.capability_ref", f.capability_ref);
+    }
+
+    fn check_task(&self, c: &mut Checker) {
+        let t = &self.task;
+        let g = &self.geometry;
+        let len_ok = c.positive("task.area_length_m", t.area_length_m);
+        let wid_ok = c.positive("task.area_width_m", t.area_width_m);
+        let span = |i: usize| g.box_max_m[i] - g.box_min_m[i];
+        if len_ok && t.area_length_m > span(0) {
+            c.fail(
+                "task.area_length_m",
+                format!("{} m does not fit in the box's x span {} m", t.area_length_m, span(0)),
+            );
+        }
+        if wid_ok && t.area_width_m > span(1) {
+            c.fail(
+                "task.area_width_m",
+                format!("{} m does not fit in the box's y span {} m", t.area_width_m, span(1)),
+            );
+        }
+        c.positive("task.base_radius_m", t.base_radius_m);
+        c.non_negative("task.radius_growth_m", t.radius_growth_m);
+        c.positive("task.scan_rate_rad_per_s", t.scan_rate_rad_per_s);
+        c.non_negative("task.data_density_bit_per_m2", t.data_density_bit_per_m2);
+        c.non_negative("task.command_bits", t.command_bits);
+        if c.non_negative("task.depth_margin_m", t.depth_margin_m)
+            && 2.0 * t.depth_margin_m >= span(2)
+        {
+            c.fail(
+                "task.depth_margin_m",
+                format!("twice {} m leaves no depth in the box's z span {} m", t.depth_margin_m, span(2)),
+            );
+        }
+    }
+
+    fn check_current(&self, c: &mut Checker) {
+        let v = &self.current;
+        let lo = ("current.circulation_min_m2_per_s", v.circulation_min_m2_per_s);
+        let hi = ("current.circulation_max_m2_per_s", v.circulation_max_m2_per_s);
+        if c.non_negative(lo.0, lo.1) & c.non_negative(hi.0, hi.1) {
+            c.ordered(lo, hi, true);
+        }
+        let lo = ("current.core_radius_min_m", v.core_radius_min_m);
+        let hi = ("current.core_radius_max_m", v.core_radius_max_m);
+        if c.positive(lo.0, lo.1) & c.positive(hi.0, hi.1) {
+            c.ordered(lo, hi, true);
+        }
+        c.non_negative("current.depth_decay_m", v.depth_decay_m);
+    }
+
+    fn check_energy(&self, c: &mut Checker) {
+        let e = &self.energy;
+        c.positive("energy.water_density_kg_per_m3", e.water_density_kg_per_m3);
+        c.positive("energy.area_m2", e.area_m2);
+        c.non_negative("energy.drag_coefficient", e.drag_coefficient);
+        c.non_negative("energy.net_weight_n", e.net_weight_n);
+        c.non_negative("energy.scan_energy_j_per_m2", e.scan_energy_j_per_m2);
+        if c.positive("energy.transmit_efficiency", e.transmit_efficiency)
+            && e.transmit_efficiency > 1.0
+        {
+            c.fail(
+                "energy.transmit_efficiency",
+                format!("must be <= 1, got {}", e.transmit_efficiency),
+            );
+        }
+    }
+
+    fn check_episode(&self, c: &mut Checker) {
+        let e = &self.episode;
+        c.positive("episode.slice_s", e.slice_s);
+        c.count_at_least("episode.slices_per_slot", e.slices_per_slot, 1);
+        c.count_at_least("episode.slots_per_episode", e.slots_per_episode, 1);
+    }
+
+    fn check_reward(&self, c: &mut Checker) {
+        let r = &self.reward;
+        for (name, v) in [
+            ("reward.covert_bonus", r.covert_bonus),
+            ("reward.breach_penalty", r.breach_penalty),
+            ("reward.progress_per_m", r.progress_per_m),
+            ("reward.arrival_bonus", r.arrival_bonus),
+            ("reward.upload_per_100s", r.upload_per_100s),
+            ("reward.deficit_per_kj", r.deficit_per_kj),
+            ("reward.coverage_weight", r.coverage_weight),
+            ("reward.task_time_weight", r.task_time_weight),
+            ("reward.low_reward_weight", r.low_reward_weight),
+        ] {
+            c.finite(name, v);
+        }
+        c.positive("reward.task_time_scale_s", r.task_time_scale_s);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid() {
+        Scenario::default().validate().unwrap();
+    }
+
+    fn issues_of(s: &Scenario) -> Vec<String> {
+        match s.validate() {
+            Err(UwsimError::InvalidScenario(v)) => v.into_iter().map(|i| i.field).collect(),
+            other => panic!("expected invalid scenario, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn reports_each_bad_field_by_path() {
+        let mut s = Scenario::default();
+        s.covert.epsilon = 0.0;
+        s.fleet.p_min_w = 3.0;
+        s.fleet.num_auvs = 0;
+        s.episode.slice_s = f64::NAN;
+        s.geometry.eavesdropper_m = [500.0, 0.0, -10.0];
+        let fields = issues_of(&s);
+        for f in [
+            "covert.epsilon",
+            "fleet.p_min_w",
+            "fleet.num_auvs",
+            "episode.slice_s",
+            "geometry.eavesdropper_m",
+        ] {
+            assert!(fields.iter().any(|x| x == f), "{f} missing from {fields:?}");
+        }
+    }
+
+    #[test]
+    fn area_larger_than_box_is_refused() {
+        let mut s = Scenario::default();
+        s.task.area_length_m = 250.0;
+        assert_eq!(issues_of(&s), vec!["task.area_length_m".to_string()]);
+    }
+
+    #[test]
+    fn psd_scaled_noise_matches_calibration_at_defaults() {
+        let mut a = Acoustics::default();
+        let calibrated = a.receiver_noise_power_w();
+        a.noise_model = NoiseModel::PsdScaled;
+        let scaled = a.receiver_noise_power_w();
+        assert!((scaled / calibrated - 1.0).abs() < 1e-3, "{scaled} vs {calibrated}");
+    }
+}

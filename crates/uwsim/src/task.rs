@@ -1,0 +1,269 @@
+//! The task model: target areas, greedy sub-target placement, coverage (Eq. 9), the four delays
+//! (Eqs. 8, 10–12) and cooperation efficiency η (Eq. 14).
+
+use nalgebra::Vector3;
+use rand::Rng;
+
+use crate::scenario::{Geometry, Task as TaskConfig};
+
+/// One task's target area: an l × w rectangle, axis-aligned, at one depth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TargetArea {
+    /// Centre of the rectangle, m.
+    pub centre_m: Vector3<f64>,
+    /// Extent along x, m.
+    pub length_m: f64,
+    /// Extent along y, m.
+    pub width_m: f64,
+}
+
+impl TargetArea {
+    /// Draws an area whose rectangle lies inside the box, at a depth at least `depth_margin_m`
+    /// from the box's top and bottom.
+    pub fn sample(cfg: &TaskConfig, geometry: &Geometry, rng: &mut impl Rng) -> Self {
+        let half = [cfg.area_length_m / 2.0, cfg.area_width_m / 2.0, cfg.depth_margin_m];
+        let mut centre = [0.0; 3];
+        for (i, c) in centre.iter_mut().enumerate() {
+            let lo = geometry.box_min_m[i] + half[i];
+            let hi = geometry.box_max_m[i] - half[i];
+            *c = if hi > lo { lo + (hi - lo) * rng.random::<f64>() } else { 0.5 * (lo + hi) };
+        }
+        Self {
+            centre_m: Vector3::from(centre),
+            length_m: cfg.area_length_m,
+            width_m: cfg.area_width_m,
+        }
+    }
+
+    /// Area l·w, m².
+    pub fn area_m2(&self) -> f64 {
+        self.length_m * self.width_m
+    }
+}
+
+/// Exploration radius r_n = r_b + δ ln(C_n/C + 1), m.
+pub fn exploration_radius_m(capability: f64, cfg: &TaskConfig, capability_ref: f64) -> f64 {
+    cfg.base_radius_m + cfg.radius_growth_m * (capability / capability_ref).ln_1p()
+}
+
+/// Greedy non-overlapping placement of one circular sub-target per AUV inside `area`.
+///
+/// AUVs are served in order of their distance to the area's centre (nearest first). Each takes,
+/// among the points of a grid (step: half the smallest radius) whose circle lies inside the
+/// rectangle and overlaps no circle already placed, the one nearest to itself. When no such
+/// point is left it takes the point of least overlap. Returns the centres in input order.
+pub fn place_subtargets(
+    area: &TargetArea,
+    radii_m: &[f64],
+    auv_positions_m: &[Vector3<f64>],
+) -> Vec<Vector3<f64>> {
+    let n = radii_m.len().min(auv_positions_m.len());
+    let step = radii_m
+        .iter()
+        .take(n)
+        .fold(f64::INFINITY, |a, &r| a.min(r))
+        .max(0.5)
+        * 0.5;
+    let mut order: Vec<usize> = (0..n).collect();
+    let dist_to_centre = |i: usize| (auv_positions_m[i] - area.centre_m).norm();
+    order.sort_by(|&a, &b| dist_to_centre(a).total_cmp(&dist_to_centre(b)).then(a.cmp(&b)));
+    let mut placed: Vec<(Vector3<f64>, f64)> = Vec::with_capacity(n);
+    let mut centres = vec![area.centre_m; n];
+    for &i in &order {
+        let r = radii_m[i];
+        let best = grid_points(area, r, step)
+            .map(|c| (c, clearance(&c, r, &placed), (c - auv_positions_m[i]).norm()))
+            .reduce(|best, cand| if better(&cand, &best) { cand } else { best });
+        let c = best.map_or(area.centre_m, |b| b.0);
+        centres[i] = c;
+        placed.push((c, r));
+    }
+    centres
+}
+
+/// Whether candidate `a` (point, clearance, distance to the AUV) beats `b`: any non-overlapping
+/// point beats an overlapping one; among non-overlapping ones the nearer wins; among
+/// overlapping ones the larger clearance wins.
+fn better(a: &(Vector3<f64>, f64, f64), b: &(Vector3<f64>, f64, f64)) -> bool {
+    match (a.1 >= 0.0, b.1 >= 0.0) {
+        (true, false) => true,
+        (false, true) => false,
+        (true, true) => a.2 < b.2,
+        (false, false) => a.1 > b.1,
+    }
+}
+
+/// The smallest gap between a circle (c, r) and those placed (negative: overlap), m.
+fn clearance(c: &Vector3<f64>, r: f64, placed: &[(Vector3<f64>, f64)]) -> f64 {
+    placed
+        .iter()
+        .map(|(p, rp)| (c - p).norm() - r - rp)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// Grid points in `area` (at its depth) whose circle of radius `r` lies inside the rectangle;
+/// the centre alone when the circle is wider than the rectangle.
+fn grid_points(area: &TargetArea, r: f64, step: f64) -> impl Iterator<Item = Vector3<f64>> + '_ {
+    let axis = move |half: f64| {
+        let span = (half - r).max(0.0);
+        let count = (2.0 * span / step).floor() as usize;
+        let offset = span - count as f64 * step / 2.0;
+        (0..=count).map(move |k| -span + offset + k as f64 * step)
+    };
+    let c = area.centre_m;
+    axis(area.length_m / 2.0).flat_map(move |dx| {
+        axis(area.width_m / 2.0).map(move |dy| Vector3::new(c.x + dx, c.y + dy, c.z))
+    })
+}
+
+/// Coverage ς = min(1, Σ π r_n² / (l·w)) over the AUVs that scanned (Eq. 9).
+///
+/// Deviations: the paper divides by L² for an l × w rectangle, and counts every selected AUV;
+/// here an AUV that never reached its sub-target scanned nothing and adds no area.
+pub fn coverage(scanned_radii_m: impl IntoIterator<Item = f64>, area: &TargetArea) -> f64 {
+    let covered: f64 = scanned_radii_m
+        .into_iter()
+        .map(|r| std::f64::consts::PI * r * r)
+        .sum();
+    (covered / area.area_m2()).min(1.0)
+}
+
+/// Propagation delay d/v_u, s. Deviation: Eqs. 8 and 11 write v_u/d (units of 1/s).
+pub fn propagation_delay_s(distance_m: f64, sound_speed_mps: f64) -> f64 {
+    distance_m / sound_speed_mps
+}
+
+/// Dispatch delay T^d = d_{n,c}/v_u + d(t)/R_{c,n}, s (Eq. 8 corrected).
+pub fn dispatch_delay_s(distance_m: f64, sound_speed_mps: f64, command_bits: f64, rate_bps: f64) -> f64 {
+    propagation_delay_s(distance_m, sound_speed_mps) + command_bits / rate_bps
+}
+
+/// Move delay T^m = Δτ·min(τ*, T), s (Eq. 10 corrected): `arrival_slice` is τ*, the 1-based
+/// slice at whose end the AUV was first within r_n of its sub-target; `None` if it never was.
+pub fn move_delay_s(arrival_slice: Option<usize>, slice_s: f64, slices_per_slot: usize) -> f64 {
+    slice_s * arrival_slice.unwrap_or(slices_per_slot).min(slices_per_slot) as f64
+}
+
+/// Exploration delay T^e = 2π/ϖ, s, with ϖ the sonar's rotation rate in rad/s.
+pub fn scan_delay_s(scan_rate_rad_per_s: f64) -> f64 {
+    std::f64::consts::TAU / scan_rate_rad_per_s
+}
+
+/// Data collected D′_n = φ π r_n², bit, with φ a density in bit/m².
+pub fn collected_bits(radius_m: f64, data_density_bit_per_m2: f64) -> f64 {
+    data_density_bit_per_m2 * std::f64::consts::PI * radius_m * radius_m
+}
+
+/// Upload delay T^up = D′_n/R_{n,c} + d_{n,c}/v_u, s (Eq. 11 corrected).
+pub fn upload_delay_s(bits: f64, rate_bps: f64, distance_m: f64, sound_speed_mps: f64) -> f64 {
+    bits / rate_bps + propagation_delay_s(distance_m, sound_speed_mps)
+}
+
+/// T_task = max over the selected AUVs of T^d + T^m + T^e + T^up, s (Eq. 12; the paper's
+/// T_m^d is read T_n^d and the max runs over selected AUVs only). 0 for an empty team.
+pub fn task_time_s(per_auv_total_s: impl IntoIterator<Item = f64>) -> f64 {
+    per_auv_total_s.into_iter().fold(0.0, f64::max)
+}
+
+/// Cooperation efficiency η = ς / T_task, 1/s (Eq. 14). 0 when T_task is 0.
+pub fn efficiency_per_s(coverage: f64, task_time_s: f64) -> f64 {
+    if task_time_s > 0.0 { coverage / task_time_s } else { 0.0 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn area() -> TargetArea {
+        TargetArea {
+            centre_m: Vector3::new(10.0, -20.0, -50.0),
+            length_m: 50.0,
+            width_m: 50.0,
+        }
+    }
+
+    // Hand-worked: r = 5 + 5 ln 1.5 = 7.02733 m; D′ = 5e4·π·7.02733² = 7.757e6 bit.
+    #[test]
+    fn radius_and_data() {
+        let r = exploration_radius_m(5.0, &TaskConfig::default(), 10.0);
+        assert!((r - 7.027_33).abs() < 1e-5);
+        assert!((collected_bits(r, 5e4) - 7.757e6).abs() < 1e3);
+    }
+
+    #[test]
+    fn five_subtargets_fit_without_overlap_inside_the_area() {
+        let radii = [7.027; 5];
+        let auvs: Vec<_> = (0..5)
+            .map(|i| Vector3::new(-90.0 + 40.0 * i as f64, 80.0, -100.0))
+            .collect();
+        let c = place_subtargets(&area(), &radii, &auvs);
+        for i in 0..5 {
+            assert!((c[i].x - 10.0).abs() <= 25.0 - 7.027 + 1e-9);
+            assert!((c[i].y + 20.0).abs() <= 25.0 - 7.027 + 1e-9);
+            assert_eq!(c[i].z, -50.0);
+            for j in 0..i {
+                assert!((c[i] - c[j]).norm() >= 2.0 * 7.027 - 1e-9, "{i} and {j} overlap");
+            }
+        }
+    }
+
+    #[test]
+    fn nearest_auv_gets_the_nearest_point() {
+        let c = place_subtargets(&area(), &[7.0], &[Vector3::new(100.0, 100.0, -50.0)]);
+        // Nearest grid point to (100, 100) is the (+x, +y) corner inset by r.
+        assert!((c[0].x - (35.0 - 7.0)).abs() < 1.8 && (c[0].y - (5.0 - 7.0)).abs() < 1.8);
+    }
+
+    #[test]
+    fn crowded_area_still_places_everyone() {
+        let small = TargetArea {
+            length_m: 10.0,
+            width_m: 10.0,
+            ..area()
+        };
+        let c = place_subtargets(&small, &[7.0; 3], &[Vector3::zeros(); 3]);
+        assert_eq!(c.len(), 3);
+        assert!(c.iter().all(|p| (p - small.centre_m).norm() < 1e-9));
+    }
+
+    // 5·π·7.02733²/2500 = 0.3103; a huge radius caps at 1.
+    #[test]
+    fn coverage_is_capped() {
+        assert!((coverage([7.027_33; 5], &area()) - 0.310_3).abs() < 1e-4);
+        assert_eq!(coverage([100.0], &area()), 1.0);
+        assert_eq!(coverage([], &area()), 0.0);
+    }
+
+    // Model notes §3.4: T^d = 0.077 s at 100 m with 8 kbit at 1 W.
+    #[test]
+    fn delays() {
+        let rate = crate::link::shannon_rate_bps(
+            1e7,
+            crate::link::snr(1.0, crate::acoustics::path_loss(100.0, 30.0, 1.5), 0.015_397_5),
+        );
+        let td = dispatch_delay_s(100.0, 1500.0, 8000.0, rate);
+        assert!((td - 0.077).abs() < 1e-3, "{td}");
+        assert_eq!(move_delay_s(Some(17), 2.0, 100), 34.0);
+        assert_eq!(move_delay_s(None, 2.0, 100), 200.0);
+        assert!((scan_delay_s(0.2 * std::f64::consts::PI) - 10.0).abs() < 1e-12);
+        // 7.757e6 bit at 1.4710 Mbit/s over 100 m: 5.27 + 0.067 s.
+        let tu = upload_delay_s(7.757e6, 1.4710e6, 100.0, 1500.0);
+        assert!((tu - 5.340).abs() < 1e-3, "{tu}");
+        assert_eq!(task_time_s([3.0, 9.0, 4.0]), 9.0);
+        assert_eq!(efficiency_per_s(0.3, 60.0), 0.005);
+        assert_eq!(efficiency_per_s(0.3, 0.0), 0.0);
+    }
+
+    #[test]
+    fn sampled_areas_fit_the_box() {
+        let g = Geometry::default();
+        let cfg = TaskConfig::default();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..200 {
+            let a = TargetArea::sample(&cfg, &g, &mut rng);
+            assert!(a.centre_m.x.abs() <= 75.0 && a.centre_m.y.abs() <= 75.0);
+            assert!(a.centre_m.z <= -10.0 && a.centre_m.z >= -190.0);
+        }
+    }
+}
