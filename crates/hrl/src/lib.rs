@@ -1,1 +1,24 @@
-//! Learners for the dual-timescale hierarchical MARL problem.
+//! # hrl: dual-timescale hierarchical multi-agent reinforcement learning on burn
+//!
+//! The learners of H-MAPPO: the central AUV's PPO over a Bernoulli selector (one decision per
+//! slot) and the AUVs' MAPPO with a shared Gaussian actor and a centralized critic (one decision
+//! per slice), trained together as in Algorithm 1 of the paper. The crate prints nothing; it
+//! returns plain statistics.
+
+pub mod action;
+pub mod backend;
+pub mod buffer;
+pub mod checkpoint;
+pub mod config;
+pub mod dist;
+pub mod error;
+pub mod gae;
+pub mod hmappo;
+pub mod mappo;
+pub mod nets;
+pub mod ppo;
+pub mod seed;
+pub mod stats;
+pub mod valuenorm;
+
+pub use error::{HrlError, Result};

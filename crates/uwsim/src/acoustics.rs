@@ -27,7 +27,11 @@ pub fn thorp_absorption_db_per_km(freq_khz: f64) -> f64 {
 /// d^k·10^{αd/10} with no unit; read literally in metres it gives 828 dB of absorption at 100 m.
 /// `distance_m` is clamped at 1 m.
 pub fn path_loss_db(distance_m: f64, freq_khz: f64, spreading_k: f64) -> f64 {
-    path_loss_db_with_alpha(distance_m, thorp_absorption_db_per_km(freq_khz), spreading_k)
+    path_loss_db_with_alpha(
+        distance_m,
+        thorp_absorption_db_per_km(freq_khz),
+        spreading_k,
+    )
 }
 
 /// [`path_loss_db`] with the absorption coefficient `alpha_db_per_km` already computed (the
@@ -39,7 +43,11 @@ pub fn path_loss_db_with_alpha(distance_m: f64, alpha_db_per_km: f64, spreading_
 
 /// Path-loss factor A(d, f), linear and ≥ 1 (Eq. 1). See [`path_loss_db`].
 pub fn path_loss(distance_m: f64, freq_khz: f64, spreading_k: f64) -> f64 {
-    path_loss_with_alpha(distance_m, thorp_absorption_db_per_km(freq_khz), spreading_k)
+    path_loss_with_alpha(
+        distance_m,
+        thorp_absorption_db_per_km(freq_khz),
+        spreading_k,
+    )
 }
 
 /// Linear path-loss factor from a precomputed absorption coefficient.

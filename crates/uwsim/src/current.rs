@@ -52,14 +52,21 @@ impl OceanCurrent {
     /// configured range with a random sign, δ uniform in its range.
     pub fn sample(cfg: &CurrentConfig, geometry: &Geometry, rng: &mut impl Rng) -> Self {
         let uniform = |rng: &mut dyn rand::RngCore, lo: f64, hi: f64| {
-            if hi > lo { lo + (hi - lo) * rng.random::<f64>() } else { lo }
+            if hi > lo {
+                lo + (hi - lo) * rng.random::<f64>()
+            } else {
+                lo
+            }
         };
         let vortices = (0..cfg.num_vortices)
             .map(|_| {
                 let x_m = uniform(rng, geometry.box_min_m[0], geometry.box_max_m[0]);
                 let y_m = uniform(rng, geometry.box_min_m[1], geometry.box_max_m[1]);
-                let magnitude =
-                    uniform(rng, cfg.circulation_min_m2_per_s, cfg.circulation_max_m2_per_s);
+                let magnitude = uniform(
+                    rng,
+                    cfg.circulation_min_m2_per_s,
+                    cfg.circulation_max_m2_per_s,
+                );
                 let sign = if rng.random::<bool>() { 1.0 } else { -1.0 };
                 let core_radius_m = uniform(rng, cfg.core_radius_min_m, cfg.core_radius_max_m);
                 Vortex {

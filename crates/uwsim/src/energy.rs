@@ -132,8 +132,8 @@ mod tests {
         let p_i = c.net_weight_n.powf(1.5) / (2.0 * rho_a).sqrt();
         let v0 = (c.net_weight_n / (2.0 * rho_a)).sqrt();
         for v in [0.3f64, 1.0, 2.5, 5.0] {
-            let zeng =
-                p_i * ((1.0 + v.powi(4) / (4.0 * v0.powi(4))).sqrt() - v * v / (2.0 * v0 * v0)).sqrt();
+            let zeng = p_i
+                * ((1.0 + v.powi(4) / (4.0 * v0.powi(4))).sqrt() - v * v / (2.0 * v0 * v0)).sqrt();
             assert!((induced_power_w(v, &c) - zeng).abs() < 1e-9 * zeng.max(1.0));
         }
     }

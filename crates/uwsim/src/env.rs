@@ -249,14 +249,22 @@ impl Env {
         for auv in &mut self.auvs {
             let mut p = [0.0; 3];
             for (i, c) in p.iter_mut().enumerate() {
-                *c = uniform(&mut self.rng, s.geometry.box_min_m[i], s.geometry.box_max_m[i]);
+                *c = uniform(
+                    &mut self.rng,
+                    s.geometry.box_min_m[i],
+                    s.geometry.box_max_m[i],
+                );
             }
             let units = uniform(
                 &mut self.rng,
                 s.fleet.initial_energy_min_units,
                 s.fleet.initial_energy_max_units,
             );
-            let capability = uniform(&mut self.rng, s.fleet.capability_min, s.fleet.capability_max);
+            let capability = uniform(
+                &mut self.rng,
+                s.fleet.capability_min,
+                s.fleet.capability_max,
+            );
             auv.position_m = Vector3::from(p);
             auv.thrust_mps = Vector3::zeros();
             auv.battery = Battery::new(units * s.fleet.energy_unit_j);
@@ -305,9 +313,14 @@ impl Env {
             if sel {
                 let dist = (auv.position_m - d.central_m).norm();
                 let loss = path_loss_with_alpha(dist, d.alpha_db_per_km, a.spreading_k);
-                let rate = shannon_rate_bps(bandwidth, snr(a.central_power_w, loss, d.noise_power_w));
-                auv.record.dispatch_s =
-                    task::dispatch_delay_s(dist, a.sound_speed_mps, self.scenario.task.command_bits, rate);
+                let rate =
+                    shannon_rate_bps(bandwidth, snr(a.central_power_w, loss, d.noise_power_w));
+                auv.record.dispatch_s = task::dispatch_delay_s(
+                    dist,
+                    a.sound_speed_mps,
+                    self.scenario.task.command_bits,
+                    rate,
+                );
                 auv.distance_to_sub_m = (auv.subtarget_m - auv.position_m).norm();
             }
         }
@@ -326,7 +339,9 @@ impl Env {
     /// error before anything changes; finite values of any size are clamped.
     pub fn step(&mut self, actions: &[AuvAction]) -> Result<&StepResult> {
         if self.phase != Phase::InSlot {
-            return Err(UwsimError::WrongPhase("step: no slot is running (call begin_slot)"));
+            return Err(UwsimError::WrongPhase(
+                "step: no slot is running (call begin_slot)",
+            ));
         }
         self.check_actions(actions)?;
         self.slice += 1;
@@ -348,7 +363,13 @@ impl Env {
                 limit_speed(Vector3::from(act.thrust_mps), s.fleet.v_max_mps)
             };
             let current = self.current.velocity_mps(&auv.position_m);
-            auv.position_m = advance(auv.position_m, thrust, current, s.episode.slice_s, &s.geometry);
+            auv.position_m = advance(
+                auv.position_m,
+                thrust,
+                current,
+                s.episode.slice_s,
+                &s.geometry,
+            );
             auv.thrust_mps = thrust;
             let mut spent = energy::mobility_energy_j(&thrust, s.episode.slice_s, &s.energy);
             if s.energy.count_slice_transmit_energy {
@@ -365,12 +386,18 @@ impl Env {
                 auv.arrival_slice = Some(self.slice);
                 arrivals += 1;
                 let dist_c = (auv.position_m - d.central_m).norm();
-                let loss_c = path_loss_with_alpha(dist_c, d.alpha_db_per_km, s.acoustics.spreading_k);
+                let loss_c =
+                    path_loss_with_alpha(dist_c, d.alpha_db_per_km, s.acoustics.spreading_k);
                 let rate = shannon_rate_bps(bandwidth, snr(power_w, loss_c, d.noise_power_w));
                 let bits = task::collected_bits(auv.radius_m, s.task.data_density_bit_per_m2);
-                let upload_s = task::upload_delay_s(bits, rate, dist_c, s.acoustics.sound_speed_mps);
+                let upload_s =
+                    task::upload_delay_s(bits, rate, dist_c, s.acoustics.sound_speed_mps);
                 auv.record.arrived = true;
-                auv.record.move_s = task::move_delay_s(Some(self.slice), s.episode.slice_s, s.episode.slices_per_slot);
+                auv.record.move_s = task::move_delay_s(
+                    Some(self.slice),
+                    s.episode.slice_s,
+                    s.episode.slices_per_slot,
+                );
                 auv.record.scan_s = d.scan_s;
                 auv.record.upload_s = upload_s;
                 spent += energy::exploration_energy_j(auv.radius_m, &s.energy)
@@ -512,7 +539,11 @@ impl Env {
 
     /// The path loss between `a` and `b` (m), linear, as the environment computes it.
     pub fn path_loss_between(&self, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-        path_loss_with_alpha((a - b).norm(), self.derived.alpha_db_per_km, self.scenario.acoustics.spreading_k)
+        path_loss_with_alpha(
+            (a - b).norm(),
+            self.derived.alpha_db_per_km,
+            self.scenario.acoustics.spreading_k,
+        )
     }
 
     /// The receiver noise power σ², W-equivalent.
@@ -532,7 +563,11 @@ impl Env {
 
     fn link_bandwidth_hz(&self, team: usize) -> f64 {
         let b = self.scenario.acoustics.bandwidth_hz;
-        if self.scenario.acoustics.split_bandwidth { b / team.max(1) as f64 } else { b }
+        if self.scenario.acoustics.split_bandwidth {
+            b / team.max(1) as f64
+        } else {
+            b
+        }
     }
 
     fn check_actions(&self, actions: &[AuvAction]) -> Result<()> {
@@ -554,7 +589,11 @@ impl Env {
                 ("thrust_mps[2]", act.thrust_mps[2]),
             ];
             if let Some(&(what, value)) = parts.iter().find(|(_, v)| !v.is_finite()) {
-                return Err(UwsimError::NonFiniteAction { auv: n, what, value });
+                return Err(UwsimError::NonFiniteAction {
+                    auv: n,
+                    what,
+                    value,
+                });
             }
         }
         Ok(())
@@ -672,5 +711,9 @@ impl Env {
 
 /// Uniform draw in [lo, hi] (lo when the range is empty).
 fn uniform(rng: &mut impl Rng, lo: f64, hi: f64) -> f64 {
-    if hi > lo { lo + (hi - lo) * rng.random::<f64>() } else { lo }
+    if hi > lo {
+        lo + (hi - lo) * rng.random::<f64>()
+    } else {
+        lo
+    }
 }

@@ -9,7 +9,9 @@ use crate::scenario::Geometry;
 /// Huge finite components whose norm overflows are pre-scaled, so the direction survives.
 pub fn limit_speed(thrust_mps: Vector3<f64>, v_max_mps: f64) -> Vector3<f64> {
     let largest = thrust_mps.amax();
-    let thrust_mps = if largest > 1e150 { thrust_mps / largest } else { thrust_mps };
+    if largest > 1e150 {
+        return (thrust_mps / largest).normalize() * v_max_mps;
+    }
     let speed = thrust_mps.norm();
     if speed > v_max_mps {
         thrust_mps * (v_max_mps / speed)

@@ -6,13 +6,14 @@
 //! MARDL Approach*, with the paper's typos corrected and its missing constants calibrated (see
 //! `docs/MODEL.md`).
 //!
-//! One topic per module: [`acoustics`] (Thorp absorption, path loss), [`noise`] (ambient noise),
+//! One topic per module: [`acoustics`] (Thorp absorption, path loss), [`budget`] (one link's budget), [`noise`] (ambient noise),
 //! [`link`] (SNR, rates), [`covert`] (KL divergence and the covert bounds), [`current`]
 //! (Lamb–Oseen vortices), [`kinematics`], [`energy`], [`task`] (sub-targets, coverage, delays),
 //! [`reward`], [`observation`], [`env`] (the dual-timescale environment) and [`scenario`]
 //! (every parameter, validated).
 
 pub mod acoustics;
+pub mod budget;
 pub mod covert;
 pub mod current;
 pub mod energy;

@@ -30,7 +30,11 @@ pub fn low_level(events: &SliceEvents, w: &RewardConfig) -> f64 {
 
 /// The shared covertness term: +w_c when the team is covert this slice, −w_breach otherwise.
 pub fn covertness(team_covert: bool, w: &RewardConfig) -> f64 {
-    if team_covert { w.covert_bonus } else { -w.breach_penalty }
+    if team_covert {
+        w.covert_bonus
+    } else {
+        -w.breach_penalty
+    }
 }
 
 /// The AUV's own terms: progress, arrival (with its upload penalty) and energy deficit.

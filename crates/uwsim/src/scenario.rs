@@ -425,16 +425,18 @@ impl Checker {
     }
 
     /// `lo_value < hi_value` (or `<=` when `allow_equal`), both assumed already checked finite.
-    pub(crate) fn ordered(
-        &mut self,
-        lo: (&str, f64),
-        hi: (&str, f64),
-        allow_equal: bool,
-    ) -> bool {
-        let ok = if allow_equal { lo.1 <= hi.1 } else { lo.1 < hi.1 };
+    pub(crate) fn ordered(&mut self, lo: (&str, f64), hi: (&str, f64), allow_equal: bool) -> bool {
+        let ok = if allow_equal {
+            lo.1 <= hi.1
+        } else {
+            lo.1 < hi.1
+        };
         if !ok {
             let rel = if allow_equal { "<=" } else { "<" };
-            self.fail(lo.0, format!("must be {rel} {} ({}), got {}", hi.0, hi.1, lo.1));
+            self.fail(
+                lo.0,
+                format!("must be {rel} {} ({}), got {}", hi.0, hi.1, lo.1),
+            );
         }
         ok
     }
@@ -546,7 +548,11 @@ impl Scenario {
             );
         }
         if c.positive("fleet.p_min_w", f.p_min_w) & c.positive("fleet.p_max_w", f.p_max_w) {
-            c.ordered(("fleet.p_min_w", f.p_min_w), ("fleet.p_max_w", f.p_max_w), false);
+            c.ordered(
+                ("fleet.p_min_w", f.p_min_w),
+                ("fleet.p_max_w", f.p_max_w),
+                false,
+            );
         }
         c.positive("fleet.v_max_mps", f.v_max_mps);
         let lo = ("fleet.initial_energy_min_units", f.initial_energy_min_units);
@@ -572,13 +578,21 @@ impl Scenario {
         if len_ok && t.area_length_m > span(0) {
             c.fail(
                 "task.area_length_m",
-                format!("{} m does not fit in the box's x span {} m", t.area_length_m, span(0)),
+                format!(
+                    "{} m does not fit in the box's x span {} m",
+                    t.area_length_m,
+                    span(0)
+                ),
             );
         }
         if wid_ok && t.area_width_m > span(1) {
             c.fail(
                 "task.area_width_m",
-                format!("{} m does not fit in the box's y span {} m", t.area_width_m, span(1)),
+                format!(
+                    "{} m does not fit in the box's y span {} m",
+                    t.area_width_m,
+                    span(1)
+                ),
             );
         }
         c.positive("task.base_radius_m", t.base_radius_m);
@@ -591,15 +605,25 @@ impl Scenario {
         {
             c.fail(
                 "task.depth_margin_m",
-                format!("twice {} m leaves no depth in the box's z span {} m", t.depth_margin_m, span(2)),
+                format!(
+                    "twice {} m leaves no depth in the box's z span {} m",
+                    t.depth_margin_m,
+                    span(2)
+                ),
             );
         }
     }
 
     fn check_current(&self, c: &mut Checker) {
         let v = &self.current;
-        let lo = ("current.circulation_min_m2_per_s", v.circulation_min_m2_per_s);
-        let hi = ("current.circulation_max_m2_per_s", v.circulation_max_m2_per_s);
+        let lo = (
+            "current.circulation_min_m2_per_s",
+            v.circulation_min_m2_per_s,
+        );
+        let hi = (
+            "current.circulation_max_m2_per_s",
+            v.circulation_max_m2_per_s,
+        );
         if c.non_negative(lo.0, lo.1) & c.non_negative(hi.0, hi.1) {
             c.ordered(lo, hi, true);
         }
@@ -703,6 +727,9 @@ mod tests {
         let calibrated = a.receiver_noise_power_w();
         a.noise_model = NoiseModel::PsdScaled;
         let scaled = a.receiver_noise_power_w();
-        assert!((scaled / calibrated - 1.0).abs() < 1e-3, "{scaled} vs {calibrated}");
+        assert!(
+            (scaled / calibrated - 1.0).abs() < 1e-3,
+            "{scaled} vs {calibrated}"
+        );
     }
 }

@@ -21,12 +21,20 @@ impl TargetArea {
     /// Draws an area whose rectangle lies inside the box, at a depth at least `depth_margin_m`
     /// from the box's top and bottom.
     pub fn sample(cfg: &TaskConfig, geometry: &Geometry, rng: &mut impl Rng) -> Self {
-        let half = [cfg.area_length_m / 2.0, cfg.area_width_m / 2.0, cfg.depth_margin_m];
+        let half = [
+            cfg.area_length_m / 2.0,
+            cfg.area_width_m / 2.0,
+            cfg.depth_margin_m,
+        ];
         let mut centre = [0.0; 3];
         for (i, c) in centre.iter_mut().enumerate() {
             let lo = geometry.box_min_m[i] + half[i];
             let hi = geometry.box_max_m[i] - half[i];
-            *c = if hi > lo { lo + (hi - lo) * rng.random::<f64>() } else { 0.5 * (lo + hi) };
+            *c = if hi > lo {
+                lo + (hi - lo) * rng.random::<f64>()
+            } else {
+                0.5 * (lo + hi)
+            };
         }
         Self {
             centre_m: Vector3::from(centre),
@@ -66,13 +74,23 @@ pub fn place_subtargets(
         * 0.5;
     let mut order: Vec<usize> = (0..n).collect();
     let dist_to_centre = |i: usize| (auv_positions_m[i] - area.centre_m).norm();
-    order.sort_by(|&a, &b| dist_to_centre(a).total_cmp(&dist_to_centre(b)).then(a.cmp(&b)));
+    order.sort_by(|&a, &b| {
+        dist_to_centre(a)
+            .total_cmp(&dist_to_centre(b))
+            .then(a.cmp(&b))
+    });
     let mut placed: Vec<(Vector3<f64>, f64)> = Vec::with_capacity(n);
     let mut centres = vec![area.centre_m; n];
     for &i in &order {
         let r = radii_m[i];
         let best = grid_points(area, r, step)
-            .map(|c| (c, clearance(&c, r, &placed), (c - auv_positions_m[i]).norm()))
+            .map(|c| {
+                (
+                    c,
+                    clearance(&c, r, &placed),
+                    (c - auv_positions_m[i]).norm(),
+                )
+            })
             .reduce(|best, cand| if better(&cand, &best) { cand } else { best });
         let c = best.map_or(area.centre_m, |b| b.0);
         centres[i] = c;
@@ -134,14 +152,22 @@ pub fn propagation_delay_s(distance_m: f64, sound_speed_mps: f64) -> f64 {
 }
 
 /// Dispatch delay T^d = d_{n,c}/v_u + d(t)/R_{c,n}, s (Eq. 8 corrected).
-pub fn dispatch_delay_s(distance_m: f64, sound_speed_mps: f64, command_bits: f64, rate_bps: f64) -> f64 {
+pub fn dispatch_delay_s(
+    distance_m: f64,
+    sound_speed_mps: f64,
+    command_bits: f64,
+    rate_bps: f64,
+) -> f64 {
     propagation_delay_s(distance_m, sound_speed_mps) + command_bits / rate_bps
 }
 
 /// Move delay T^m = Δτ·min(τ*, T), s (Eq. 10 corrected): `arrival_slice` is τ*, the 1-based
 /// slice at whose end the AUV was first within r_n of its sub-target; `None` if it never was.
 pub fn move_delay_s(arrival_slice: Option<usize>, slice_s: f64, slices_per_slot: usize) -> f64 {
-    slice_s * arrival_slice.unwrap_or(slices_per_slot).min(slices_per_slot) as f64
+    slice_s
+        * arrival_slice
+            .unwrap_or(slices_per_slot)
+            .min(slices_per_slot) as f64
 }
 
 /// Exploration delay T^e = 2π/ϖ, s, with ϖ the sonar's rotation rate in rad/s.
@@ -167,7 +193,11 @@ pub fn task_time_s(per_auv_total_s: impl IntoIterator<Item = f64>) -> f64 {
 
 /// Cooperation efficiency η = ς / T_task, 1/s (Eq. 14). 0 when T_task is 0.
 pub fn efficiency_per_s(coverage: f64, task_time_s: f64) -> f64 {
-    if task_time_s > 0.0 { coverage / task_time_s } else { 0.0 }
+    if task_time_s > 0.0 {
+        coverage / task_time_s
+    } else {
+        0.0
+    }
 }
 
 #[cfg(test)]
@@ -203,7 +233,10 @@ mod tests {
             assert!((c[i].y + 20.0).abs() <= 25.0 - 7.027 + 1e-9);
             assert_eq!(c[i].z, -50.0);
             for j in 0..i {
-                assert!((c[i] - c[j]).norm() >= 2.0 * 7.027 - 1e-9, "{i} and {j} overlap");
+                assert!(
+                    (c[i] - c[j]).norm() >= 2.0 * 7.027 - 1e-9,
+                    "{i} and {j} overlap"
+                );
             }
         }
     }
@@ -240,7 +273,11 @@ mod tests {
     fn delays() {
         let rate = crate::link::shannon_rate_bps(
             1e7,
-            crate::link::snr(1.0, crate::acoustics::path_loss(100.0, 30.0, 1.5), 0.015_397_5),
+            crate::link::snr(
+                1.0,
+                crate::acoustics::path_loss(100.0, 30.0, 1.5),
+                0.015_397_5,
+            ),
         );
         let td = dispatch_delay_s(100.0, 1500.0, 8000.0, rate);
         assert!((td - 0.077).abs() < 1e-3, "{td}");

@@ -12,7 +12,11 @@ fn straight_actions(env: &Env, speed: f64, power_w: f64) -> Vec<AuvAction> {
     (0..env.num_auvs())
         .map(|n| {
             let d = env.subtarget_m(n) - env.position_m(n);
-            let v = if d.norm() > 1e-9 { d / d.norm() * speed } else { d };
+            let v = if d.norm() > 1e-9 {
+                d / d.norm() * speed
+            } else {
+                d
+            };
             AuvAction {
                 power_w,
                 thrust_mps: [v.x, v.y, v.z],
@@ -63,14 +67,27 @@ fn phases_are_enforced() {
     e.reset(1);
     let a = vec![AuvAction::default(); 5];
     assert!(matches!(e.step(&a), Err(UwsimError::WrongPhase(_))));
-    assert_eq!(e.begin_slot(&[false; 5]).unwrap_err(), UwsimError::EmptySelection);
+    assert_eq!(
+        e.begin_slot(&[false; 5]).unwrap_err(),
+        UwsimError::EmptySelection
+    );
     assert!(matches!(
         e.begin_slot(&[true; 4]),
-        Err(UwsimError::WrongLength { expected: 5, got: 4, .. })
+        Err(UwsimError::WrongLength {
+            expected: 5,
+            got: 4,
+            ..
+        })
     ));
     e.begin_slot(&[true; 5]).unwrap();
-    assert!(matches!(e.begin_slot(&[true; 5]), Err(UwsimError::WrongPhase(_))));
-    assert!(matches!(e.step(&a[..3]), Err(UwsimError::WrongLength { .. })));
+    assert!(matches!(
+        e.begin_slot(&[true; 5]),
+        Err(UwsimError::WrongPhase(_))
+    ));
+    assert!(matches!(
+        e.step(&a[..3]),
+        Err(UwsimError::WrongLength { .. })
+    ));
 }
 
 #[test]
@@ -82,10 +99,20 @@ fn nan_action_is_refused_and_changes_nothing() {
     let mut a = vec![AuvAction::default(); 5];
     a[2].thrust_mps[1] = f64::NAN;
     let err = e.step(&a).unwrap_err();
-    assert!(matches!(err, UwsimError::NonFiniteAction { auv: 2, what: "thrust_mps[1]", .. }));
+    assert!(matches!(
+        err,
+        UwsimError::NonFiniteAction {
+            auv: 2,
+            what: "thrust_mps[1]",
+            ..
+        }
+    ));
     a[2].thrust_mps[1] = 0.0;
     a[3].power_w = f64::INFINITY;
-    assert!(matches!(e.step(&a), Err(UwsimError::NonFiniteAction { auv: 3, .. })));
+    assert!(matches!(
+        e.step(&a),
+        Err(UwsimError::NonFiniteAction { auv: 3, .. })
+    ));
     assert_eq!(before, e.low_observations());
     // A NaN in an AUV that is not selected is ignored.
     let mut e = env();
@@ -144,7 +171,13 @@ fn standing_still_is_truncated_at_the_time_limit() {
     let mut e = env();
     e.reset(5);
     e.begin_slot(&[true; 5]).unwrap();
-    let a = vec![AuvAction { power_w: 0.01, thrust_mps: [0.0; 3] }; 5];
+    let a = vec![
+        AuvAction {
+            power_w: 0.01,
+            thrust_mps: [0.0; 3]
+        };
+        5
+    ];
     let mut slices = 0;
     let mut last = None;
     while e.in_slot() {
@@ -167,8 +200,20 @@ fn loud_team_near_eve_breaks_covertness() {
     let mut e = Env::new(s).unwrap();
     e.reset(3);
     e.begin_slot(&[true; 5]).unwrap();
-    let loud = vec![AuvAction { power_w: 2.0, thrust_mps: [0.0; 3] }; 5];
-    let quiet = vec![AuvAction { power_w: 0.01, thrust_mps: [0.0; 3] }; 5];
+    let loud = vec![
+        AuvAction {
+            power_w: 2.0,
+            thrust_mps: [0.0; 3]
+        };
+        5
+    ];
+    let quiet = vec![
+        AuvAction {
+            power_w: 0.01,
+            thrust_mps: [0.0; 3]
+        };
+        5
+    ];
     // Five AUVs at P_max are covert only beyond 200.7 m of Eve; somewhere in the box they are not.
     let info = e.step(&loud).unwrap().info.clone();
     let min_d = (0..5)
@@ -196,11 +241,20 @@ fn episode_runs_all_slots_then_stops() {
         slots += 1;
     }
     assert_eq!(slots, 10);
-    assert!(matches!(e.begin_slot(&[true; 5]), Err(UwsimError::WrongPhase(_))));
+    assert!(matches!(
+        e.begin_slot(&[true; 5]),
+        Err(UwsimError::WrongPhase(_))
+    ));
 }
 
 fn arb_action() -> impl Strategy<Value = AuvAction> {
-    let big = prop_oneof![-1e300f64..1e300, -10.0f64..10.0, Just(0.0), Just(f64::MAX), Just(f64::MIN)];
+    let big = prop_oneof![
+        -1e300f64..1e300,
+        -10.0f64..10.0,
+        Just(0.0),
+        Just(f64::MAX),
+        Just(f64::MIN)
+    ];
     (big.clone(), big.clone(), big.clone(), big).prop_map(|(p, x, y, z)| AuvAction {
         power_w: p,
         thrust_mps: [x, y, z],

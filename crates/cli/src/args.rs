@@ -1,0 +1,112 @@
+//! Command-line arguments. Every flag states its unit.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Args, Parser, Subcommand};
+
+/// Covert cooperative target detection with AUVs: simulator and dual-timescale H-MAPPO trainer.
+#[derive(Debug, Parser)]
+#[command(name = "hmappo", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Train H-MAPPO on a scenario; writes config.toml, metrics.csv and checkpoint/ to --out.
+    Train(TrainArgs),
+    /// Print the link budget of one acoustic link as the environment computes it.
+    Link(LinkArgs),
+}
+
+/// `hmappo train`.
+#[derive(Debug, Args)]
+pub struct TrainArgs {
+    /// Config file (TOML): [scenario.*] and [train] tables, e.g. configs/paper.toml.
+    #[arg(long, value_name = "FILE")]
+    pub config: PathBuf,
+    /// Learner to train.
+    #[arg(long, value_name = "ALGO", default_value = "hmappo", value_parser = ["hmappo"])]
+    pub algo: String,
+    /// Seed of the run [default: the config's train.seed].
+    #[arg(long, value_name = "N")]
+    pub seed: Option<u64>,
+    /// Output folder [default: runs/<config name>-seed<N>].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Episodes to train [default: the config's train.episodes].
+    #[arg(long, value_name = "N")]
+    pub episodes: Option<usize>,
+    /// Covertness parameter ε in (0, 1) [default: the config's scenario.covert.epsilon].
+    #[arg(long, value_name = "E", allow_negative_numbers = true)]
+    pub epsilon: Option<f64>,
+    /// Write a checkpoint every N episodes [default: the config's train.checkpoint_every].
+    #[arg(long, value_name = "N")]
+    pub checkpoint_every: Option<usize>,
+    /// Continue the run in --out from its last checkpoint.
+    #[arg(long, conflicts_with = "force")]
+    pub resume: bool,
+    /// Start afresh even if --out already holds a run (its files are replaced).
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// `hmappo link`.
+#[derive(Debug, Args)]
+pub struct LinkArgs {
+    /// Scenario file (TOML); default: the paper scenario built into the binary.
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Distance between each AUV and the receiver, m (Eve for SNR and covertness, the central
+    /// AUV for the rate).
+    #[arg(long, value_name = "M", allow_negative_numbers = true)]
+    pub distance_m: f64,
+    /// Transmit power of each AUV, W.
+    #[arg(long, value_name = "W", allow_negative_numbers = true)]
+    pub power_w: f64,
+    /// Carrier frequency, kHz [default: the config's, 30].
+    #[arg(long, value_name = "KHZ", allow_negative_numbers = true)]
+    pub freq_khz: Option<f64>,
+    /// Shipping activity s in [0, 1] [default: the config's, 0.5].
+    #[arg(long, value_name = "S", allow_negative_numbers = true)]
+    pub shipping: Option<f64>,
+    /// Wind speed, m/s [default: the config's, 0].
+    #[arg(long, value_name = "MPS", allow_negative_numbers = true)]
+    pub wind_mps: Option<f64>,
+    /// Number of identical co-located AUVs transmitting at once, each at --power-w.
+    #[arg(long, value_name = "N", default_value_t = 1)]
+    pub auvs: usize,
+    /// Covertness parameter ε in (0, 1) [default: the config's, 0.05].
+    #[arg(long, value_name = "E", allow_negative_numbers = true)]
+    pub epsilon: Option<f64>,
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Prints a clap error: help and version as usual, anything else as one line. Exit code 2.
+pub fn report_parse_error(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp
+        | ErrorKind::DisplayVersion
+        | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            let _ = e.print();
+            if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            }
+        }
+        _ => {
+            let text = e.render().to_string();
+            let first = text.lines().next().unwrap_or("error: invalid arguments");
+            eprintln!("{first} (see --help)");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,16 @@
+//! One file per subcommand.
+
+mod link;
+mod train;
+
+use anyhow::Result;
+
+use crate::args::{Cli, Command};
+
+/// Runs the parsed command.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Train(a) => train::run(&a),
+        Command::Link(a) => link::run(&a),
+    }
+}

@@ -1,0 +1,134 @@
+//! `hmappo train`: trains H-MAPPO and writes the run folder.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use hrl::checkpoint;
+use hrl::hmappo::Trainer;
+
+use crate::args::TrainArgs;
+use crate::metrics::{self, MetricsWriter};
+use crate::progress::Progress;
+use crate::settings::{InputError, Settings};
+
+/// Runs `hmappo train`.
+pub fn run(args: &TrainArgs) -> Result<()> {
+    let settings = resolve_settings(args)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out(&args.config, settings.train.seed));
+    prepare_out(&out, args)?;
+    let ckpt_dir = out.join("checkpoint");
+    let mut trainer = if args.resume {
+        resume(&ckpt_dir, &out, &settings)?
+    } else {
+        std::fs::create_dir_all(&out)
+            .with_context(|| format!("cannot create {}", out.display()))?;
+        let _ = std::fs::remove_file(out.join("metrics.csv"));
+        Trainer::new(settings.scenario.clone(), settings.train.clone())?
+    };
+    std::fs::write(out.join("config.toml"), toml::to_string(&settings)?)
+        .with_context(|| format!("cannot write {}", out.join("config.toml").display()))?;
+    let mut writer = MetricsWriter::open(&out.join("metrics.csv"))?;
+    let total = settings.train.episodes;
+    let mut progress = Progress::new(total as u64, trainer.episodes_done() as u64);
+    let started = Instant::now();
+    let every = settings.train.checkpoint_every;
+    while !trainer.finished() {
+        let before = trainer.episodes_done();
+        let stats = trainer.train_round().context("training stopped")?;
+        let wall = started.elapsed().as_secs_f64();
+        let rows: Vec<String> = stats.iter().map(|s| metrics::row(s, wall)).collect();
+        writer.append(&rows)?;
+        progress.update(&stats);
+        let done = trainer.episodes_done();
+        if done / every > before / every || trainer.finished() {
+            let meta = checkpoint::meta_for(trainer.scenario(), trainer.config(), done);
+            checkpoint::save(&ckpt_dir, &trainer.agent, &meta)?;
+        }
+    }
+    let wall = started.elapsed().as_secs_f64();
+    progress.finish(wall);
+    eprintln!(
+        "trained {total} episodes in {wall:.1} s; run folder: {}",
+        out.display()
+    );
+    Ok(())
+}
+
+/// The config with the command line's overrides applied, validated.
+fn resolve_settings(args: &TrainArgs) -> Result<Settings> {
+    let mut s = Settings::load(Some(&args.config))?;
+    if let Some(seed) = args.seed {
+        s.train.seed = seed;
+    }
+    if let Some(e) = args.episodes {
+        s.train.episodes = e;
+    }
+    if let Some(e) = args.epsilon {
+        s.scenario.covert.epsilon = e;
+    }
+    if let Some(c) = args.checkpoint_every {
+        s.train.checkpoint_every = c;
+    }
+    s.validate("command line")?;
+    Ok(s)
+}
+
+fn default_out(config: &Path, seed: u64) -> PathBuf {
+    let stem = config.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
+    PathBuf::from("runs").join(format!("{stem}-seed{seed}"))
+}
+
+/// Refuses an output path that cannot take this run, before any work starts.
+fn prepare_out(out: &Path, args: &TrainArgs) -> Result<()> {
+    if out.exists() && !out.is_dir() {
+        return Err(InputError(format!(
+            "--out {}: exists and is not a folder",
+            out.display()
+        ))
+        .into());
+    }
+    let holds_run = out.join("metrics.csv").exists() || out.join("checkpoint").exists();
+    if args.resume && !holds_run {
+        return Err(InputError(format!(
+            "--resume: {} holds no run to resume",
+            out.display()
+        ))
+        .into());
+    }
+    if holds_run && !args.resume && !args.force {
+        return Err(InputError(format!(
+            "--out {}: already holds a run; pass --resume to continue it or --force to replace it",
+            out.display()
+        ))
+        .into());
+    }
+    if args.force && out.join("checkpoint").exists() {
+        std::fs::remove_dir_all(out.join("checkpoint"))?;
+    }
+    Ok(())
+}
+
+/// Loads the last checkpoint of the run in `out`, checks it belongs to these settings, and drops
+/// the metrics rows written after it.
+fn resume(ckpt: &Path, out: &Path, settings: &Settings) -> Result<Trainer> {
+    let (agent, meta) = checkpoint::load(ckpt, &settings.scenario, &settings.train)?;
+    let want = checkpoint::config_hash(&settings.scenario, &settings.train);
+    if meta.config_hash != want {
+        bail!(InputError(format!(
+            "--resume: the checkpoint in {} was trained with other settings (hash {} vs {want}); resume with the run's own config.toml",
+            ckpt.display(),
+            meta.config_hash
+        )));
+    }
+    metrics::truncate_to(&out.join("metrics.csv"), meta.episodes_done)?;
+    Ok(Trainer::resume(
+        settings.scenario.clone(),
+        settings.train.clone(),
+        agent,
+        meta.episodes_done,
+    )?)
+}

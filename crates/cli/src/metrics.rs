@@ -1,0 +1,121 @@
+//! `metrics.csv`: one row per finished episode.
+
+use std::fs::{File, OpenOptions};
+use std::io::{BufRead, BufReader, Write};
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use hrl::stats::EpisodeStats;
+
+/// The columns, in order.
+pub const COLUMNS: [&str; 19] = [
+    "episode",
+    "high_reward",
+    "low_reward",
+    "efficiency",
+    "coverage",
+    "task_time_s",
+    "completion_ratio",
+    "covertness",
+    "task_efficiency",
+    "energy_j",
+    "selected_mean",
+    "kl_mean",
+    "actor_loss",
+    "critic_loss",
+    "entropy",
+    "approx_kl",
+    "clip_frac",
+    "explained_var",
+    "wall_s",
+];
+
+/// One CSV line for `s` (low-level update statistics; `wall_s` since the run started).
+pub fn row(s: &EpisodeStats, wall_s: f64) -> String {
+    let u = &s.low_update;
+    let v = [
+        s.high_reward,
+        s.low_reward,
+        s.efficiency,
+        s.coverage,
+        s.task_time_s,
+        s.completion_ratio,
+        s.covertness,
+        s.task_efficiency,
+        s.energy_j,
+        s.selected_mean,
+        s.kl_mean,
+        u.actor_loss,
+        u.critic_loss,
+        u.entropy,
+        u.approx_kl,
+        u.clip_frac,
+        s.low_explained_var,
+    ];
+    let mut line = s.episode.to_string();
+    for x in v {
+        line.push(',');
+        line.push_str(&format!("{x}"));
+    }
+    line.push_str(&format!(",{wall_s:.3}"));
+    line
+}
+
+/// Appends rows to `metrics.csv`, creating it with its header.
+pub struct MetricsWriter {
+    file: File,
+}
+
+impl MetricsWriter {
+    /// Opens `path` for appending; writes the header if the file is new or empty.
+    pub fn open(path: &Path) -> Result<Self> {
+        let fresh = std::fs::metadata(path)
+            .map(|m| m.len() == 0)
+            .unwrap_or(true);
+        let mut file = OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(path)
+            .with_context(|| format!("cannot open {}", path.display()))?;
+        if fresh {
+            writeln!(file, "{}", COLUMNS.join(","))?;
+        }
+        Ok(Self { file })
+    }
+
+    /// Appends the rows and flushes them to disk.
+    pub fn append(&mut self, rows: &[String]) -> Result<()> {
+        for r in rows {
+            writeln!(self.file, "{r}")?;
+        }
+        self.file.flush()?;
+        Ok(())
+    }
+}
+
+/// Keeps only the header and the rows of episodes below `episodes_done` (rows written after
+/// the last checkpoint are dropped on resume). Rewrites the file atomically.
+pub fn truncate_to(path: &Path, episodes_done: usize) -> Result<()> {
+    if !path.exists() {
+        return Ok(());
+    }
+    let reader = BufReader::new(
+        File::open(path).with_context(|| format!("cannot read {}", path.display()))?,
+    );
+    let mut kept = Vec::new();
+    for (i, line) in reader.lines().enumerate() {
+        let line = line?;
+        if i == 0 {
+            kept.push(line);
+            continue;
+        }
+        let episode: Option<usize> = line.split(',').next().and_then(|x| x.parse().ok());
+        if matches!(episode, Some(e) if e < episodes_done) {
+            kept.push(line);
+        }
+    }
+    let tmp = path.with_extension("csv.tmp");
+    std::fs::write(&tmp, kept.join("\n") + "\n")?;
+    std::fs::rename(&tmp, path)?;
+    Ok(())
+}

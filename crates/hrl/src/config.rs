@@ -1,0 +1,189 @@
+//! Training settings of H-MAPPO (Table II of the paper plus the choices it leaves open), one
+//! `validate` naming each bad field.
+
+use serde::{Deserialize, Serialize};
+
+use crate::backend::Backend;
+use crate::error::{HrlError, Result};
+use crate::ppo::PpoConfig;
+
+/// Everything the trainer needs besides the scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TrainConfig {
+    /// Episodes to train (Table II: 2000).
+    pub episodes: usize,
+    /// Seed of the run: networks, environments and sampling all derive from it.
+    pub seed: u64,
+    /// Environments run in lockstep (one batched policy call per slice for all of them).
+    pub num_envs: usize,
+    /// Discount γ (Table II: 0.99), both levels.
+    pub gamma: f64,
+    /// GAE λ (Table II: 0.95), both levels.
+    pub gae_lambda: f64,
+    /// Burn backend.
+    pub backend: Backend,
+    /// Hidden widths of every actor.
+    pub actor_hidden: Vec<usize>,
+    /// Hidden widths of every critic.
+    pub critic_hidden: Vec<usize>,
+    /// Initial log σ of the AUVs' Gaussian policy.
+    pub log_std_init: f64,
+    /// Write a checkpoint every this many episodes (and at the end).
+    pub checkpoint_every: usize,
+    /// PPO of the central AUV; its minibatch is Table II's batch size (c), 16 slots.
+    pub high: PpoConfig,
+    /// MAPPO of the AUVs; its minibatch is Table II's batch size (AUV), 512 slices.
+    pub low: PpoConfig,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        Self {
+            episodes: 2000,
+            seed: 1,
+            num_envs: 8,
+            gamma: 0.99,
+            gae_lambda: 0.95,
+            backend: Backend::Flex,
+            actor_hidden: vec![64, 64],
+            critic_hidden: vec![64, 64],
+            log_std_init: -0.5,
+            checkpoint_every: 100,
+            high: PpoConfig {
+                minibatch: 16,
+                epochs: 5,
+                entropy_coef: 0.01,
+                ..PpoConfig::default()
+            },
+            low: PpoConfig {
+                minibatch: 512,
+                epochs: 5,
+                entropy_coef: 0.005,
+                ..PpoConfig::default()
+            },
+        }
+    }
+}
+
+fn bad(field: &str, reason: String) -> HrlError {
+    HrlError::InvalidConfig {
+        field: field.to_string(),
+        reason,
+    }
+}
+
+fn check_ppo(prefix: &str, p: &PpoConfig) -> Result<()> {
+    let f = |name: &str| format!("{prefix}.{name}");
+    for (name, v) in [
+        ("lr_actor", p.lr_actor),
+        ("lr_critic", p.lr_critic),
+        ("clip", p.clip),
+        ("value_clip", p.value_clip),
+        ("max_grad_norm", p.max_grad_norm),
+        ("adam_eps", p.adam_eps),
+    ] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(bad(
+                &f(name),
+                format!("must be a finite number > 0, got {v}"),
+            ));
+        }
+    }
+    for (name, v) in [
+        ("entropy_coef", p.entropy_coef),
+        ("value_coef", p.value_coef),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(bad(
+                &f(name),
+                format!("must be a finite number >= 0, got {v}"),
+            ));
+        }
+    }
+    if p.epochs == 0 {
+        return Err(bad(&f("epochs"), "must be >= 1".into()));
+    }
+    if p.minibatch == 0 {
+        return Err(bad(&f("minibatch"), "must be >= 1".into()));
+    }
+    Ok(())
+}
+
+impl TrainConfig {
+    /// Checks every field; the error names the first bad one (relative to the `train` table).
+    pub fn validate(&self) -> Result<()> {
+        if self.episodes == 0 {
+            return Err(bad("episodes", "must be >= 1".into()));
+        }
+        if self.num_envs == 0 || self.num_envs > 1024 {
+            return Err(bad(
+                "num_envs",
+                format!("must be in [1, 1024], got {}", self.num_envs),
+            ));
+        }
+        for (name, v) in [("gamma", self.gamma), ("gae_lambda", self.gae_lambda)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(bad(name, format!("must be in [0, 1], got {v}")));
+            }
+        }
+        for (name, h) in [
+            ("actor_hidden", &self.actor_hidden),
+            ("critic_hidden", &self.critic_hidden),
+        ] {
+            if h.is_empty() || h.iter().any(|&w| w == 0 || w > 4096) {
+                return Err(bad(
+                    name,
+                    format!("must list 1 or more widths in [1, 4096], got {h:?}"),
+                ));
+            }
+        }
+        if !(self.log_std_init.is_finite() && (-10.0..=2.0).contains(&self.log_std_init)) {
+            return Err(bad(
+                "log_std_init",
+                format!("must be in [-10, 2], got {}", self.log_std_init),
+            ));
+        }
+        if self.checkpoint_every == 0 {
+            return Err(bad("checkpoint_every", "must be >= 1".into()));
+        }
+        check_ppo("high", &self.high)?;
+        check_ppo("low", &self.low)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_follow_table_ii() {
+        let c = TrainConfig::default();
+        c.validate().unwrap();
+        assert_eq!(
+            (c.episodes, c.low.minibatch, c.high.minibatch),
+            (2000, 512, 16)
+        );
+        assert_eq!(
+            (c.low.lr_actor, c.low.lr_critic, c.gamma, c.gae_lambda),
+            (3e-5, 5e-5, 0.99, 0.95)
+        );
+    }
+
+    #[test]
+    fn bad_fields_are_named() {
+        let mut c = TrainConfig::default();
+        c.low.lr_actor = f64::NAN;
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("low.lr_actor")
+        );
+        let c = TrainConfig {
+            num_envs: 0,
+            ..TrainConfig::default()
+        };
+        assert!(c.validate().unwrap_err().to_string().contains("num_envs"));
+    }
+}

@@ -1,0 +1,40 @@
+//! Error types of the learners.
+
+/// Errors returned by the learners. Nothing reachable from user input panics.
+#[derive(Debug, thiserror::Error)]
+pub enum HrlError {
+    /// A training setting is out of range; names the field.
+    #[error("invalid training config: {field}: {reason}")]
+    InvalidConfig {
+        /// Dotted path of the field inside the `train` table.
+        field: String,
+        /// Why it is wrong.
+        reason: String,
+    },
+    /// The environment refused a call.
+    #[error("environment: {0}")]
+    Env(#[from] uwsim::UwsimError),
+    /// A loss, gradient or parameter became NaN or infinite.
+    #[error("non-finite {what} in the {level} level's {network} network at episode {episode}")]
+    NonFinite {
+        /// `high` or `low`.
+        level: &'static str,
+        /// `actor` or `critic`.
+        network: &'static str,
+        /// What was not finite (loss, gradient norm, parameters, action).
+        what: &'static str,
+        /// The episode being trained.
+        episode: usize,
+    },
+    /// A checkpoint could not be written or read, or does not fit the run.
+    #[error("checkpoint {path}: {reason}")]
+    Checkpoint {
+        /// The checkpoint folder or file.
+        path: String,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+/// Result alias for the learners.
+pub type Result<T> = std::result::Result<T, HrlError>;

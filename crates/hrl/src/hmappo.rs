@@ -1,0 +1,326 @@
+//! H-MAPPO (Algorithm 1): the central AUV's PPO selector and the AUVs' MAPPO, trained together
+//! over K environments run in lockstep.
+//!
+//! One round runs K episodes side by side. In each slot the central AUV selects a team in every
+//! environment (one batched call), then every slice the selected AUVs of all environments act in
+//! one batched call. After each slot round the AUVs' MAPPO trains on that round's slices
+//! (minibatches of `low.minibatch`); after the episode the central AUV's PPO trains on its slots
+//! (minibatches of `high.minibatch`).
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario, high_obs_dim};
+
+use crate::action::{ACTION_DIM, ActionMap};
+use crate::buffer::{Row, TrajectoryBuffer};
+use crate::config::TrainConfig;
+use crate::dist;
+use crate::error::Result;
+use crate::mappo::{ActOutput, Mappo, MappoShape};
+use crate::nets::{BernoulliActor, Critic};
+use crate::ppo::{ActorCritic, UpdateStats};
+use crate::seed::{Stream, derive};
+use crate::stats::{EpisodeAccumulator, EpisodeStats, explained_variance};
+
+/// Both levels' networks.
+#[derive(Clone)]
+pub struct Hmappo {
+    /// The central AUV: Bernoulli selector over the N AUVs and its critic.
+    pub high: ActorCritic<BernoulliActor>,
+    /// The AUVs: shared Gaussian actor and centralized critic.
+    pub low: Mappo,
+    /// Raw-to-physical action map.
+    pub map: ActionMap,
+    num_auvs: usize,
+}
+
+impl Hmappo {
+    /// Fresh networks for `scenario`, initialized from `cfg.seed`.
+    pub fn new(scenario: &Scenario, cfg: &TrainConfig) -> Self {
+        let n = scenario.fleet.num_auvs;
+        let device = cfg.backend.device();
+        let mut rng = ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::Init, 0));
+        let hd = high_obs_dim(n);
+        let actor = BernoulliActor::new(hd, &cfg.actor_hidden, n, &mut rng, &device);
+        let critic = Critic::new(hd, &cfg.critic_hidden, &mut rng, &device);
+        let high = ActorCritic::new(actor, critic, &cfg.high, device.clone(), "high");
+        let shape = MappoShape {
+            agents: n,
+            obs_dim: LOW_OBS_DIM,
+            action_dim: ACTION_DIM,
+            actor_hidden: cfg.actor_hidden.clone(),
+            critic_hidden: cfg.critic_hidden.clone(),
+            log_std_init: cfg.log_std_init,
+        };
+        let low = Mappo::new(shape, &cfg.low, &mut rng, device, "low");
+        Self {
+            high,
+            low,
+            map: ActionMap::new(scenario),
+            num_auvs: n,
+        }
+    }
+
+    /// Number of AUVs N.
+    pub fn num_auvs(&self) -> usize {
+        self.num_auvs
+    }
+
+    /// Selections for `envs` high-level observations: sampled from `rng`, or the most likely
+    /// subset when `greedy`. An empty draw falls back to the single most likely AUV; the
+    /// returned log-probability is that of the selection actually taken.
+    pub fn select(
+        &self,
+        high_obs: &[f32],
+        envs: usize,
+        rng: &mut ChaCha8Rng,
+        greedy: bool,
+    ) -> Vec<(Vec<bool>, f64)> {
+        let n = self.num_auvs;
+        let logits = self.high.logits(high_obs, envs);
+        (0..envs)
+            .map(|k| {
+                let l = &logits[k * n..(k + 1) * n];
+                let mut bits = vec![false; n];
+                if greedy {
+                    bits.iter_mut().zip(l).for_each(|(b, &x)| *b = x > 0.0);
+                } else {
+                    dist::sample_bernoulli(l, rng, &mut bits);
+                }
+                if !bits.iter().any(|&b| b) {
+                    let best = (0..n).max_by(|&a, &b| l[a].total_cmp(&l[b])).unwrap_or(0);
+                    bits[best] = true;
+                }
+                let lp = dist::bernoulli_log_prob_cpu(l, &bits);
+                (bits, lp)
+            })
+            .collect()
+    }
+}
+
+/// What one round's updates measured.
+#[derive(Debug, Clone, Default)]
+struct RoundUpdates {
+    low: Vec<UpdateStats>,
+    high: UpdateStats,
+    low_ev: Vec<f64>,
+    high_ev: f64,
+}
+
+/// The H-MAPPO trainer: networks, environments and progress.
+pub struct Trainer {
+    /// The networks being trained.
+    pub agent: Hmappo,
+    scenario: Scenario,
+    cfg: TrainConfig,
+    envs: Vec<Env>,
+    episodes_done: usize,
+}
+
+impl Trainer {
+    /// A trainer at episode 0 (validates both configs).
+    pub fn new(scenario: Scenario, cfg: TrainConfig) -> Result<Self> {
+        cfg.validate()?;
+        let envs = (0..cfg.num_envs)
+            .map(|_| Env::new(scenario.clone()))
+            .collect::<uwsim::Result<Vec<_>>>()?;
+        Ok(Self {
+            agent: Hmappo::new(&scenario, &cfg),
+            scenario,
+            cfg,
+            envs,
+            episodes_done: 0,
+        })
+    }
+
+    /// A trainer that continues from `agent` after `episodes_done` episodes.
+    pub fn resume(
+        scenario: Scenario,
+        cfg: TrainConfig,
+        agent: Hmappo,
+        episodes_done: usize,
+    ) -> Result<Self> {
+        let mut t = Self::new(scenario, cfg)?;
+        t.agent = agent;
+        t.episodes_done = episodes_done;
+        Ok(t)
+    }
+
+    /// Episodes finished so far.
+    pub fn episodes_done(&self) -> usize {
+        self.episodes_done
+    }
+
+    /// Whether the configured number of episodes is done.
+    pub fn finished(&self) -> bool {
+        self.episodes_done >= self.cfg.episodes
+    }
+
+    /// The training settings.
+    pub fn config(&self) -> &TrainConfig {
+        &self.cfg
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Runs one round: up to K episodes in lockstep, with the updates of both levels. Returns
+    /// one statistics row per episode, in episode order.
+    pub fn train_round(&mut self) -> Result<Vec<EpisodeStats>> {
+        let k_envs = self
+            .cfg
+            .num_envs
+            .min(self.cfg.episodes - self.episodes_done);
+        let first = self.episodes_done;
+        let round = (first / self.cfg.num_envs) as u64;
+        let mut rng = ChaCha8Rng::seed_from_u64(derive(self.cfg.seed, Stream::TrainRound, round));
+        for (k, env) in self.envs.iter_mut().take(k_envs).enumerate() {
+            env.reset(derive(
+                self.cfg.seed,
+                Stream::TrainEpisode,
+                (first + k) as u64,
+            ));
+        }
+        let n = self.agent.num_auvs;
+        let hd = high_obs_dim(n);
+        let mut high_buf = TrajectoryBuffer::new(k_envs, hd, hd, n);
+        let mut low_buf = self.agent.low.buffer(k_envs);
+        let mut acc = vec![EpisodeAccumulator::default(); k_envs];
+        let mut updates = RoundUpdates::default();
+        let slots = self.scenario.episode.slots_per_episode;
+        for _ in 0..slots {
+            self.select_teams(k_envs, &mut rng, &mut high_buf)?;
+            self.run_slot(k_envs, &mut rng, &mut low_buf)?;
+            for (k, env) in self.envs.iter().take(k_envs).enumerate() {
+                if let Some(o) = env.slot_outcome() {
+                    high_buf.reward(k, o.high_reward);
+                    acc[k].add(o);
+                }
+            }
+            let s = &low_buf.samples;
+            updates
+                .low_ev
+                .push(explained_variance(&s.value, &s.returns));
+            updates
+                .low
+                .push(self.agent.low.ac.train(s, &self.cfg.low, &mut rng, first)?);
+            low_buf.clear();
+        }
+        for k in 0..k_envs {
+            high_buf.finish(k, true, 0.0, self.cfg.gamma, self.cfg.gae_lambda);
+        }
+        let s = &high_buf.samples;
+        updates.high_ev = explained_variance(&s.value, &s.returns);
+        updates.high = self.agent.high.train(s, &self.cfg.high, &mut rng, first)?;
+        self.episodes_done += k_envs;
+        let low = UpdateStats::mean(&updates.low);
+        let low_ev = updates.low_ev.iter().sum::<f64>() / updates.low_ev.len().max(1) as f64;
+        Ok(acc
+            .iter()
+            .enumerate()
+            .map(|(k, a)| EpisodeStats {
+                low_update: low,
+                high_update: updates.high,
+                low_explained_var: low_ev,
+                high_explained_var: updates.high_ev,
+                ..a.finish(first + k)
+            })
+            .collect())
+    }
+
+    /// The central AUV picks a team in every environment and the slots begin.
+    fn select_teams(
+        &mut self,
+        k_envs: usize,
+        rng: &mut ChaCha8Rng,
+        buf: &mut TrajectoryBuffer,
+    ) -> Result<()> {
+        let obs: Vec<f32> = self
+            .envs
+            .iter()
+            .take(k_envs)
+            .flat_map(|e| e.high_observation().iter().copied())
+            .collect();
+        let hd = obs.len() / k_envs;
+        let values = self.agent.high.values(&obs, k_envs);
+        let picks = self.agent.select(&obs, k_envs, rng, false);
+        for (k, (bits, lp)) in picks.iter().enumerate() {
+            let action: Vec<f32> = bits.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
+            let o = &obs[k * hd..(k + 1) * hd];
+            buf.record(
+                k,
+                Row {
+                    actor_obs: o,
+                    critic_obs: o,
+                    action: &action,
+                    log_prob: *lp,
+                    value: values[k],
+                },
+            );
+            self.envs[k].begin_slot(bits)?;
+        }
+        Ok(())
+    }
+
+    /// Runs the slices of one slot in every environment until all slots ended, recording the
+    /// selected AUVs' transitions and closing their trajectories.
+    fn run_slot(
+        &mut self,
+        k_envs: usize,
+        rng: &mut ChaCha8Rng,
+        buf: &mut TrajectoryBuffer,
+    ) -> Result<()> {
+        let n = self.agent.num_auvs;
+        let width = n * LOW_OBS_DIM;
+        let mut obs = vec![0.0f32; k_envs * width];
+        let mut out = ActOutput::default();
+        let mut actions = vec![AuvAction::default(); n];
+        // Per env: None while running, Some(terminated) once its slot ended.
+        let mut ended: Vec<Option<bool>> = vec![None; k_envs];
+        let mut final_obs = vec![0.0f32; k_envs * width];
+        while ended.iter().any(Option::is_none) {
+            for (k, env) in self.envs.iter().take(k_envs).enumerate() {
+                obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
+            }
+            self.agent.low.act(&obs, k_envs, rng, &mut out);
+            for k in 0..k_envs {
+                if ended[k].is_some() {
+                    continue;
+                }
+                let env = &mut self.envs[k];
+                for (a, act) in actions.iter_mut().enumerate() {
+                    let row = k * n + a;
+                    *act = self
+                        .agent
+                        .map
+                        .apply(&out.actions[row * ACTION_DIM..(row + 1) * ACTION_DIM]);
+                }
+                let step = env.step(&actions)?.clone();
+                for a in 0..n {
+                    if env.selection()[a] {
+                        self.agent.low.record(buf, k * n + a, k * n + a, &out);
+                        buf.reward(k * n + a, env.rewards()[a]);
+                    }
+                }
+                if step.terminated || step.truncated {
+                    ended[k] = Some(step.terminated);
+                    final_obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
+                }
+            }
+        }
+        let bootstrap = self.agent.low.values(&final_obs, k_envs);
+        for (k, end) in ended.iter().enumerate() {
+            let terminated = end.unwrap_or(true);
+            for a in 0..n {
+                let key = k * n + a;
+                if buf.is_open(key) {
+                    let v = if terminated { 0.0 } else { bootstrap[key] };
+                    buf.finish(key, terminated, v, self.cfg.gamma, self.cfg.gae_lambda);
+                }
+            }
+        }
+        Ok(())
+    }
+}

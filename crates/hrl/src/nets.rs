@@ -1,0 +1,217 @@
+//! Networks: an MLP with ReLU hidden layers and orthogonal initialization, a diagonal Gaussian
+//! actor with a learned state-independent log-std, a multi-binary (Bernoulli) selector and a
+//! value critic.
+
+use burn::module::{Module, Param};
+use burn::nn::Linear;
+use burn::tensor::activation::relu;
+use burn::tensor::{Device, Tensor, TensorData};
+use nalgebra::DMatrix;
+use rand::Rng;
+use rand_distr::StandardNormal;
+
+/// Gain of orthogonal initialization for ReLU hidden layers.
+pub const HIDDEN_GAIN: f64 = std::f64::consts::SQRT_2;
+/// Gain of a policy head (small: the initial policy is near its mean).
+pub const POLICY_HEAD_GAIN: f64 = 0.01;
+/// Gain of a value head.
+pub const VALUE_HEAD_GAIN: f64 = 1.0;
+
+/// A multilayer perceptron: ReLU between layers, linear output.
+#[derive(Module, Debug)]
+pub struct Mlp {
+    layers: Vec<Linear>,
+}
+
+impl Mlp {
+    /// Layers `input → hidden[0] → … → output`, weights orthogonal (gain √2 hidden,
+    /// `head_gain` on the last), biases zero, drawn from `rng`.
+    pub fn new(
+        input: usize,
+        hidden: &[usize],
+        output: usize,
+        head_gain: f64,
+        rng: &mut impl Rng,
+        device: &Device,
+    ) -> Self {
+        let mut sizes = vec![input];
+        sizes.extend_from_slice(hidden);
+        sizes.push(output);
+        let last = sizes.len() - 2;
+        let layers = sizes
+            .windows(2)
+            .enumerate()
+            .map(|(i, w)| {
+                let gain = if i == last { head_gain } else { HIDDEN_GAIN };
+                orthogonal_linear(w[0], w[1], gain, rng, device)
+            })
+            .collect();
+        Self { layers }
+    }
+
+    /// Forward pass, `[batch, input] → [batch, output]`.
+    pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
+        let last = self.layers.len() - 1;
+        let mut h = x;
+        for (i, layer) in self.layers.iter().enumerate() {
+            h = layer.forward(h);
+            if i < last {
+                h = relu(h);
+            }
+        }
+        h
+    }
+}
+
+/// A linear layer with an orthogonal `[d_in, d_out]` weight scaled by `gain` and a zero bias.
+fn orthogonal_linear(
+    d_in: usize,
+    d_out: usize,
+    gain: f64,
+    rng: &mut impl Rng,
+    device: &Device,
+) -> Linear {
+    let w = orthogonal(d_in, d_out, gain, rng);
+    Linear {
+        weight: Param::from_tensor(Tensor::from_data(TensorData::new(w, [d_in, d_out]), device)),
+        bias: Some(Param::from_tensor(Tensor::zeros([d_out], device))),
+    }
+}
+
+/// A `rows × cols` matrix (row-major) with orthonormal rows or columns, times `gain`: the QR
+/// factor of a Gaussian matrix with the signs of R's diagonal folded in (Saxe et al.).
+pub fn orthogonal(rows: usize, cols: usize, gain: f64, rng: &mut impl Rng) -> Vec<f32> {
+    let (tall, short) = (rows.max(cols), rows.min(cols));
+    let g = DMatrix::<f64>::from_fn(tall, short, |_, _| rng.sample(StandardNormal));
+    let qr = g.qr();
+    let (q, r) = (qr.q(), qr.r());
+    let mut q = q.columns(0, short).into_owned();
+    for j in 0..short {
+        if r[(j, j)] < 0.0 {
+            q.column_mut(j).neg_mut();
+        }
+    }
+    let m = if rows >= cols { q } else { q.transpose() };
+    let mut out = Vec::with_capacity(rows * cols);
+    for i in 0..rows {
+        for j in 0..cols {
+            out.push((gain * m[(i, j)]) as f32);
+        }
+    }
+    out
+}
+
+/// Policy network with a diagonal Gaussian head: mean from the MLP, a learned log-std per
+/// action dimension that does not depend on the state.
+#[derive(Module, Debug)]
+pub struct GaussianActor {
+    /// Maps observations to action means.
+    pub mlp: Mlp,
+    /// log σ per action dimension.
+    pub log_std: Param<Tensor<1>>,
+}
+
+impl GaussianActor {
+    /// A new actor; `log_std_init` is the initial log σ of every dimension.
+    pub fn new(
+        obs_dim: usize,
+        hidden: &[usize],
+        action_dim: usize,
+        log_std_init: f64,
+        rng: &mut impl Rng,
+        device: &Device,
+    ) -> Self {
+        Self {
+            mlp: Mlp::new(obs_dim, hidden, action_dim, POLICY_HEAD_GAIN, rng, device),
+            log_std: Param::from_tensor(Tensor::full([action_dim], log_std_init, device)),
+        }
+    }
+
+    /// Action means, `[batch, action_dim]`.
+    pub fn mean(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.mlp.forward(obs)
+    }
+}
+
+/// Policy network for N independent binary choices (the central AUV's selection): one logit each.
+#[derive(Module, Debug)]
+pub struct BernoulliActor {
+    /// Maps observations to logits.
+    pub mlp: Mlp,
+}
+
+impl BernoulliActor {
+    /// A new selector over `choices` binary decisions.
+    pub fn new(
+        obs_dim: usize,
+        hidden: &[usize],
+        choices: usize,
+        rng: &mut impl Rng,
+        device: &Device,
+    ) -> Self {
+        Self {
+            mlp: Mlp::new(obs_dim, hidden, choices, POLICY_HEAD_GAIN, rng, device),
+        }
+    }
+
+    /// Logits, `[batch, choices]`.
+    pub fn logits(&self, obs: Tensor<2>) -> Tensor<2> {
+        self.mlp.forward(obs)
+    }
+}
+
+/// A state-value network, `[batch, input] → [batch]`.
+#[derive(Module, Debug)]
+pub struct Critic {
+    /// Maps states to one value.
+    pub mlp: Mlp,
+}
+
+impl Critic {
+    /// A new critic over `input` features.
+    pub fn new(input: usize, hidden: &[usize], rng: &mut impl Rng, device: &Device) -> Self {
+        Self {
+            mlp: Mlp::new(input, hidden, 1, VALUE_HEAD_GAIN, rng, device),
+        }
+    }
+
+    /// Values, `[batch]`.
+    pub fn value(&self, state: Tensor<2>) -> Tensor<1> {
+        let v = self.mlp.forward(state);
+        let batch = v.dims()[0];
+        v.reshape([batch])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn orthogonal_rows_or_columns() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        for (r, c) in [(6, 3), (3, 6), (4, 4)] {
+            let w = orthogonal(r, c, 2.0, &mut rng);
+            let m = DMatrix::from_row_slice(r, c, &w.iter().map(|&x| x as f64).collect::<Vec<_>>());
+            let gram = if r >= c {
+                m.transpose() * &m
+            } else {
+                &m * m.transpose()
+            };
+            let eye = DMatrix::<f64>::identity(gram.nrows(), gram.ncols()) * 4.0;
+            assert!((gram - eye).abs().max() < 1e-5);
+        }
+    }
+
+    #[test]
+    fn shapes() {
+        let device = Device::flex();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+        let actor = GaussianActor::new(5, &[8, 8], 3, -0.5, &mut rng, &device);
+        let x = Tensor::<2>::zeros([7, 5], &device);
+        assert_eq!(actor.mean(x.clone()).dims(), [7, 3]);
+        let critic = Critic::new(5, &[8], &mut rng, &device);
+        assert_eq!(critic.value(x).dims(), [7]);
+    }
+}

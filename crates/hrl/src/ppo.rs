@@ -1,0 +1,772 @@
+//! Clipped PPO for one actor–critic pair: the clipped surrogate, the clipped value loss, the
+//! entropy bonus, global-norm gradient clipping, separate Adam optimizers for actor and critic,
+//! and advantage normalization over active rows only. Both levels of H-MAPPO use it: the
+//! central AUV with a Bernoulli actor, the AUVs (MAPPO) with a shared Gaussian actor and a
+//! centralized critic.
+
+use burn::module::{Module, ModuleVisitor, Param};
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::tensor::{Device, Tensor, TensorData};
+use serde::{Deserialize, Serialize};
+
+use rand::Rng;
+use rand::seq::SliceRandom;
+
+use crate::buffer::Samples;
+use crate::dist;
+use crate::error::{HrlError, Result};
+use crate::nets::{BernoulliActor, Critic, GaussianActor};
+use crate::valuenorm::ValueNorm;
+
+/// PPO hyperparameters of one level.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PpoConfig {
+    /// Actor learning rate (Table II: 3e-5).
+    pub lr_actor: f64,
+    /// Critic learning rate (Table II: 5e-5).
+    pub lr_critic: f64,
+    /// Clip range ε of the ratio (Table II: 0.2).
+    pub clip: f64,
+    /// Clip range of the value update, in normalized units (0.2).
+    pub value_clip: f64,
+    /// Weight of the entropy bonus.
+    pub entropy_coef: f64,
+    /// Weight of the value loss.
+    pub value_coef: f64,
+    /// Largest global gradient norm of each network (10, as the official MAPPO code).
+    pub max_grad_norm: f64,
+    /// Passes over the batch per update.
+    pub epochs: usize,
+    /// Rows per minibatch.
+    pub minibatch: usize,
+    /// Adam ε (1e-5).
+    pub adam_eps: f64,
+}
+
+impl Default for PpoConfig {
+    fn default() -> Self {
+        Self {
+            lr_actor: 3e-5,
+            lr_critic: 5e-5,
+            clip: 0.2,
+            value_clip: 0.2,
+            entropy_coef: 0.01,
+            value_coef: 1.0,
+            max_grad_norm: 10.0,
+            epochs: 5,
+            minibatch: 512,
+            adam_eps: 1e-5,
+        }
+    }
+}
+
+/// A policy network PPO can train: it scores given actions.
+pub trait PolicyNet: Module + Clone {
+    /// Log-probabilities `[B]` of `actions` given `obs`, and the mean entropy over the rows
+    /// where `mask` is 1 (`[1]`); `active` is the number of such rows.
+    fn log_prob_and_entropy(
+        &self,
+        obs: Tensor<2>,
+        actions: Tensor<2>,
+        mask: Tensor<1>,
+        active: f64,
+    ) -> (Tensor<1>, Tensor<1>);
+}
+
+impl PolicyNet for GaussianActor {
+    fn log_prob_and_entropy(
+        &self,
+        obs: Tensor<2>,
+        actions: Tensor<2>,
+        _mask: Tensor<1>,
+        _active: f64,
+    ) -> (Tensor<1>, Tensor<1>) {
+        let log_std = self.log_std.val();
+        let lp = dist::gaussian_log_prob(self.mean(obs), log_std.clone(), actions);
+        (lp, dist::gaussian_entropy(log_std))
+    }
+}
+
+impl PolicyNet for BernoulliActor {
+    fn log_prob_and_entropy(
+        &self,
+        obs: Tensor<2>,
+        actions: Tensor<2>,
+        mask: Tensor<1>,
+        active: f64,
+    ) -> (Tensor<1>, Tensor<1>) {
+        let logits = self.logits(obs);
+        let lp = dist::bernoulli_log_prob(logits.clone(), actions);
+        let h = (dist::bernoulli_entropy(logits) * mask)
+            .sum()
+            .div_scalar(active);
+        (lp, h)
+    }
+}
+
+/// One minibatch in plain numbers, row-major. Rows with `mask = 0` are padding: they change
+/// nothing.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Minibatch {
+    /// Rows in the minibatch.
+    pub rows: usize,
+    /// Actor inputs, `rows × actor_dim`.
+    pub actor_obs: Vec<f32>,
+    /// Critic inputs, `rows × critic_dim`.
+    pub critic_obs: Vec<f32>,
+    /// Actions as sampled (before any mapping to physical bounds), `rows × action_dim`.
+    pub actions: Vec<f32>,
+    /// Log-probabilities under the policy that sampled them.
+    pub old_log_prob: Vec<f32>,
+    /// Advantages, normalized.
+    pub advantages: Vec<f32>,
+    /// Returns, normalized by the value normalizer.
+    pub returns: Vec<f32>,
+    /// Critic outputs (normalized) when the data was collected.
+    pub old_values: Vec<f32>,
+    /// 1 for real rows, 0 for padding.
+    pub mask: Vec<f32>,
+}
+
+/// What one minibatch update measured.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct UpdateStats {
+    /// Clipped surrogate loss (to minimize).
+    pub actor_loss: f64,
+    /// Clipped value loss, normalized units.
+    pub critic_loss: f64,
+    /// Mean policy entropy.
+    pub entropy: f64,
+    /// Approximate KL(old‖new), the (r − 1) − ln r estimator.
+    pub approx_kl: f64,
+    /// Share of rows whose ratio left [1 − ε, 1 + ε].
+    pub clip_frac: f64,
+    /// Actor gradient norm before clipping.
+    pub actor_grad_norm: f64,
+    /// Critic gradient norm before clipping.
+    pub critic_grad_norm: f64,
+}
+
+impl UpdateStats {
+    /// Mean of several updates' statistics.
+    pub fn mean(all: &[UpdateStats]) -> UpdateStats {
+        let n = all.len().max(1) as f64;
+        let mut m = UpdateStats::default();
+        for s in all {
+            m.actor_loss += s.actor_loss / n;
+            m.critic_loss += s.critic_loss / n;
+            m.entropy += s.entropy / n;
+            m.approx_kl += s.approx_kl / n;
+            m.clip_frac += s.clip_frac / n;
+            m.actor_grad_norm += s.actor_grad_norm / n;
+            m.critic_grad_norm += s.critic_grad_norm / n;
+        }
+        m
+    }
+}
+
+/// An actor–critic pair with its optimizers and value normalizer.
+#[derive(Clone)]
+pub struct ActorCritic<P: PolicyNet> {
+    /// The policy (on the autodiff device).
+    pub actor: P,
+    /// The value network (on the autodiff device).
+    pub critic: Critic,
+    /// Adam for the actor.
+    pub actor_opt: ModuleOptimizer,
+    /// Adam for the critic.
+    pub critic_opt: ModuleOptimizer,
+    /// Normalizer of the critic's targets.
+    pub value_norm: ValueNorm,
+    infer_actor: P,
+    infer_critic: Critic,
+    device: Device,
+    level: &'static str,
+}
+
+/// Debiasing weight of the value normalizer's moving averages.
+pub const VALUE_NORM_BETA: f64 = 0.99999;
+
+impl<P: PolicyNet> ActorCritic<P> {
+    /// Wraps freshly built networks on the autodiff `device`. `level` names the level in errors.
+    pub fn new(
+        actor: P,
+        critic: Critic,
+        cfg: &PpoConfig,
+        device: Device,
+        level: &'static str,
+    ) -> Self {
+        let adam = AdamConfig::new().with_epsilon(cfg.adam_eps as f32);
+        Self {
+            infer_actor: actor.valid(),
+            infer_critic: critic.valid(),
+            actor,
+            critic,
+            actor_opt: adam.init(),
+            critic_opt: adam.init(),
+            value_norm: ValueNorm::new(VALUE_NORM_BETA),
+            device,
+            level,
+        }
+    }
+
+    /// The inference copy of the actor (no autodiff), refreshed after every update.
+    pub fn policy(&self) -> &P {
+        &self.infer_actor
+    }
+
+    /// Values of critic inputs `states` (`rows × dim`), de-normalized.
+    pub fn values(&self, states: &[f32], rows: usize) -> Vec<f64> {
+        let dim = states.len() / rows.max(1);
+        let device = self.device.clone().inner();
+        let x = Tensor::<2>::from_data(TensorData::new(states.to_vec(), [rows, dim]), &device);
+        let v = self
+            .infer_critic
+            .value(x)
+            .into_data()
+            .try_to_vec::<f32>()
+            .unwrap_or_default();
+        v.into_iter()
+            .map(|x| self.value_norm.denormalize(x as f64))
+            .collect()
+    }
+
+    /// The non-autodiff device for inference inputs.
+    pub fn inference_device(&self) -> Device {
+        self.device.clone().inner()
+    }
+
+    /// Refreshes the inference copies after the networks changed (an update or a load).
+    pub fn sync_inference(&mut self) {
+        self.infer_actor = self.actor.valid();
+        self.infer_critic = self.critic.valid();
+    }
+
+    /// One gradient step on `mb` for both networks. `episode` goes into error messages.
+    pub fn update_minibatch(
+        &mut self,
+        mb: &Minibatch,
+        cfg: &PpoConfig,
+        episode: usize,
+    ) -> Result<UpdateStats> {
+        let rows = mb.rows;
+        let active: f64 = mb.mask.iter().map(|&m| m as f64).sum::<f64>().max(1.0);
+        let d = &self.device;
+        let t2 = |v: &[f32]| {
+            let cols = v.len() / rows;
+            Tensor::<2>::from_data(TensorData::new(v.to_vec(), [rows, cols]), d)
+        };
+        let t1 = |v: &[f32]| Tensor::<1>::from_data(TensorData::new(v.to_vec(), [rows]), d);
+        let mask = t1(&mb.mask);
+        let (log_prob, entropy) = self.actor.log_prob_and_entropy(
+            t2(&mb.actor_obs),
+            t2(&mb.actions),
+            mask.clone(),
+            active,
+        );
+        let adv = t1(&mb.advantages);
+        let log_ratio = log_prob - t1(&mb.old_log_prob);
+        let ratio = log_ratio.clone().exp();
+        let surr1 = ratio.clone() * adv.clone();
+        let surr2 = ratio.clone().clamp(1.0 - cfg.clip, 1.0 + cfg.clip) * adv;
+        let actor_loss = (surr1.min_pair(surr2) * mask.clone())
+            .sum()
+            .div_scalar(-active);
+        let values = self.critic.value(t2(&mb.critic_obs));
+        let old_values = t1(&mb.old_values);
+        let returns = t1(&mb.returns);
+        let clipped = old_values.clone()
+            + (values.clone() - old_values).clamp(-cfg.value_clip, cfg.value_clip);
+        let loss_raw = (values - returns.clone()).square();
+        let loss_clip = (clipped - returns).square();
+        let critic_loss = (loss_raw.max_pair(loss_clip) * mask.clone())
+            .sum()
+            .div_scalar(2.0 * active);
+        let total = actor_loss.clone() - entropy.clone().mul_scalar(cfg.entropy_coef)
+            + critic_loss.clone().mul_scalar(cfg.value_coef);
+
+        // Diagnostics, detached.
+        let ratio_d = ratio.detach();
+        let kl = ((ratio_d.clone() - 1.0) - log_ratio.detach()) * mask.clone();
+        let clipped_rows = (ratio_d
+            .clone()
+            .sub_scalar(1.0)
+            .abs()
+            .greater_elem(cfg.clip)
+            .float())
+            * mask;
+        let actor_loss_v = scalar(actor_loss.detach());
+        let critic_loss_v = scalar(critic_loss.detach());
+        if !(actor_loss_v.is_finite() && critic_loss_v.is_finite()) {
+            let network = if actor_loss_v.is_finite() {
+                "critic"
+            } else {
+                "actor"
+            };
+            return Err(HrlError::NonFinite {
+                level: self.level,
+                network,
+                what: "loss",
+                episode,
+            });
+        }
+
+        let mut grads = total.backward();
+        let actor_grads = GradientsParams::from_module(&mut grads, &self.actor);
+        let critic_grads = GradientsParams::from_module(&mut grads, &self.critic);
+        let (actor_grads, actor_norm) =
+            clip_global_norm(actor_grads, &self.actor, cfg.max_grad_norm);
+        let (critic_grads, critic_norm) =
+            clip_global_norm(critic_grads, &self.critic, cfg.max_grad_norm);
+        for (norm, network) in [(actor_norm, "actor"), (critic_norm, "critic")] {
+            if !norm.is_finite() {
+                return Err(HrlError::NonFinite {
+                    level: self.level,
+                    network,
+                    what: "gradient",
+                    episode,
+                });
+            }
+        }
+        self.actor = self
+            .actor_opt
+            .step(cfg.lr_actor, self.actor.clone(), actor_grads);
+        self.critic = self
+            .critic_opt
+            .step(cfg.lr_critic, self.critic.clone(), critic_grads);
+        Ok(UpdateStats {
+            actor_loss: actor_loss_v,
+            critic_loss: critic_loss_v,
+            entropy: scalar(entropy.detach()),
+            approx_kl: scalar(kl.sum()) / active,
+            clip_frac: scalar(clipped_rows.sum()) / active,
+            actor_grad_norm: actor_norm,
+            critic_grad_norm: critic_norm,
+        })
+    }
+
+    /// A full PPO update on `samples` (advantages and returns filled): folds the returns into
+    /// the value normalizer, normalizes the advantages, then runs `cfg.epochs` passes of
+    /// shuffled minibatches of `cfg.minibatch` rows. Returns the mean statistics.
+    pub fn train(
+        &mut self,
+        samples: &Samples,
+        cfg: &PpoConfig,
+        rng: &mut impl Rng,
+        episode: usize,
+    ) -> Result<UpdateStats> {
+        let n = samples.len();
+        if n == 0 {
+            return Ok(UpdateStats::default());
+        }
+        self.value_norm.update(&samples.returns);
+        let mut adv = samples.advantage.clone();
+        normalize_advantages(&mut adv, &vec![true; n]);
+        let returns: Vec<f32> = samples
+            .returns
+            .iter()
+            .map(|&r| self.value_norm.normalize(r) as f32)
+            .collect();
+        let old_values: Vec<f32> = samples
+            .value
+            .iter()
+            .map(|&v| self.value_norm.normalize(v) as f32)
+            .collect();
+        let mut order: Vec<usize> = (0..n).collect();
+        let mut stats = Vec::new();
+        let mut mb = Minibatch::default();
+        for _ in 0..cfg.epochs {
+            order.shuffle(rng);
+            for chunk in order.chunks(cfg.minibatch.max(1)) {
+                fill_minibatch(&mut mb, samples, chunk, &adv, &returns, &old_values);
+                stats.push(self.update_minibatch(&mb, cfg, episode)?);
+            }
+        }
+        let (actor_ok, critic_ok) = self.parameters_finite();
+        if !(actor_ok && critic_ok) {
+            let network = if actor_ok { "critic" } else { "actor" };
+            return Err(HrlError::NonFinite {
+                level: self.level,
+                network,
+                what: "parameters",
+                episode,
+            });
+        }
+        self.sync_inference();
+        Ok(UpdateStats::mean(&stats))
+    }
+
+    /// Whether every parameter of both networks is finite.
+    pub fn parameters_finite(&self) -> (bool, bool) {
+        (all_finite(&self.actor), all_finite(&self.critic))
+    }
+}
+
+/// Copies the rows `idx` of `s` into `mb` (all active).
+fn fill_minibatch(
+    mb: &mut Minibatch,
+    s: &Samples,
+    idx: &[usize],
+    adv: &[f64],
+    returns: &[f32],
+    old_values: &[f32],
+) {
+    let gather = |out: &mut Vec<f32>, src: &[f32], width: usize| {
+        out.clear();
+        for &i in idx {
+            out.extend_from_slice(&src[i * width..(i + 1) * width]);
+        }
+    };
+    mb.rows = idx.len();
+    gather(&mut mb.actor_obs, &s.actor_obs, s.actor_dim);
+    gather(&mut mb.critic_obs, &s.critic_obs, s.critic_dim);
+    gather(&mut mb.actions, &s.actions, s.action_dim);
+    gather(&mut mb.old_log_prob, &s.log_prob, 1);
+    gather(&mut mb.returns, returns, 1);
+    gather(&mut mb.old_values, old_values, 1);
+    mb.advantages.clear();
+    mb.advantages.extend(idx.iter().map(|&i| adv[i] as f32));
+    mb.mask.clear();
+    mb.mask.resize(idx.len(), 1.0);
+}
+
+/// Reads a one-element tensor as f64.
+pub(crate) fn scalar(t: Tensor<1>) -> f64 {
+    t.into_scalar::<f32>() as f64
+}
+
+/// Collects the squared norm of each parameter's gradient.
+struct SquaredNorms<'a> {
+    grads: &'a GradientsParams,
+    total: f64,
+}
+
+impl ModuleVisitor for SquaredNorms<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        if let Some(g) = self.grads.get::<D>(param.id) {
+            let sq: f32 = g.square().sum().into_scalar();
+            self.total += sq as f64;
+        }
+    }
+}
+
+/// Scales every gradient of a module by one factor.
+struct ScaleGrads<'a> {
+    grads: &'a mut GradientsParams,
+    factor: f64,
+}
+
+impl ModuleVisitor for ScaleGrads<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        if let Some(g) = self.grads.remove::<D>(param.id) {
+            self.grads.register(param.id, g.mul_scalar(self.factor));
+        }
+    }
+}
+
+/// Clips the gradients of `module` by their **global** norm (all tensors together, as in the
+/// official MAPPO code; burn's built-in clipping works per tensor). Returns the clipped
+/// gradients and the norm before clipping.
+pub fn clip_global_norm<M: Module>(
+    mut grads: GradientsParams,
+    module: &M,
+    max_norm: f64,
+) -> (GradientsParams, f64) {
+    let mut sq = SquaredNorms {
+        grads: &grads,
+        total: 0.0,
+    };
+    module.visit(&mut sq);
+    let norm = sq.total.sqrt();
+    if norm.is_finite() && norm > max_norm {
+        let mut scale = ScaleGrads {
+            grads: &mut grads,
+            factor: max_norm / (norm + 1e-6),
+        };
+        module.visit(&mut scale);
+    }
+    (grads, norm)
+}
+
+/// Checks every parameter of a module for NaN or infinity.
+struct FiniteCheck {
+    ok: bool,
+}
+
+impl ModuleVisitor for FiniteCheck {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        if self.ok {
+            let bad: f32 = param
+                .val()
+                .is_finite()
+                .bool_not()
+                .float()
+                .sum()
+                .into_scalar();
+            self.ok = bad == 0.0;
+        }
+    }
+}
+
+/// Whether every parameter of `module` is finite.
+pub fn all_finite<M: Module>(module: &M) -> bool {
+    let mut c = FiniteCheck { ok: true };
+    module.visit(&mut c);
+    c.ok
+}
+
+/// Normalizes advantages to zero mean and unit variance over active rows (`mask` true) only.
+pub fn normalize_advantages(adv: &mut [f64], mask: &[bool]) {
+    let active: Vec<f64> = adv
+        .iter()
+        .zip(mask)
+        .filter(|(_, m)| **m)
+        .map(|(a, _)| *a)
+        .collect();
+    if active.is_empty() {
+        return;
+    }
+    let n = active.len() as f64;
+    let mean = active.iter().sum::<f64>() / n;
+    let var = active.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / n;
+    let std = var.sqrt() + 1e-8;
+    for (a, m) in adv.iter_mut().zip(mask) {
+        *a = if *m { (*a - mean) / std } else { 0.0 };
+    }
+}
+
+impl ActorCritic<GaussianActor> {
+    /// Samples one action per row of `obs` (`rows × obs_dim`) into `actions` (`rows ×
+    /// action_dim`), writing each row's log-probability into `log_probs`.
+    pub fn sample(
+        &self,
+        obs: &[f32],
+        rows: usize,
+        rng: &mut impl Rng,
+        actions: &mut Vec<f32>,
+        log_probs: &mut Vec<f64>,
+    ) {
+        let (mean, log_std) = self.mean_action(obs, rows);
+        let dim = log_std.len();
+        actions.resize(rows * dim, 0.0);
+        log_probs.clear();
+        for r in 0..rows {
+            let out = &mut actions[r * dim..(r + 1) * dim];
+            log_probs.push(dist::sample_gaussian(
+                &mean[r * dim..(r + 1) * dim],
+                &log_std,
+                rng,
+                out,
+            ));
+        }
+    }
+
+    /// The policy's mean action per row and its log-std (for deterministic evaluation).
+    pub fn mean_action(&self, obs: &[f32], rows: usize) -> (Vec<f32>, Vec<f32>) {
+        let dim = obs.len() / rows.max(1);
+        let x = Tensor::<2>::from_data(
+            TensorData::new(obs.to_vec(), [rows, dim]),
+            &self.inference_device(),
+        );
+        let mean = self
+            .infer_actor
+            .mean(x)
+            .into_data()
+            .try_to_vec::<f32>()
+            .unwrap_or_default();
+        let log_std = self
+            .infer_actor
+            .log_std
+            .val()
+            .into_data()
+            .try_to_vec::<f32>()
+            .unwrap_or_default();
+        (mean, log_std)
+    }
+}
+
+impl ActorCritic<BernoulliActor> {
+    /// Logits per row of `obs` (`rows × obs_dim`), `rows × choices`.
+    pub fn logits(&self, obs: &[f32], rows: usize) -> Vec<f32> {
+        let dim = obs.len() / rows.max(1);
+        let x = Tensor::<2>::from_data(
+            TensorData::new(obs.to_vec(), [rows, dim]),
+            &self.inference_device(),
+        );
+        self.infer_actor
+            .logits(x)
+            .into_data()
+            .try_to_vec::<f32>()
+            .unwrap_or_default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::backend::Backend;
+    use rand::SeedableRng;
+
+    struct Flatten(Vec<f32>);
+
+    impl ModuleVisitor for Flatten {
+        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+            self.0
+                .extend(param.val().into_data().try_to_vec::<f32>().unwrap());
+        }
+    }
+
+    fn params<M: Module>(m: &M) -> Vec<f32> {
+        let mut f = Flatten(Vec::new());
+        m.visit(&mut f);
+        f.0
+    }
+
+    fn learner() -> ActorCritic<GaussianActor> {
+        let device = Backend::Flex.device();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let actor = GaussianActor::new(3, &[8], 2, 0.0, &mut rng, &device);
+        let critic = Critic::new(3, &[8], &mut rng, &device);
+        ActorCritic::new(actor, critic, &PpoConfig::default(), device, "test")
+    }
+
+    /// One row whose log-probability under the current policy is shifted by `log_ratio`
+    /// relative to `old_log_prob`.
+    fn one_row(ac: &ActorCritic<GaussianActor>, log_ratio: f64, advantage: f32) -> Minibatch {
+        let obs = vec![0.3, -0.2, 0.5];
+        let action = vec![0.4, -0.1];
+        let (mean, log_std) = ac.mean_action(&obs, 1);
+        let lp = dist::gaussian_log_prob_cpu(&mean, &log_std, &action);
+        Minibatch {
+            rows: 1,
+            actor_obs: obs.clone(),
+            critic_obs: obs,
+            actions: action,
+            old_log_prob: vec![(lp - log_ratio) as f32],
+            advantages: vec![advantage],
+            returns: vec![0.0],
+            old_values: vec![0.0],
+            mask: vec![1.0],
+        }
+    }
+
+    fn actor_only() -> PpoConfig {
+        PpoConfig {
+            entropy_coef: 0.0,
+            value_coef: 0.0,
+            lr_actor: 1e-2,
+            ..PpoConfig::default()
+        }
+    }
+
+    // Ratio e^{0.5} = 1.65 > 1.2 with A > 0: the clipped term wins and carries no gradient, so
+    // Adam leaves the actor exactly where it was. With A < 0 the unclipped term wins and moves it.
+    #[test]
+    fn clipped_ratio_gives_no_gradient_in_the_clipped_direction() {
+        let cfg = actor_only();
+        let mut ac = learner();
+        let before = params(&ac.actor);
+        let mb = one_row(&ac, 0.5, 1.0);
+        let s = ac.update_minibatch(&mb, &cfg, 0).unwrap();
+        assert_eq!(params(&ac.actor), before);
+        assert_eq!(s.clip_frac, 1.0);
+        let mb = one_row(&ac, 0.5, -1.0);
+        ac.update_minibatch(&mb, &cfg, 0).unwrap();
+        assert_ne!(params(&ac.actor), before);
+        // Inside the range (ratio 1.05) the gradient flows for either sign.
+        let mut ac = learner();
+        let mb = one_row(&ac, 0.05, 1.0);
+        ac.update_minibatch(&mb, &cfg, 0).unwrap();
+        assert_ne!(params(&ac.actor), before);
+    }
+
+    // Rows with mask 0 (here with wild values) leave the update unchanged.
+    #[test]
+    fn masked_rows_change_nothing() {
+        let cfg = PpoConfig {
+            lr_actor: 1e-2,
+            lr_critic: 1e-2,
+            ..PpoConfig::default()
+        };
+        let mut a = learner();
+        let mut b = learner();
+        let mut mb = one_row(&a, 0.1, 0.7);
+        mb.returns = vec![0.9];
+        a.update_minibatch(&mb, &cfg, 0).unwrap();
+        let mut padded = mb.clone();
+        padded.rows = 3;
+        padded.actor_obs.extend([50.0, -3.0, 9.0, 1.0, 1.0, 1.0]);
+        padded.critic_obs.extend([7.0, 7.0, -7.0, 0.0, 2.0, 0.0]);
+        padded.actions.extend([30.0, -30.0, 0.5, 0.5]);
+        padded.old_log_prob.extend([-100.0, 3.0]);
+        padded.advantages.extend([1e3, -1e3]);
+        padded.returns.extend([1e3, -1e3]);
+        padded.old_values.extend([5.0, -5.0]);
+        padded.mask.extend([0.0, 0.0]);
+        b.update_minibatch(&padded, &cfg, 0).unwrap();
+        for (x, y) in params(&a.actor).iter().zip(params(&b.actor)) {
+            assert!((x - y).abs() < 1e-6);
+        }
+        for (x, y) in params(&a.critic).iter().zip(params(&b.critic)) {
+            assert!((x - y).abs() < 1e-6);
+        }
+    }
+
+    // The norm over all tensors is brought down to the limit, every tensor scaled alike.
+    #[test]
+    fn global_norm_clipping() {
+        let ac = learner();
+        let x = Tensor::<2>::from_data(
+            TensorData::new(vec![1.0f32, 2.0, -3.0, 0.5, 0.1, 0.2], [2, 3]),
+            &ac.device,
+        );
+        let loss = ac.critic.value(x).sum().mul_scalar(100.0);
+        let mut grads = loss.backward();
+        let g = GradientsParams::from_module(&mut grads, &ac.critic);
+        let mut sq = SquaredNorms {
+            grads: &g,
+            total: 0.0,
+        };
+        ac.critic.visit(&mut sq);
+        let norm = sq.total.sqrt();
+        assert!(norm > 1.0);
+        let (clipped, reported) = clip_global_norm(g, &ac.critic, norm / 4.0);
+        assert!((reported - norm).abs() < 1e-9 * norm);
+        let mut sq = SquaredNorms {
+            grads: &clipped,
+            total: 0.0,
+        };
+        ac.critic.visit(&mut sq);
+        assert!((sq.total.sqrt() - norm / 4.0).abs() < 1e-4 * norm);
+        // Below the limit nothing changes.
+        let (same, _) = clip_global_norm(clipped, &ac.critic, norm);
+        let mut sq = SquaredNorms {
+            grads: &same,
+            total: 0.0,
+        };
+        ac.critic.visit(&mut sq);
+        assert!((sq.total.sqrt() - norm / 4.0).abs() < 1e-4 * norm);
+    }
+
+    #[test]
+    fn advantage_normalization_uses_active_rows_only() {
+        let mut adv = vec![1.0, 3.0, 1000.0];
+        normalize_advantages(&mut adv, &[true, true, false]);
+        assert!((adv[0] + 1.0).abs() < 1e-6 && (adv[1] - 1.0).abs() < 1e-6 && adv[2] == 0.0);
+    }
+
+    #[test]
+    fn non_finite_loss_is_reported_with_level_and_network() {
+        let mut ac = learner();
+        let mut mb = one_row(&ac, 0.0, 1.0);
+        mb.returns = vec![f32::NAN];
+        let e = ac
+            .update_minibatch(&mb, &PpoConfig::default(), 7)
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "non-finite loss in the test level's critic network at episode 7"
+        );
+    }
+}

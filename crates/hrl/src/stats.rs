@@ -1,0 +1,158 @@
+//! Per-episode statistics, as plain numbers. The metric definitions are in `docs/ALGORITHMS.md`.
+
+use uwsim::SlotOutcome;
+
+use crate::ppo::UpdateStats;
+
+/// What one episode measured (the columns of `metrics.csv`).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EpisodeStats {
+    /// Index of the episode in the run (0-based).
+    pub episode: usize,
+    /// Mean high-level reward per slot.
+    pub high_reward: f64,
+    /// Mean low-level reward per agent-slice.
+    pub low_reward: f64,
+    /// Cooperation efficiency η = ς / T_task, mean over slots, 1/s.
+    pub efficiency: f64,
+    /// Coverage ς, mean over slots.
+    pub coverage: f64,
+    /// T_task, mean over slots, s.
+    pub task_time_s: f64,
+    /// Share of selected AUVs that reached their sub-target, mean over slots.
+    pub completion_ratio: f64,
+    /// Share of slices in which the team was covert.
+    pub covertness: f64,
+    /// Coverage per kJ spent, mean over slots.
+    pub task_efficiency: f64,
+    /// Energy spent by the team in the episode, J.
+    pub energy_j: f64,
+    /// AUVs selected per slot, mean.
+    pub selected_mean: f64,
+    /// The team's D(P0‖P1) per slice, mean, nats.
+    pub kl_mean: f64,
+    /// The low level's update statistics for the round this episode belonged to.
+    pub low_update: UpdateStats,
+    /// The high level's update statistics for that round.
+    pub high_update: UpdateStats,
+    /// Explained variance of the low-level critic on the round's data.
+    pub low_explained_var: f64,
+    /// Explained variance of the high-level critic on the round's data.
+    pub high_explained_var: f64,
+}
+
+/// Sums slot outcomes into an episode's statistics.
+#[derive(Debug, Clone, Default)]
+pub struct EpisodeAccumulator {
+    slots: usize,
+    slices: usize,
+    agent_slices: usize,
+    covert_slices: f64,
+    kl_sum: f64,
+    high_reward: f64,
+    low_reward: f64,
+    efficiency: f64,
+    coverage: f64,
+    task_time_s: f64,
+    completion: f64,
+    task_efficiency: f64,
+    energy_j: f64,
+    selected: f64,
+}
+
+impl EpisodeAccumulator {
+    /// Adds one finished slot.
+    pub fn add(&mut self, o: &SlotOutcome) {
+        self.slots += 1;
+        self.slices += o.slices;
+        self.agent_slices += o.slices * o.selected;
+        self.covert_slices += o.covert_fraction * o.slices as f64;
+        self.kl_sum += o.kl_sum;
+        self.high_reward += o.high_reward;
+        self.low_reward += o.mean_low_reward * (o.slices * o.selected) as f64;
+        self.efficiency += o.efficiency_per_s;
+        self.coverage += o.coverage;
+        self.task_time_s += o.task_time_s;
+        self.completion += o.completion_ratio;
+        self.task_efficiency += if o.energy_j > 0.0 {
+            o.coverage / (o.energy_j / 1000.0)
+        } else {
+            0.0
+        };
+        self.energy_j += o.energy_j;
+        self.selected += o.selected as f64;
+    }
+
+    /// The episode's statistics (update statistics left at zero for the caller to fill).
+    pub fn finish(&self, episode: usize) -> EpisodeStats {
+        let s = self.slots.max(1) as f64;
+        EpisodeStats {
+            episode,
+            high_reward: self.high_reward / s,
+            low_reward: self.low_reward / self.agent_slices.max(1) as f64,
+            efficiency: self.efficiency / s,
+            coverage: self.coverage / s,
+            task_time_s: self.task_time_s / s,
+            completion_ratio: self.completion / s,
+            covertness: self.covert_slices / self.slices.max(1) as f64,
+            task_efficiency: self.task_efficiency / s,
+            energy_j: self.energy_j,
+            selected_mean: self.selected / s,
+            kl_mean: self.kl_sum / self.slices.max(1) as f64,
+            ..EpisodeStats::default()
+        }
+    }
+}
+
+/// Explained variance 1 − Var(returns − values)/Var(returns); 0 when the returns do not vary.
+pub fn explained_variance(values: &[f64], returns: &[f64]) -> f64 {
+    let n = returns.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let var = |x: &dyn Fn(usize) -> f64| {
+        let m = (0..n).map(x).sum::<f64>() / n as f64;
+        (0..n).map(|i| (x(i) - m).powi(2)).sum::<f64>() / n as f64
+    };
+    let var_r = var(&|i| returns[i]);
+    if var_r <= 1e-12 {
+        return 0.0;
+    }
+    1.0 - var(&|i| returns[i] - values[i]) / var_r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn explained_variance_cases() {
+        let r = [1.0, 2.0, 3.0, 4.0];
+        assert!((explained_variance(&r, &r) - 1.0).abs() < 1e-12);
+        assert!(explained_variance(&[2.5; 4], &r).abs() < 1e-12);
+        assert_eq!(explained_variance(&[0.0; 4], &[1.0; 4]), 0.0);
+    }
+
+    #[test]
+    fn accumulator_weights_low_reward_by_agent_slices() {
+        let mut acc = EpisodeAccumulator::default();
+        acc.add(&SlotOutcome {
+            slices: 10,
+            selected: 1,
+            mean_low_reward: 1.0,
+            covert_fraction: 1.0,
+            ..Default::default()
+        });
+        acc.add(&SlotOutcome {
+            slices: 10,
+            selected: 3,
+            mean_low_reward: 3.0,
+            covert_fraction: 0.5,
+            ..Default::default()
+        });
+        let e = acc.finish(0);
+        assert!((e.low_reward - 2.5).abs() < 1e-12);
+        assert!((e.covertness - 0.75).abs() < 1e-12);
+        assert!((e.selected_mean - 2.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,301 @@
+//! Learning tests: each learner must solve a small task that a broken learner cannot.
+//! Deterministic under fixed seeds; sized to run in seconds in a test build.
+
+use hrl::backend::Backend;
+use hrl::buffer::{Row, TrajectoryBuffer};
+use hrl::dist;
+use hrl::mappo::{ActOutput, Mappo, MappoShape};
+use hrl::nets::{BernoulliActor, Critic, GaussianActor};
+use hrl::ppo::{ActorCritic, PpoConfig};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn test_cfg(minibatch: usize, epochs: usize) -> PpoConfig {
+    PpoConfig {
+        lr_actor: 3e-3,
+        lr_critic: 3e-3,
+        entropy_coef: 0.0,
+        minibatch,
+        epochs,
+        ..PpoConfig::default()
+    }
+}
+
+/// Whether the learner is handed the true advantages or their negation (a broken learner).
+#[derive(Clone, Copy, PartialEq)]
+enum Advantages {
+    True,
+    Negated,
+}
+
+// ---------------------------------------------------------------------------------------------
+// (a) PPO with the Gaussian head: steer a point in the plane to a fixed target.
+
+const STEPS: usize = 12;
+const TARGET: [f32; 2] = [0.6, -0.4];
+
+fn reach_step(p: &mut [f32; 2], a: &[f32]) -> f64 {
+    for i in 0..2 {
+        p[i] = (p[i] + 0.25 * a[i].clamp(-1.0, 1.0)).clamp(-1.5, 1.5);
+    }
+    -(((p[0] - TARGET[0]).powi(2) + (p[1] - TARGET[1]).powi(2)).sqrt() as f64)
+}
+
+/// Mean return of the deterministic (mean) policy over fixed starts.
+fn reach_eval(ac: &ActorCritic<GaussianActor>) -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(999);
+    let mut total = 0.0;
+    for _ in 0..32 {
+        let mut p = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
+        for _ in 0..STEPS {
+            let (mean, _) = ac.mean_action(&p, 1);
+            total += reach_step(&mut p, &mean);
+        }
+    }
+    total / 32.0
+}
+
+fn train_reach(advantages: Advantages) -> (f64, f64) {
+    let device = Backend::Flex.device();
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    let cfg = test_cfg(256, 4);
+    let actor = GaussianActor::new(2, &[32, 32], 2, -0.7, &mut rng, &device);
+    let critic = Critic::new(2, &[32, 32], &mut rng, &device);
+    let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test");
+    let before = reach_eval(&ac);
+    let envs = 32;
+    let mut buf = TrajectoryBuffer::new(envs, 2, 2, 2);
+    let (mut actions, mut logp) = (Vec::new(), Vec::new());
+    for iter in 0..40 {
+        buf.clear();
+        let mut pos: Vec<[f32; 2]> = (0..envs)
+            .map(|_| [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)])
+            .collect();
+        for _ in 0..STEPS {
+            let obs: Vec<f32> = pos.iter().flatten().copied().collect();
+            ac.sample(&obs, envs, &mut rng, &mut actions, &mut logp);
+            let values = ac.values(&obs, envs);
+            for k in 0..envs {
+                let o = &obs[2 * k..2 * k + 2];
+                let a = &actions[2 * k..2 * k + 2];
+                buf.record(
+                    k,
+                    Row {
+                        actor_obs: o,
+                        critic_obs: o,
+                        action: a,
+                        log_prob: logp[k],
+                        value: values[k],
+                    },
+                );
+                let r = reach_step(&mut pos[k], a);
+                buf.reward(k, r);
+            }
+        }
+        let obs: Vec<f32> = pos.iter().flatten().copied().collect();
+        let last = ac.values(&obs, envs);
+        for (k, v) in last.into_iter().enumerate() {
+            buf.finish(k, false, v, 0.95, 0.95);
+        }
+        if advantages == Advantages::Negated {
+            buf.samples.advantage.iter_mut().for_each(|a| *a = -*a);
+        }
+        ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
+    }
+    (before, reach_eval(&ac))
+}
+
+#[test]
+fn learn_gaussian_ppo_reaches_the_target() {
+    let (before, after) = train_reach(Advantages::True);
+    // The initial policy (mean ≈ 0, it barely moves) scores about −11.5 per episode from these
+    // starts; the trained one about −1.6 (flying straight in and stopping on the target).
+    assert!(
+        after > -4.0 && after > before + 4.0,
+        "before {before:.3}, after {after:.3}"
+    );
+}
+
+#[test]
+fn learn_gaussian_ppo_fails_with_a_broken_advantage_sign() {
+    let (before, after) = train_reach(Advantages::Negated);
+    assert!(
+        after < before,
+        "a sign-flipped learner must not improve: {before:.3} → {after:.3}"
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// (b) The Bernoulli selector on a combinatorial bandit: 5 items, the best subset is {0, 2, 3}.
+
+const VALUES: [f64; 5] = [1.0, -0.8, 0.6, 0.3, -0.4];
+const BEST: [bool; 5] = [true, false, true, true, false];
+
+fn subset_reward(bits: &[bool]) -> f64 {
+    // Additive values plus a crowding cost: picking four or more costs 1.
+    let picked = bits.iter().filter(|&&b| b).count();
+    let v: f64 = bits
+        .iter()
+        .zip(VALUES)
+        .filter(|(b, _)| **b)
+        .map(|(_, v)| v)
+        .sum();
+    v - if picked >= 4 { 1.0 } else { 0.0 }
+}
+
+fn train_bandit(advantages: Advantages) -> f64 {
+    let device = Backend::Flex.device();
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let cfg = test_cfg(128, 4);
+    let actor = BernoulliActor::new(1, &[16], 5, &mut rng, &device);
+    let critic = Critic::new(1, &[16], &mut rng, &device);
+    let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test");
+    let batch = 128;
+    let mut buf = TrajectoryBuffer::new(batch, 1, 1, 5);
+    let obs = vec![1.0f32; batch];
+    let mut bits = vec![false; 5];
+    for iter in 0..30 {
+        buf.clear();
+        let logits = ac.logits(&obs, batch);
+        let values = ac.values(&obs, batch);
+        for k in 0..batch {
+            let l = &logits[5 * k..5 * k + 5];
+            dist::sample_bernoulli(l, &mut rng, &mut bits);
+            let a: Vec<f32> = bits.iter().map(|&b| b as u8 as f32).collect();
+            let lp = dist::bernoulli_log_prob_cpu(l, &bits);
+            buf.record(
+                k,
+                Row {
+                    actor_obs: &obs[..1],
+                    critic_obs: &obs[..1],
+                    action: &a,
+                    log_prob: lp,
+                    value: values[k],
+                },
+            );
+            buf.reward(k, subset_reward(&bits));
+            buf.finish(k, true, 0.0, 0.99, 0.95);
+        }
+        if advantages == Advantages::Negated {
+            buf.samples.advantage.iter_mut().for_each(|a| *a = -*a);
+        }
+        ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
+    }
+    let logits = ac.logits(&obs[..1], 1);
+    logits
+        .iter()
+        .zip(BEST)
+        .map(|(&l, b)| dist::log_sigmoid_cpu(if b { l as f64 } else { -(l as f64) }).exp())
+        .product()
+}
+
+#[test]
+fn learn_bernoulli_selector_finds_the_best_subset() {
+    let p = train_bandit(Advantages::True);
+    assert!(p > 0.8, "P(best subset) = {p:.3}");
+}
+
+#[test]
+fn learn_bernoulli_selector_fails_with_a_broken_advantage_sign() {
+    let p = train_bandit(Advantages::Negated);
+    // Uniform choice gives 1/32.
+    assert!(p < 0.05, "P(best subset) = {p:.3}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// (c) MAPPO with the centralized critic: two agents on a line must meet at the midpoint of their
+// starts' mirror images; the reward is shared, so each agent's credit depends on the other.
+
+const MEET_STEPS: usize = 10;
+
+/// Shared reward: minus the distance between the agents, minus the distance of their midpoint
+/// from 0.5 (they must meet, and meet there).
+fn meet_reward(x: &[f32; 2]) -> f64 {
+    -((x[0] - x[1]).abs() as f64) - ((0.5 * (x[0] + x[1]) - 0.5).abs() as f64)
+}
+
+fn meet_eval(m: &mut Mappo) -> f64 {
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    let mut total = 0.0;
+    for _ in 0..32 {
+        let mut x = [
+            rng.random_range(-1.0..1.0f32),
+            rng.random_range(-1.0..1.0f32),
+        ];
+        for _ in 0..MEET_STEPS {
+            let obs = [x[0], x[1], x[1], x[0]];
+            let a = m.act_mean(&obs, 1);
+            for (xi, ai) in x.iter_mut().zip(&a) {
+                *xi = (*xi + 0.25 * ai.clamp(-1.0, 1.0)).clamp(-1.5, 1.5);
+            }
+            total += meet_reward(&x);
+        }
+    }
+    total / 32.0
+}
+
+fn train_meet(advantages: Advantages) -> (f64, f64) {
+    let device = Backend::Flex.device();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let cfg = test_cfg(256, 4);
+    let shape = MappoShape {
+        agents: 2,
+        obs_dim: 2,
+        action_dim: 1,
+        actor_hidden: vec![32, 32],
+        critic_hidden: vec![32, 32],
+        log_std_init: -0.7,
+    };
+    let mut m = Mappo::new(shape, &cfg, &mut rng, device, "test");
+    let before = meet_eval(&mut m);
+    let envs = 32;
+    let mut buf = m.buffer(envs);
+    let mut out = ActOutput::default();
+    for iter in 0..40 {
+        buf.clear();
+        let mut xs: Vec<[f32; 2]> = (0..envs)
+            .map(|_| [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)])
+            .collect();
+        for _ in 0..MEET_STEPS {
+            // Each agent observes its own position, then its partner's.
+            let obs: Vec<f32> = xs.iter().flat_map(|x| [x[0], x[1], x[1], x[0]]).collect();
+            m.act(&obs, envs, &mut rng, &mut out);
+            for (k, x) in xs.iter_mut().enumerate() {
+                for (i, xi) in x.iter_mut().enumerate() {
+                    let row = 2 * k + i;
+                    m.record(&mut buf, row, row, &out);
+                    *xi = (*xi + 0.25 * out.actions[row].clamp(-1.0, 1.0)).clamp(-1.5, 1.5);
+                }
+                let r = meet_reward(x);
+                buf.reward(2 * k, r);
+                buf.reward(2 * k + 1, r);
+            }
+        }
+        let obs: Vec<f32> = xs.iter().flat_map(|x| [x[0], x[1], x[1], x[0]]).collect();
+        let last = m.values(&obs, envs);
+        for (key, v) in last.into_iter().enumerate() {
+            buf.finish(key, false, v, 0.95, 0.95);
+        }
+        if advantages == Advantages::Negated {
+            buf.samples.advantage.iter_mut().for_each(|a| *a = -*a);
+        }
+        m.ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
+    }
+    (before, meet_eval(&mut m))
+}
+
+#[test]
+fn learn_mappo_agents_meet() {
+    let (before, after) = train_meet(Advantages::True);
+    // Untrained about −12.1; trained about −1.7.
+    assert!(
+        after > before + 3.0 && after > -3.5,
+        "before {before:.3}, after {after:.3}"
+    );
+}
+
+#[test]
+fn learn_mappo_fails_with_a_broken_advantage_sign() {
+    let (before, after) = train_meet(Advantages::Negated);
+    assert!(after < before, "{before:.3} → {after:.3}");
+}
