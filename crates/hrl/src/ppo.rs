@@ -286,18 +286,23 @@ impl<P: PolicyNet> ActorCritic<P> {
         let total = actor_loss.clone() - entropy.clone().mul_scalar(cfg.entropy_coef)
             + critic_loss.clone().mul_scalar(cfg.value_coef);
 
-        // Diagnostics, detached.
+        // Diagnostics, detached and read back in one transfer.
         let ratio_d = ratio.detach();
         let kl = ((ratio_d.clone() - 1.0) - log_ratio.detach()) * mask.clone();
-        let clipped_rows = (ratio_d
-            .clone()
-            .sub_scalar(1.0)
-            .abs()
-            .greater_elem(cfg.clip)
-            .float())
-            * mask;
-        let actor_loss_v = scalar(actor_loss.detach());
-        let critic_loss_v = scalar(critic_loss.detach());
+        let clipped_rows = (ratio_d.sub_scalar(1.0).abs().greater_elem(cfg.clip).float()) * mask;
+        let diag = Tensor::cat(
+            vec![
+                actor_loss.clone().detach(),
+                critic_loss.clone().detach(),
+                entropy.detach(),
+                kl.sum(),
+                clipped_rows.sum(),
+            ],
+            0,
+        );
+        let d: Vec<f32> = diag.into_data().try_to_vec::<f32>().unwrap_or_default();
+        let [actor_loss_v, critic_loss_v, entropy_v, kl_sum, clipped_sum] =
+            [0, 1, 2, 3, 4].map(|i| d.get(i).copied().unwrap_or(f32::NAN) as f64);
         if !(actor_loss_v.is_finite() && critic_loss_v.is_finite()) {
             let network = if actor_loss_v.is_finite() {
                 "critic"
@@ -338,9 +343,9 @@ impl<P: PolicyNet> ActorCritic<P> {
         Ok(UpdateStats {
             actor_loss: actor_loss_v,
             critic_loss: critic_loss_v,
-            entropy: scalar(entropy.detach()),
-            approx_kl: scalar(kl.sum()) / active,
-            clip_frac: scalar(clipped_rows.sum()) / active,
+            entropy: entropy_v,
+            approx_kl: kl_sum / active,
+            clip_frac: clipped_sum / active,
             actor_grad_norm: actor_norm,
             critic_grad_norm: critic_norm,
         })
@@ -431,22 +436,27 @@ fn fill_minibatch(
     mb.mask.resize(idx.len(), 1.0);
 }
 
-/// Reads a one-element tensor as f64.
-pub(crate) fn scalar(t: Tensor<1>) -> f64 {
-    t.into_scalar::<f32>() as f64
-}
-
-/// Collects the squared norm of each parameter's gradient.
+/// Sums the squared entries of every parameter's gradient (on the device, read once).
 struct SquaredNorms<'a> {
     grads: &'a GradientsParams,
-    total: f64,
+    total: Option<Tensor<1>>,
+}
+
+impl SquaredNorms<'_> {
+    fn norm(self) -> f64 {
+        self.total
+            .map_or(0.0, |t| (t.into_scalar::<f32>() as f64).sqrt())
+    }
 }
 
 impl ModuleVisitor for SquaredNorms<'_> {
     fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
         if let Some(g) = self.grads.get::<D>(param.id) {
-            let sq: f32 = g.square().sum().into_scalar();
-            self.total += sq as f64;
+            let sq = g.square().sum();
+            self.total = Some(match self.total.take() {
+                Some(t) => t + sq,
+                None => sq,
+            });
         }
     }
 }
@@ -475,10 +485,10 @@ pub fn clip_global_norm<M: Module>(
 ) -> (GradientsParams, f64) {
     let mut sq = SquaredNorms {
         grads: &grads,
-        total: 0.0,
+        total: None,
     };
     module.visit(&mut sq);
-    let norm = sq.total.sqrt();
+    let norm = sq.norm();
     if norm.is_finite() && norm > max_norm {
         let mut scale = ScaleGrads {
             grads: &mut grads,
@@ -726,27 +736,27 @@ mod tests {
         let g = GradientsParams::from_module(&mut grads, &ac.critic);
         let mut sq = SquaredNorms {
             grads: &g,
-            total: 0.0,
+            total: None,
         };
         ac.critic.visit(&mut sq);
-        let norm = sq.total.sqrt();
+        let norm = sq.norm();
         assert!(norm > 1.0);
         let (clipped, reported) = clip_global_norm(g, &ac.critic, norm / 4.0);
         assert!((reported - norm).abs() < 1e-9 * norm);
         let mut sq = SquaredNorms {
             grads: &clipped,
-            total: 0.0,
+            total: None,
         };
         ac.critic.visit(&mut sq);
-        assert!((sq.total.sqrt() - norm / 4.0).abs() < 1e-4 * norm);
+        assert!((sq.norm() - norm / 4.0).abs() < 1e-4 * norm);
         // Below the limit nothing changes.
         let (same, _) = clip_global_norm(clipped, &ac.critic, norm);
         let mut sq = SquaredNorms {
             grads: &same,
-            total: 0.0,
+            total: None,
         };
         ac.critic.visit(&mut sq);
-        assert!((sq.total.sqrt() - norm / 4.0).abs() < 1e-4 * norm);
+        assert!((sq.norm() - norm / 4.0).abs() < 1e-4 * norm);
     }
 
     #[test]

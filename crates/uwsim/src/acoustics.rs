@@ -52,12 +52,11 @@ pub fn path_loss(distance_m: f64, freq_khz: f64, spreading_k: f64) -> f64 {
 
 /// Linear path-loss factor from a precomputed absorption coefficient.
 ///
-/// Computed as d^k · 10^{α d /10⁴} with one `powf` and one `exp`, the hot path of the
-/// environment (it runs twice per AUV per slice).
+/// Computed as exp(k ln d + α d ln10 / 10⁴) = d^k · 10^{α d /10⁴}: one `ln` and one `exp`, on
+/// the hot path of the environment.
 pub fn path_loss_with_alpha(distance_m: f64, alpha_db_per_km: f64, spreading_k: f64) -> f64 {
     let d = distance_m.max(REFERENCE_DISTANCE_M);
-    // 10^{α d / 10000} = e^{α d ln10 / 10000}
-    d.powf(spreading_k) * (alpha_db_per_km * d * (std::f64::consts::LN_10 / 10_000.0)).exp()
+    (spreading_k * d.ln() + alpha_db_per_km * d * (std::f64::consts::LN_10 / 10_000.0)).exp()
 }
 
 /// Channel power gain g = 1/A(d, f) (Eq. 1).

@@ -133,6 +133,8 @@ enum Phase {
 #[derive(Debug, Clone)]
 struct AuvState {
     position_m: Vector3<f64>,
+    /// The current at `position_m` (the field is steady, so it is computed once per move).
+    current_mps: Vector3<f64>,
     thrust_mps: Vector3<f64>,
     battery: Battery,
     radius_m: f64,
@@ -197,6 +199,7 @@ impl Env {
         };
         let idle = AuvState {
             position_m: Vector3::zeros(),
+            current_mps: Vector3::zeros(),
             thrust_mps: Vector3::zeros(),
             battery: Battery::new(0.0),
             radius_m: scenario.task.base_radius_m,
@@ -266,6 +269,7 @@ impl Env {
                 s.fleet.capability_max,
             );
             auv.position_m = Vector3::from(p);
+            auv.current_mps = self.current.velocity_mps(&auv.position_m);
             auv.thrust_mps = Vector3::zeros();
             auv.battery = Battery::new(units * s.fleet.energy_unit_j);
             auv.radius_m = task::exploration_radius_m(capability, &s.task, s.fleet.capability_ref);
@@ -681,7 +685,7 @@ impl Env {
                 subtarget_m: auv.subtarget_m,
                 eve_m: d.eve_m,
                 thrust_mps: auv.thrust_mps,
-                current_mps: self.current.velocity_mps(&auv.position_m),
+                current_mps: auv.current_mps,
                 energy_fraction: auv.battery.remaining_j() / d.energy_scale_j,
                 arrived: auv.arrival_slice.is_some(),
                 slice_fraction: self.slice as f64 / s.episode.slices_per_slot as f64,
