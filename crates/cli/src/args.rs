@@ -19,8 +19,35 @@ pub struct Cli {
 pub enum Command {
     /// Train H-MAPPO on a scenario; writes config.toml, metrics.csv and checkpoint/ to --out.
     Train(TrainArgs),
+    /// Evaluate checkpoints and baselines on the same seeded episodes; writes eval.json.
+    Eval(EvalArgs),
     /// Print the link budget of one acoustic link as the environment computes it.
     Link(LinkArgs),
+}
+
+/// `hmappo eval`.
+#[derive(Debug, Args)]
+pub struct EvalArgs {
+    /// A checkpoint folder (a run's `checkpoint/`); repeat to compare several. The run's
+    /// `config.toml` beside it gives the scenario.
+    #[arg(long, value_name = "DIR", required = true)]
+    pub checkpoint: Vec<PathBuf>,
+    /// Baselines to run too, comma-separated: random (random teams, the first checkpoint's
+    /// AUV policy) and heuristic.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic", value_parser = ["random", "heuristic"])]
+    pub baselines: Vec<String>,
+    /// Evaluation episodes per method.
+    #[arg(long, value_name = "N", default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub episodes: u64,
+    /// Seed of the evaluation episodes (starts, targets, currents).
+    #[arg(long, value_name = "N", default_value_t = 12345)]
+    pub seed: u64,
+    /// Output folder [default: the first checkpoint's run folder].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the eval document on stdout and nothing else there.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `hmappo train`.

@@ -48,7 +48,7 @@ impl Default for TrainConfig {
             backend: Backend::Flex,
             actor_hidden: vec![64, 64],
             critic_hidden: vec![64, 64],
-            log_std_init: -0.5,
+            log_std_init: -2.5,
             checkpoint_every: 100,
             high: PpoConfig {
                 minibatch: 16,
@@ -59,7 +59,7 @@ impl Default for TrainConfig {
             low: PpoConfig {
                 minibatch: 512,
                 epochs: 5,
-                entropy_coef: 0.005,
+                entropy_coef: 0.0,
                 ..PpoConfig::default()
             },
         }
@@ -157,6 +157,7 @@ mod tests {
     use super::*;
 
     #[test]
+    // Table II, except the learning rates: 10× Table II's (see docs/ALGORITHMS.md).
     fn defaults_are_valid_and_follow_table_ii() {
         let c = TrainConfig::default();
         c.validate().unwrap();
@@ -166,7 +167,7 @@ mod tests {
         );
         assert_eq!(
             (c.low.lr_actor, c.low.lr_critic, c.gamma, c.gae_lambda),
-            (3e-5, 5e-5, 0.99, 0.95)
+            (3e-4, 5e-4, 0.99, 0.95)
         );
     }
 

@@ -7,11 +7,13 @@
 
 pub mod action;
 pub mod backend;
+pub mod baseline;
 pub mod buffer;
 pub mod checkpoint;
 pub mod config;
 pub mod dist;
 pub mod error;
+pub mod evaluate;
 pub mod gae;
 pub mod hmappo;
 pub mod mappo;

@@ -22,9 +22,9 @@ use crate::valuenorm::ValueNorm;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PpoConfig {
-    /// Actor learning rate (Table II: 3e-5).
+    /// Actor learning rate (Table II: 3e-5; 3e-4 here, see `docs/ALGORITHMS.md`).
     pub lr_actor: f64,
-    /// Critic learning rate (Table II: 5e-5).
+    /// Critic learning rate (Table II: 5e-5; 5e-4 here).
     pub lr_critic: f64,
     /// Clip range ε of the ratio (Table II: 0.2).
     pub clip: f64,
@@ -47,8 +47,8 @@ pub struct PpoConfig {
 impl Default for PpoConfig {
     fn default() -> Self {
         Self {
-            lr_actor: 3e-5,
-            lr_critic: 5e-5,
+            lr_actor: 3e-4,
+            lr_critic: 5e-4,
             clip: 0.2,
             value_clip: 0.2,
             entropy_coef: 0.01,

@@ -69,8 +69,8 @@ mod tests {
             upload_delay_s: 50.0,
             deficit_j: 0.0,
         };
-        // 0.05 + 0.05·4 + 5 − 1·0.5 = 4.75
-        assert!((low_level(&e, &w) - 4.75).abs() < 1e-12);
+        // 0.05 + 0.2·4 + 5 − 1·0.5 = 5.35
+        assert!((low_level(&e, &w) - 5.35).abs() < 1e-12);
         let breach = SliceEvents {
             team_covert: false,
             deficit_j: 2000.0,

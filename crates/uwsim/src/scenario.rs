@@ -353,7 +353,7 @@ impl Default for Reward {
         Self {
             covert_bonus: 0.05,
             breach_penalty: 0.5,
-            progress_per_m: 0.05,
+            progress_per_m: 0.2,
             arrival_bonus: 5.0,
             upload_per_100s: 1.0,
             deficit_per_kj: 1.0,

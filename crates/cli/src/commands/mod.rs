@@ -1,5 +1,6 @@
 //! One file per subcommand.
 
+mod eval;
 mod link;
 mod train;
 
@@ -11,6 +12,7 @@ use crate::args::{Cli, Command};
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Train(a) => train::run(&a),
+        Command::Eval(a) => eval::run(&a),
         Command::Link(a) => link::run(&a),
     }
 }

@@ -1,0 +1,212 @@
+//! Evaluation: every method on the same seeded episodes (same starts, targets and currents), with
+//! deterministic policies, and an optional record of one episode's trajectories.
+
+use nalgebra::Vector3;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario};
+
+use crate::action::ACTION_DIM;
+use crate::baseline;
+use crate::error::Result;
+use crate::hmappo::Hmappo;
+use crate::mappo::Mappo;
+use crate::seed::{Stream, derive};
+use crate::stats::{EpisodeAccumulator, EpisodeStats};
+
+/// How the central AUV picks a team.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Selector {
+    /// The trained selector, greedy (each AUV joins when its probability exceeds ½).
+    Learned,
+    /// A uniformly random non-empty team.
+    Random,
+    /// The heuristic rule.
+    Heuristic,
+}
+
+/// How the selected AUVs act.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Controller {
+    /// The trained MAPPO actor's mean action.
+    Learned,
+    /// The heuristic rule.
+    Heuristic,
+}
+
+/// One slot of a recorded episode.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SlotTrace {
+    /// Target area centre and size (x, y, z, l, w), m.
+    pub area: [f64; 5],
+    /// Which AUVs were selected.
+    pub selected: Vec<bool>,
+    /// Sub-target centres and radii of the selected AUVs, m.
+    pub subtargets: Vec<([f64; 3], f64)>,
+    /// Per slice, every AUV's position after the slice, m.
+    pub positions: Vec<Vec<[f64; 3]>>,
+    /// Per slice, whether the team was covert.
+    pub covert: Vec<bool>,
+}
+
+/// Plays `episodes` evaluation episodes (seeded from `seed`) with one method.
+pub fn evaluate(
+    scenario: &Scenario,
+    agent: Option<&Hmappo>,
+    selector: Selector,
+    controller: Controller,
+    episodes: usize,
+    seed: u64,
+    mut trace: Option<&mut Vec<SlotTrace>>,
+) -> Result<Vec<EpisodeStats>> {
+    let mut env = Env::new(scenario.clone())?;
+    let n = env.num_auvs();
+    let mut stats = Vec::with_capacity(episodes);
+    let mut actions = vec![AuvAction::default(); n];
+    let mut low = agent.map(|a| a.low.clone());
+    for e in 0..episodes {
+        env.reset(derive(seed, Stream::EvalEpisode, e as u64));
+        let mut rng = ChaCha8Rng::seed_from_u64(derive(seed, Stream::EvalSampling, e as u64));
+        let mut acc = EpisodeAccumulator::default();
+        while !env.episode_done() {
+            let team = match (selector, agent) {
+                (Selector::Learned, Some(a)) => {
+                    a.select(env.high_observation(), 1, &mut rng, true)
+                        .remove(0)
+                        .0
+                }
+                (Selector::Random, _) => baseline::random_selection(n, &mut rng),
+                _ => baseline::heuristic_selection(&env),
+            };
+            env.begin_slot(&team)?;
+            let mut slot = (e == 0).then(|| start_trace(&env));
+            while env.in_slot() {
+                match (controller, agent, low.as_mut()) {
+                    (Controller::Learned, Some(a), Some(low)) => {
+                        learned_actions(a, low, &env, &mut actions)
+                    }
+                    _ => baseline::heuristic_actions(&env, &mut actions),
+                }
+                let covert = env.step(&actions)?.info.covert;
+                if let Some(s) = slot.as_mut() {
+                    s.positions
+                        .push((0..n).map(|i| env.position_m(i).into()).collect());
+                    s.covert.push(covert);
+                }
+            }
+            if let Some(o) = env.slot_outcome() {
+                acc.add(o);
+            }
+            if let (Some(t), Some(s)) = (trace.as_deref_mut(), slot) {
+                t.push(s);
+            }
+        }
+        stats.push(acc.finish(e));
+    }
+    Ok(stats)
+}
+
+fn start_trace(env: &Env) -> SlotTrace {
+    let a = env.target_area();
+    let sel = env.selection().to_vec();
+    SlotTrace {
+        area: [
+            a.centre_m.x,
+            a.centre_m.y,
+            a.centre_m.z,
+            a.length_m,
+            a.width_m,
+        ],
+        subtargets: (0..env.num_auvs())
+            .filter(|&i| sel[i])
+            .map(|i| (env.subtarget_m(i).into(), env.radius_m(i)))
+            .collect(),
+        selected: sel,
+        positions: vec![
+            (0..env.num_auvs())
+                .map(|i| env.position_m(i).into())
+                .collect(),
+        ],
+        covert: Vec::new(),
+    }
+}
+
+/// The MAPPO actor's mean action for every AUV of `env`, mapped to physical units.
+fn learned_actions(agent: &Hmappo, low: &mut Mappo, env: &Env, out: &mut [AuvAction]) {
+    let mean = low.act_mean(env.low_observations(), 1);
+    debug_assert_eq!(mean.len(), env.num_auvs() * ACTION_DIM);
+    debug_assert_eq!(env.low_observations().len(), env.num_auvs() * LOW_OBS_DIM);
+    for (n, act) in out.iter_mut().enumerate() {
+        *act = agent.map.apply(&mean[n * ACTION_DIM..(n + 1) * ACTION_DIM]);
+    }
+}
+
+/// Mean and half-width of the 95 % confidence interval (normal approximation, 1.96 σ/√n).
+pub fn mean_ci95(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len();
+    if n == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mean = xs.iter().sum::<f64>() / n as f64;
+    if n < 2 {
+        return (mean, 0.0);
+    }
+    let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    (mean, 1.96 * (var / n as f64).sqrt())
+}
+
+/// The distance of a point from Eve, m (for reports).
+pub fn distance_to_eve_m(scenario: &Scenario, p: [f64; 3]) -> f64 {
+    (Vector3::from(p) - Vector3::from(scenario.geometry.eavesdropper_m)).norm()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ci_of_known_samples() {
+        let (m, h) = mean_ci95(&[1.0, 2.0, 3.0, 4.0]);
+        // s = 1.290994, h = 1.96·s/2 = 1.265174
+        assert!((m - 2.5).abs() < 1e-12 && (h - 1.265_174).abs() < 1e-6);
+    }
+
+    #[test]
+    fn methods_see_the_same_episodes() {
+        let s = Scenario::default();
+        let a = evaluate(
+            &s,
+            None,
+            Selector::Heuristic,
+            Controller::Heuristic,
+            2,
+            9,
+            None,
+        )
+        .unwrap();
+        let b = evaluate(
+            &s,
+            None,
+            Selector::Heuristic,
+            Controller::Heuristic,
+            2,
+            9,
+            None,
+        )
+        .unwrap();
+        assert_eq!(a, b);
+        let mut trace = Vec::new();
+        let r = evaluate(
+            &s,
+            None,
+            Selector::Random,
+            Controller::Heuristic,
+            1,
+            9,
+            Some(&mut trace),
+        )
+        .unwrap();
+        assert_eq!(trace.len(), s.episode.slots_per_episode);
+        assert!(r[0].completion_ratio > 0.5);
+    }
+}
