@@ -1,0 +1,144 @@
+//! `hmappo train` and `hmappo eval` end to end on the smoke config, in a temporary folder.
+
+use std::path::Path;
+use std::process::Command;
+
+const SMOKE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/smoke.toml");
+
+fn hmappo(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_hmappo"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn ok(args: &[&str]) -> std::process::Output {
+    let out = hmappo(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+/// metrics.csv without its last column (wall_s).
+fn metrics_without_wall(run: &Path) -> Vec<String> {
+    let text = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+    text.lines()
+        .map(|l| l.rsplit_once(',').unwrap().0.to_string())
+        .collect()
+}
+
+#[test]
+fn smoke_train_then_eval() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let r = run.to_str().unwrap();
+    ok(&["train", "--config", SMOKE, "--out", r]);
+    for f in [
+        "config.toml",
+        "metrics.csv",
+        "checkpoint/meta.json",
+        "checkpoint/low_actor.bpk",
+    ] {
+        assert!(run.join(f).exists(), "{f} missing");
+    }
+    let rows = metrics_without_wall(&run);
+    assert_eq!(rows.len(), 17, "a header and one row per episode");
+    assert!(rows[0].starts_with("episode,high_reward,low_reward,efficiency,coverage"));
+    // The resolved config parses back.
+    let text = std::fs::read_to_string(run.join("config.toml")).unwrap();
+    let _: toml::Table = toml::from_str(&text).unwrap();
+    let ckpt = run.join("checkpoint");
+    let out = ok(&[
+        "eval",
+        "--checkpoint",
+        ckpt.to_str().unwrap(),
+        "--episodes",
+        "3",
+        "--json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(doc["episodes"], 3);
+    for m in ["hmappo", "random", "heuristic"] {
+        for k in [
+            "efficiency",
+            "completion_ratio",
+            "covertness",
+            "task_efficiency",
+        ] {
+            assert!(doc["methods"][m][k]["mean"].is_number(), "{m}.{k}");
+            assert!(doc["methods"][m][k]["ci95"].is_number(), "{m}.{k}");
+        }
+    }
+    assert!(run.join("eval.json").exists());
+    // Same seed, same metrics (apart from wall_s); a second run needs --force.
+    let again = hmappo(&["train", "--config", SMOKE, "--out", r]);
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+    let run2 = dir.path().join("run2");
+    ok(&["train", "--config", SMOKE, "--out", run2.to_str().unwrap()]);
+    assert_eq!(metrics_without_wall(&run), metrics_without_wall(&run2));
+}
+
+#[test]
+fn resume_equals_an_uninterrupted_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    ok(&["train", "--config", SMOKE, "--out", whole.to_str().unwrap()]);
+    let parts = dir.path().join("parts");
+    let p = parts.to_str().unwrap();
+    ok(&["train", "--config", SMOKE, "--out", p, "--episodes", "8"]);
+    ok(&["train", "--config", SMOKE, "--out", p, "--resume"]);
+    assert_eq!(metrics_without_wall(&whole), metrics_without_wall(&parts));
+    // The final networks act alike: evaluating both checkpoints gives the same document.
+    let eval = |run: &Path| {
+        let c = run.join("checkpoint");
+        let out = ok(&[
+            "eval",
+            "--checkpoint",
+            c.to_str().unwrap(),
+            "--episodes",
+            "2",
+            "--baselines",
+            "random",
+            "--json",
+        ]);
+        String::from_utf8(out.stdout).unwrap()
+    };
+    assert!(
+        eval(&whole) == eval(&parts),
+        "the resumed run's final checkpoint differs"
+    );
+}
+
+#[test]
+fn a_bad_config_gives_a_named_error_and_writes_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let cfg = dir.path().join("bad.toml");
+    std::fs::write(&cfg, "[train]\nepisodes = 0\n").unwrap();
+    let run = dir.path().join("run");
+    let out = hmappo(&[
+        "train",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("train.episodes"), "{err}");
+    assert!(!err.contains("panicked"));
+    assert!(!run.exists());
+    std::fs::write(&cfg, "[scenario.covert]\nepsilon = nan\n").unwrap();
+    let out = hmappo(&[
+        "train",
+        "--config",
+        cfg.to_str().unwrap(),
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("scenario.covert.epsilon"));
+}
