@@ -4,6 +4,7 @@
 mod args;
 mod commands;
 mod metrics;
+mod plot;
 mod progress;
 mod settings;
 

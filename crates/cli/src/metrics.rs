@@ -119,3 +119,15 @@ pub fn truncate_to(path: &Path, episodes_done: usize) -> Result<()> {
     std::fs::rename(&tmp, path)?;
     Ok(())
 }
+
+/// Reads `metrics.csv` back as rows of numbers, in the order of [`COLUMNS`].
+pub fn read(path: &Path) -> Result<Vec<Vec<f64>>> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let mut rows = Vec::new();
+    for line in text.lines().skip(1).filter(|l| !l.is_empty()) {
+        let row: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
+        rows.push(row.with_context(|| format!("bad row in {}: {line}", path.display()))?);
+    }
+    Ok(rows)
+}

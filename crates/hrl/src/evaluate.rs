@@ -1,7 +1,6 @@
 //! Evaluation: every method on the same seeded episodes (same starts, targets and currents), with
 //! deterministic policies, and an optional record of one episode's trajectories.
 
-use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario};
@@ -153,11 +152,6 @@ pub fn mean_ci95(xs: &[f64]) -> (f64, f64) {
     }
     let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
     (mean, 1.96 * (var / n as f64).sqrt())
-}
-
-/// The distance of a point from Eve, m (for reports).
-pub fn distance_to_eve_m(scenario: &Scenario, p: [f64; 3]) -> f64 {
-    (Vector3::from(p) - Vector3::from(scenario.geometry.eavesdropper_m)).norm()
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@ use hrl::hmappo::Trainer;
 
 use crate::args::TrainArgs;
 use crate::metrics::{self, MetricsWriter};
+use crate::plot;
 use crate::progress::Progress;
 use crate::settings::{InputError, Settings};
 
@@ -51,6 +52,13 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     }
     let wall = started.elapsed().as_secs_f64();
     progress.finish(wall);
+    let rows = metrics::read(&out.join("metrics.csv"))?;
+    let column = |i: usize| rows.iter().map(|r| r[i]).collect::<Vec<f64>>();
+    plot::convergence(
+        &out.join("figures").join("convergence"),
+        &column(1),
+        &column(2),
+    )?;
     eprintln!(
         "trained {total} episodes in {wall:.1} s; run folder: {}",
         out.display()
