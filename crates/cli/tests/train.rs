@@ -142,3 +142,60 @@ fn a_bad_config_gives_a_named_error_and_writes_nothing() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("scenario.covert.epsilon"));
 }
+
+#[test]
+fn ctrl_c_saves_a_checkpoint_and_exits_cleanly() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hmappo"))
+        .args([
+            "train",
+            "--config",
+            SMOKE,
+            "--out",
+            run.to_str().unwrap(),
+            "--episodes",
+            "100000",
+        ])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Wait until training is under way (the handler is installed before the first round).
+    let metrics = run.join("metrics.csv");
+    let rows = || {
+        std::fs::read_to_string(&metrics)
+            .map(|t| t.lines().count())
+            .unwrap_or(0)
+    };
+    while rows() < 2 {
+        assert!(child.try_wait().unwrap().is_none(), "training ended early");
+        std::thread::sleep(std::time::Duration::from_millis(50));
+    }
+    let pid = child.id().to_string();
+    assert!(
+        Command::new("kill")
+            .args(["-INT", &pid])
+            .status()
+            .unwrap()
+            .success()
+    );
+    let status = child.wait().unwrap();
+    assert!(status.success(), "{status:?}");
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("checkpoint/meta.json")).unwrap())
+            .unwrap();
+    let done = meta["episodes_done"].as_u64().unwrap() as usize;
+    assert_eq!(rows(), done + 1, "one metrics row per checkpointed episode");
+    let more = (done + 8).to_string();
+    ok(&[
+        "train",
+        "--config",
+        SMOKE,
+        "--out",
+        run.to_str().unwrap(),
+        "--resume",
+        "--episodes",
+        &more,
+    ]);
+    assert_eq!(rows(), done + 9);
+}

@@ -1,6 +1,8 @@
 //! `hmappo train`: trains H-MAPPO and writes the run folder.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
@@ -37,7 +39,20 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     let mut progress = Progress::new(total as u64, trainer.episodes_done() as u64);
     let started = Instant::now();
     let every = settings.train.checkpoint_every;
+    let first_episode = trainer.episodes_done();
+    let interrupted = interrupt_flag();
     while !trainer.finished() {
+        if interrupted.load(Ordering::SeqCst) {
+            let done = trainer.episodes_done();
+            let meta = checkpoint::meta_for(trainer.scenario(), trainer.config(), done);
+            checkpoint::save(&ckpt_dir, &trainer.agent, &meta)?;
+            progress.finish(started.elapsed().as_secs_f64());
+            eprintln!(
+                "interrupted: checkpoint at episode {done} saved in {}; continue with --resume",
+                ckpt_dir.display()
+            );
+            return Ok(());
+        }
         let before = trainer.episodes_done();
         let stats = trainer.train_round().context("training stopped")?;
         let wall = started.elapsed().as_secs_f64();
@@ -60,10 +75,23 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         &column(2),
     )?;
     eprintln!(
-        "trained {total} episodes in {wall:.1} s; run folder: {}",
+        "trained episodes {first_episode}..{total} in {wall:.1} s; run folder: {}",
         out.display()
     );
     Ok(())
+}
+
+/// A flag raised by Ctrl-C (SIGINT): the loop then saves a checkpoint and stops cleanly between
+/// two rounds. If no handler can be installed, training runs without one.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let raised = flag.clone();
+    if ctrlc::set_handler(move || raised.store(true, Ordering::SeqCst)).is_err() {
+        eprintln!(
+            "warning: cannot catch Ctrl-C; an interrupted run resumes from its last checkpoint"
+        );
+    }
+    flag
 }
 
 /// The config with the command line's overrides applied, validated.
