@@ -19,6 +19,8 @@ fn tiny() -> (Scenario, TrainConfig) {
     c.low.minibatch = 64;
     c.low.epochs = 2;
     c.high.minibatch = 2;
+    // Train the central AUV mid-episode too, so the cut-and-bootstrap path is exercised.
+    c.high_update_slots = 2;
     c.high.epochs = 2;
     c.actor_hidden = vec![16, 16];
     c.critic_hidden = vec![16, 16];

@@ -31,6 +31,10 @@ pub struct TrainConfig {
     pub log_std_init: f64,
     /// Write a checkpoint every this many episodes (and at the end).
     pub checkpoint_every: usize,
+    /// Train the central AUV every this many collected slots (Table II's batch size (c) read
+    /// as an update period: 16); 0 trains it once, after the episodes of each round. Measured
+    /// on the paper scenario, 0 learns better (see `docs/ALGORITHMS.md`).
+    pub high_update_slots: usize,
     /// PPO of the central AUV; its minibatch is Table II's batch size (c), 16 slots.
     pub high: PpoConfig,
     /// MAPPO of the AUVs; its minibatch is Table II's batch size (AUV), 512 slices.
@@ -50,6 +54,7 @@ impl Default for TrainConfig {
             critic_hidden: vec![64, 64],
             log_std_init: -2.5,
             checkpoint_every: 100,
+            high_update_slots: 0,
             high: PpoConfig {
                 minibatch: 16,
                 epochs: 5,

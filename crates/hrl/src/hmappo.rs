@@ -4,8 +4,8 @@
 //! One round runs K episodes side by side. In each slot the central AUV selects a team in every
 //! environment (one batched call), then every slice the selected AUVs of all environments act in
 //! one batched call. After each slot round the AUVs' MAPPO trains on that round's slices
-//! (minibatches of `low.minibatch`); after the episode the central AUV's PPO trains on its slots
-//! (minibatches of `high.minibatch`).
+//! (minibatches of `low.minibatch`); the central AUV's PPO trains after the episodes end
+//! (minibatches of `high.minibatch`), or every `high_update_slots` slots when that is set.
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -102,9 +102,9 @@ impl Hmappo {
 #[derive(Debug, Clone, Default)]
 struct RoundUpdates {
     low: Vec<UpdateStats>,
-    high: UpdateStats,
+    high: Vec<UpdateStats>,
     low_ev: Vec<f64>,
-    high_ev: f64,
+    high_ev: Vec<f64>,
 }
 
 /// The H-MAPPO trainer: networks, environments and progress.
@@ -190,7 +190,7 @@ impl Trainer {
         let mut acc = vec![EpisodeAccumulator::default(); k_envs];
         let mut updates = RoundUpdates::default();
         let slots = self.scenario.episode.slots_per_episode;
-        for _ in 0..slots {
+        for slot in 0..slots {
             self.select_teams(k_envs, &mut rng, &mut high_buf)?;
             self.run_slot(k_envs, &mut rng, &mut low_buf)?;
             for (k, env) in self.envs.iter().take(k_envs).enumerate() {
@@ -207,27 +207,68 @@ impl Trainer {
                 .low
                 .push(self.agent.low.ac.train(s, &self.cfg.low, &mut rng, first)?);
             low_buf.clear();
+            let last = slot + 1 == slots;
+            let period = self.cfg.high_update_slots;
+            if last || (period > 0 && high_buf.samples.len() >= period) {
+                self.update_high(k_envs, last, &mut high_buf, &mut rng, first, &mut updates)?;
+            }
         }
-        for k in 0..k_envs {
-            high_buf.finish(k, true, 0.0, self.cfg.gamma, self.cfg.gae_lambda);
-        }
-        let s = &high_buf.samples;
-        updates.high_ev = explained_variance(&s.value, &s.returns);
-        updates.high = self.agent.high.train(s, &self.cfg.high, &mut rng, first)?;
         self.episodes_done += k_envs;
-        let low = UpdateStats::mean(&updates.low);
-        let low_ev = updates.low_ev.iter().sum::<f64>() / updates.low_ev.len().max(1) as f64;
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+        let (low, high) = (
+            UpdateStats::mean(&updates.low),
+            UpdateStats::mean(&updates.high),
+        );
+        let (low_ev, high_ev) = (mean(&updates.low_ev), mean(&updates.high_ev));
         Ok(acc
             .iter()
             .enumerate()
             .map(|(k, a)| EpisodeStats {
                 low_update: low,
-                high_update: updates.high,
+                high_update: high,
                 low_explained_var: low_ev,
-                high_explained_var: updates.high_ev,
+                high_explained_var: high_ev,
                 ..a.finish(first + k)
             })
             .collect())
+    }
+
+    /// Trains the central AUV on the slots collected since its last update (every
+    /// `high_update_slots` slots when set, and at the end of the episodes). Mid-episode, each
+    /// environment's trajectory is cut and bootstraps from the value of its next slot's state;
+    /// after the last slot it is terminal.
+    fn update_high(
+        &mut self,
+        k_envs: usize,
+        episode_over: bool,
+        buf: &mut TrajectoryBuffer,
+        rng: &mut ChaCha8Rng,
+        episode: usize,
+        updates: &mut RoundUpdates,
+    ) -> Result<()> {
+        let next = if episode_over {
+            vec![0.0; k_envs]
+        } else {
+            let obs: Vec<f32> = self
+                .envs
+                .iter()
+                .take(k_envs)
+                .flat_map(|e| e.high_observation().iter().copied())
+                .collect();
+            self.agent.high.values(&obs, k_envs)
+        };
+        for (k, v) in next.into_iter().enumerate() {
+            buf.finish(k, episode_over, v, self.cfg.gamma, self.cfg.gae_lambda);
+        }
+        let s = &buf.samples;
+        updates
+            .high_ev
+            .push(explained_variance(&s.value, &s.returns));
+        updates
+            .high
+            .push(self.agent.high.train(s, &self.cfg.high, rng, episode)?);
+        buf.clear();
+        Ok(())
     }
 
     /// The central AUV picks a team in every environment and the slots begin.
