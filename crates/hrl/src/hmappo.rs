@@ -249,12 +249,7 @@ impl Trainer {
         let next = if episode_over {
             vec![0.0; k_envs]
         } else {
-            let obs: Vec<f32> = self
-                .envs
-                .iter()
-                .take(k_envs)
-                .flat_map(|e| e.high_observation().iter().copied())
-                .collect();
+            let obs = self.high_observations(k_envs);
             self.agent.high.values(&obs, k_envs)
         };
         for (k, v) in next.into_iter().enumerate() {
@@ -271,6 +266,15 @@ impl Trainer {
         Ok(())
     }
 
+    /// The high-level observations of the first `k_envs` environments, concatenated.
+    fn high_observations(&self, k_envs: usize) -> Vec<f32> {
+        self.envs
+            .iter()
+            .take(k_envs)
+            .flat_map(|e| e.high_observation().iter().copied())
+            .collect()
+    }
+
     /// The central AUV picks a team in every environment and the slots begin.
     fn select_teams(
         &mut self,
@@ -278,12 +282,7 @@ impl Trainer {
         rng: &mut ChaCha8Rng,
         buf: &mut TrajectoryBuffer,
     ) -> Result<()> {
-        let obs: Vec<f32> = self
-            .envs
-            .iter()
-            .take(k_envs)
-            .flat_map(|e| e.high_observation().iter().copied())
-            .collect();
+        let obs = self.high_observations(k_envs);
         let hd = obs.len() / k_envs;
         let values = self.agent.high.values(&obs, k_envs);
         let picks = self.agent.select(&obs, k_envs, rng, false);
