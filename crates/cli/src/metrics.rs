@@ -50,7 +50,7 @@ pub fn row(s: &EpisodeStats, wall_s: f64) -> String {
         u.entropy,
         u.approx_kl,
         u.clip_frac,
-        s.low_explained_var,
+        u.explained_var,
     ];
     let mut line = s.episode.to_string();
     for x in v {

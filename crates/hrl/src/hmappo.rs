@@ -20,7 +20,7 @@ use crate::mappo::{ActOutput, Mappo, MappoShape};
 use crate::nets::{BernoulliActor, Critic};
 use crate::ppo::{ActorCritic, UpdateStats};
 use crate::seed::{Stream, derive};
-use crate::stats::{EpisodeAccumulator, EpisodeStats, explained_variance};
+use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
 /// Both levels' networks.
 #[derive(Clone)]
@@ -103,8 +103,6 @@ impl Hmappo {
 struct RoundUpdates {
     low: Vec<UpdateStats>,
     high: Vec<UpdateStats>,
-    low_ev: Vec<f64>,
-    high_ev: Vec<f64>,
 }
 
 /// The H-MAPPO trainer: networks, environments and progress.
@@ -201,9 +199,6 @@ impl Trainer {
             }
             let s = &low_buf.samples;
             updates
-                .low_ev
-                .push(explained_variance(&s.value, &s.returns));
-            updates
                 .low
                 .push(self.agent.low.ac.train(s, &self.cfg.low, &mut rng, first)?);
             low_buf.clear();
@@ -214,20 +209,16 @@ impl Trainer {
             }
         }
         self.episodes_done += k_envs;
-        let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
         let (low, high) = (
             UpdateStats::mean(&updates.low),
             UpdateStats::mean(&updates.high),
         );
-        let (low_ev, high_ev) = (mean(&updates.low_ev), mean(&updates.high_ev));
         Ok(acc
             .iter()
             .enumerate()
             .map(|(k, a)| EpisodeStats {
                 low_update: low,
                 high_update: high,
-                low_explained_var: low_ev,
-                high_explained_var: high_ev,
                 ..a.finish(first + k)
             })
             .collect())
@@ -256,9 +247,6 @@ impl Trainer {
             buf.finish(k, episode_over, v, self.cfg.gamma, self.cfg.gae_lambda);
         }
         let s = &buf.samples;
-        updates
-            .high_ev
-            .push(explained_variance(&s.value, &s.returns));
         updates
             .high
             .push(self.agent.high.train(s, &self.cfg.high, rng, episode)?);

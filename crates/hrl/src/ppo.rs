@@ -16,6 +16,7 @@ use crate::buffer::Samples;
 use crate::dist;
 use crate::error::{HrlError, Result};
 use crate::nets::{BernoulliActor, Critic, GaussianActor};
+use crate::stats::explained_variance;
 use crate::valuenorm::ValueNorm;
 
 /// PPO hyperparameters of one level.
@@ -146,6 +147,8 @@ pub struct UpdateStats {
     pub actor_grad_norm: f64,
     /// Critic gradient norm before clipping.
     pub critic_grad_norm: f64,
+    /// Explained variance of the critic on the update's data (before the update).
+    pub explained_var: f64,
 }
 
 impl UpdateStats {
@@ -161,6 +164,7 @@ impl UpdateStats {
             m.clip_frac += s.clip_frac / n;
             m.actor_grad_norm += s.actor_grad_norm / n;
             m.critic_grad_norm += s.critic_grad_norm / n;
+            m.explained_var += s.explained_var / n;
         }
         m
     }
@@ -348,6 +352,8 @@ impl<P: PolicyNet> ActorCritic<P> {
             clip_frac: clipped_sum / active,
             actor_grad_norm: actor_norm,
             critic_grad_norm: critic_norm,
+            // A property of the whole batch: `train` sets it.
+            explained_var: 0.0,
         })
     }
 
@@ -388,6 +394,8 @@ impl<P: PolicyNet> ActorCritic<P> {
                 stats.push(self.update_minibatch(&mb, cfg, episode)?);
             }
         }
+        let mut mean = UpdateStats::mean(&stats);
+        mean.explained_var = explained_variance(&samples.value, &samples.returns);
         let (actor_ok, critic_ok) = self.parameters_finite();
         if !(actor_ok && critic_ok) {
             let network = if actor_ok { "critic" } else { "actor" };
@@ -399,7 +407,7 @@ impl<P: PolicyNet> ActorCritic<P> {
             });
         }
         self.sync_inference();
-        Ok(UpdateStats::mean(&stats))
+        Ok(mean)
     }
 
     /// Whether every parameter of both networks is finite.

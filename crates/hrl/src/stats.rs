@@ -35,10 +35,6 @@ pub struct EpisodeStats {
     pub low_update: UpdateStats,
     /// The high level's update statistics for that round.
     pub high_update: UpdateStats,
-    /// Explained variance of the low-level critic on the round's data.
-    pub low_explained_var: f64,
-    /// Explained variance of the high-level critic on the round's data.
-    pub high_explained_var: f64,
 }
 
 /// Sums slot outcomes into an episode's statistics.
