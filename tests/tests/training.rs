@@ -1,17 +1,18 @@
-//! The trainer across crates: determinism per seed, and checkpoints that resume bit for bit.
+//! Both learners across crates: determinism per seed, and checkpoints that resume bit for bit.
 
 use hrl::checkpoint;
-use hrl::config::TrainConfig;
-use hrl::hmappo::Trainer;
+use hrl::config::{Algo, TrainConfig};
+use hrl::learner::{new_learner, resume_learner};
 use hrl::stats::EpisodeStats;
 use uwsim::Scenario;
 
 /// A tiny scenario and budget: 2 slots of at most 15 slices, 2 environments.
-fn tiny() -> (Scenario, TrainConfig) {
+fn tiny(algo: Algo) -> (Scenario, TrainConfig) {
     let mut s = Scenario::default();
     s.episode.slots_per_episode = 2;
     s.episode.slices_per_slot = 15;
     let mut c = TrainConfig {
+        algo,
         episodes: 4,
         num_envs: 2,
         ..TrainConfig::default()
@@ -24,6 +25,11 @@ fn tiny() -> (Scenario, TrainConfig) {
     c.high.epochs = 2;
     c.actor_hidden = vec![16, 16];
     c.critic_hidden = vec![16, 16];
+    // MADDPG: update from the first slot on, with small batches.
+    c.maddpg.warmup_slices = 16;
+    c.maddpg.batch = 16;
+    c.maddpg.slot_batch = 2;
+    c.maddpg.updates_per_slot = 2;
     (s, c)
 }
 
@@ -45,10 +51,10 @@ fn bits(stats: &[EpisodeStats]) -> Vec<u64> {
         .collect()
 }
 
-fn run(seed: u64) -> Vec<EpisodeStats> {
-    let (s, mut c) = tiny();
+fn run(algo: Algo, seed: u64) -> Vec<EpisodeStats> {
+    let (s, mut c) = tiny(algo);
     c.seed = seed;
-    let mut t = Trainer::new(s, c).unwrap();
+    let mut t = new_learner(&s, &c).unwrap();
     let mut all = Vec::new();
     while !t.finished() {
         all.extend(t.train_round().unwrap());
@@ -56,33 +62,40 @@ fn run(seed: u64) -> Vec<EpisodeStats> {
     all
 }
 
-#[test]
-fn same_seed_same_bits_other_seed_other_run() {
-    let a = run(5);
+fn same_seed_same_bits(algo: Algo) {
+    let a = run(algo, 5);
     assert_eq!(a.len(), 4);
-    assert_eq!(bits(&a), bits(&run(5)));
-    assert_ne!(bits(&a), bits(&run(6)));
+    assert!(
+        a.iter().all(|s| s.low_update.critic_loss != 0.0),
+        "no update ran"
+    );
+    assert_eq!(bits(&a), bits(&run(algo, 5)));
+    assert_ne!(bits(&a), bits(&run(algo, 6)));
 }
 
 #[test]
-fn a_resumed_run_ends_where_an_uninterrupted_one_does() {
-    let (s, c) = tiny();
-    let whole = run(c.seed);
+fn hmappo_same_seed_same_bits_other_seed_other_run() {
+    same_seed_same_bits(Algo::Hmappo);
+}
+
+#[test]
+fn maddpg_same_seed_same_bits_other_seed_other_run() {
+    same_seed_same_bits(Algo::Maddpg);
+}
+
+fn resumed_equals_uninterrupted(algo: Algo) {
+    let (s, c) = tiny(algo);
+    let whole = run(algo, c.seed);
     let dir = tempfile::tempdir().unwrap();
     let ckpt = dir.path().join("checkpoint");
-    let mut t = Trainer::new(s.clone(), c.clone()).unwrap();
+    let mut t = new_learner(&s, &c).unwrap();
     let mut first = t.train_round().unwrap();
-    checkpoint::save(
-        &ckpt,
-        &t.agent,
-        &checkpoint::meta_for(&s, &c, t.episodes_done()),
-    )
-    .unwrap();
+    t.save_checkpoint(&ckpt).unwrap();
     drop(t);
-    let (agent, meta) = checkpoint::load(&ckpt, &s, &c).unwrap();
+    let (mut t, meta) = resume_learner(&ckpt, &s, &c).unwrap();
     assert_eq!(meta.episodes_done, 2);
+    assert_eq!(meta.algo, algo.name());
     assert_eq!(meta.config_hash, checkpoint::config_hash(&s, &c));
-    let mut t = Trainer::resume(s, c, agent, meta.episodes_done).unwrap();
     while !t.finished() {
         first.extend(t.train_round().unwrap());
     }
@@ -90,22 +103,51 @@ fn a_resumed_run_ends_where_an_uninterrupted_one_does() {
 }
 
 #[test]
-fn a_checkpoint_for_another_team_is_refused() {
-    let (s, c) = tiny();
+fn hmappo_resumed_run_ends_where_an_uninterrupted_one_does() {
+    resumed_equals_uninterrupted(Algo::Hmappo);
+}
+
+#[test]
+fn maddpg_resumed_run_ends_where_an_uninterrupted_one_does() {
+    resumed_equals_uninterrupted(Algo::Maddpg);
+}
+
+#[test]
+fn a_checkpoint_for_another_team_or_learner_is_refused() {
+    let (s, c) = tiny(Algo::Hmappo);
     let dir = tempfile::tempdir().unwrap();
     let ckpt = dir.path().join("checkpoint");
-    let t = Trainer::new(s.clone(), c.clone()).unwrap();
-    checkpoint::save(&ckpt, &t.agent, &checkpoint::meta_for(&s, &c, 0)).unwrap();
+    new_learner(&s, &c).unwrap().save_checkpoint(&ckpt).unwrap();
     let mut other = s.clone();
     other.fleet.num_auvs = 3;
-    let err = checkpoint::load(&ckpt, &other, &c)
+    let err = resume_learner(&ckpt, &other, &c)
         .err()
         .expect("must refuse");
     assert!(err.to_string().contains("num_auvs"), "{err}");
+    let (_, maddpg) = tiny(Algo::Maddpg);
+    let err = checkpoint::load_agent(&ckpt, &s, &maddpg)
+        .err()
+        .expect("must refuse");
+    assert!(err.to_string().contains("algo"), "{err}");
     // A truncated network file is an error, not a panic.
     let p = ckpt.join("low_actor.bpk");
     let bytes = std::fs::read(&p).unwrap();
     std::fs::write(&p, &bytes[..bytes.len() / 2]).unwrap();
-    let err = checkpoint::load(&ckpt, &s, &c).err().expect("must refuse");
+    let err = resume_learner(&ckpt, &s, &c).err().expect("must refuse");
     assert!(err.to_string().contains("low_actor.bpk"), "{err}");
+}
+
+#[test]
+fn a_truncated_replay_buffer_is_refused() {
+    let (s, c) = tiny(Algo::Maddpg);
+    let dir = tempfile::tempdir().unwrap();
+    let ckpt = dir.path().join("checkpoint");
+    let mut t = new_learner(&s, &c).unwrap();
+    t.train_round().unwrap();
+    t.save_checkpoint(&ckpt).unwrap();
+    let p = ckpt.join("slice_replay.bin");
+    let bytes = std::fs::read(&p).unwrap();
+    std::fs::write(&p, &bytes[..bytes.len() - 10]).unwrap();
+    let err = resume_learner(&ckpt, &s, &c).err().expect("must refuse");
+    assert!(err.to_string().contains("slice_replay.bin"), "{err}");
 }

@@ -17,12 +17,96 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Train H-MAPPO on a scenario; writes config.toml, metrics.csv and checkpoint/ to --out.
+    /// Train H-MAPPO (or MADDPG) on a scenario; writes config.toml, metrics.csv, checkpoint/ and
+    /// figures/ to --out.
     Train(TrainArgs),
     /// Evaluate checkpoints and baselines on the same seeded episodes; writes eval.json.
     Eval(EvalArgs),
+    /// Train and evaluate every (ε, seed, algo) point; writes sweep.csv and figures/sweep.
+    Sweep(SweepArgs),
     /// Print the link budget of one acoustic link as the environment computes it.
     Link(LinkArgs),
+}
+
+/// `hmappo sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Config file (TOML) of every point, e.g. configs/paper.toml.
+    #[arg(long, value_name = "FILE", required_unless_present = "collect")]
+    pub config: Option<PathBuf>,
+    /// Covertness parameters ε, comma-separated, each in (0, 1).
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        required_unless_present = "collect"
+    )]
+    pub epsilon: Vec<f64>,
+    /// Seeds, comma-separated [default: the config's train.seed].
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub seeds: Vec<u64>,
+    /// Learners, comma-separated: hmappo, maddpg.
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        default_value = "hmappo"
+    )]
+    pub algos: Vec<hrl::config::Algo>,
+    /// Training episodes per point [default: the config's train.episodes].
+    #[arg(long, value_name = "N")]
+    pub episodes: Option<usize>,
+    /// Evaluation episodes per point and method.
+    #[arg(long, value_name = "N", default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub eval_episodes: u64,
+    /// Seed of the evaluation episodes.
+    #[arg(long, value_name = "N", default_value_t = 12345)]
+    pub eval_seed: u64,
+    /// Baselines evaluated at the first learner's points, comma-separated: random, heuristic.
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic", value_parser = ["random", "heuristic"])]
+    pub baselines: Vec<String>,
+    /// Output folder: one run folder per point, sweep.csv, figures/ [default:
+    /// runs/sweep-<config name>].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Run only the points i with i mod N = I (0-based), e.g. 0/4 … 3/4 for a job array;
+    /// `--collect` merges them afterwards.
+    #[arg(long, value_name = "I/N", conflicts_with = "collect")]
+    pub shard: Option<Shard>,
+    /// Merge the finished points under DIR into DIR/sweep.csv and DIR/figures/sweep, training
+    /// nothing.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "epsilon"])]
+    pub collect: Option<PathBuf>,
+}
+
+/// A shard `I/N` of a sweep: the points whose index modulo N is I.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// This shard, 0-based.
+    pub index: usize,
+    /// Number of shards.
+    pub count: usize,
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let (i, n) = s
+            .split_once('/')
+            .ok_or_else(|| format!("`{s}` is not I/N (e.g. 0/4)"))?;
+        let parse = |x: &str| {
+            x.trim()
+                .parse::<usize>()
+                .map_err(|_| format!("`{s}` is not I/N (e.g. 0/4)"))
+        };
+        let (index, count) = (parse(i)?, parse(n)?);
+        if count == 0 || index >= count {
+            return Err(format!("`{s}`: need 0 <= I < N"));
+        }
+        Ok(Self { index, count })
+    }
 }
 
 /// `hmappo eval`.
@@ -56,13 +140,14 @@ pub struct TrainArgs {
     /// Config file (TOML): [scenario.*] and [train] tables, e.g. configs/paper.toml.
     #[arg(long, value_name = "FILE")]
     pub config: PathBuf,
-    /// Learner to train.
-    #[arg(long, value_name = "ALGO", default_value = "hmappo", value_parser = ["hmappo"])]
-    pub algo: String,
+    /// Learner to train: hmappo (the paper's method) or maddpg (the flat baseline)
+    /// [default: the config's train.algo, hmappo].
+    #[arg(long, value_name = "ALGO")]
+    pub algo: Option<hrl::config::Algo>,
     /// Seed of the run [default: the config's train.seed].
     #[arg(long, value_name = "N")]
     pub seed: Option<u64>,
-    /// Output folder [default: runs/<config name>-seed<N>].
+    /// Output folder [default: runs/<config name>-seed<N>; runs/<config name>-maddpg-seed<N> for maddpg].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Episodes to train [default: the config's train.episodes].

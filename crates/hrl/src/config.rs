@@ -5,12 +5,50 @@ use serde::{Deserialize, Serialize};
 
 use crate::backend::Backend;
 use crate::error::{HrlError, Result};
+use crate::maddpg::config::MaddpgConfig;
 use crate::ppo::PpoConfig;
+
+/// The learner a run trains.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Algo {
+    /// The paper's dual-timescale H-MAPPO (central AUV's PPO + AUVs' MAPPO).
+    #[default]
+    Hmappo,
+    /// The flat MADDPG baseline.
+    Maddpg,
+}
+
+impl Algo {
+    /// The name used in configs, checkpoints and evaluation tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algo::Hmappo => "hmappo",
+            Algo::Maddpg => "maddpg",
+        }
+    }
+}
+
+impl std::str::FromStr for Algo {
+    type Err = String;
+
+    fn from_str(s: &str) -> std::result::Result<Self, Self::Err> {
+        match s {
+            "hmappo" => Ok(Algo::Hmappo),
+            "maddpg" => Ok(Algo::Maddpg),
+            other => Err(format!(
+                "unknown algo `{other}` (expected hmappo or maddpg)"
+            )),
+        }
+    }
+}
 
 /// Everything the trainer needs besides the scenario.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrainConfig {
+    /// The learner.
+    pub algo: Algo,
     /// Episodes to train (Table II: 2000).
     pub episodes: usize,
     /// Seed of the run: networks, environments and sampling all derive from it.
@@ -39,11 +77,14 @@ pub struct TrainConfig {
     pub high: PpoConfig,
     /// MAPPO of the AUVs; its minibatch is Table II's batch size (AUV), 512 slices.
     pub low: PpoConfig,
+    /// The MADDPG baseline (used when `algo = "maddpg"`).
+    pub maddpg: MaddpgConfig,
 }
 
 impl Default for TrainConfig {
     fn default() -> Self {
         Self {
+            algo: Algo::Hmappo,
             episodes: 2000,
             seed: 1,
             num_envs: 8,
@@ -67,6 +108,7 @@ impl Default for TrainConfig {
                 entropy_coef: 0.0,
                 ..PpoConfig::default()
             },
+            maddpg: MaddpgConfig::default(),
         }
     }
 }
@@ -153,7 +195,8 @@ impl TrainConfig {
             return Err(bad("checkpoint_every", "must be >= 1".into()));
         }
         check_ppo("high", &self.high)?;
-        check_ppo("low", &self.low)
+        check_ppo("low", &self.low)?;
+        self.maddpg.validate()
     }
 }
 

@@ -3,34 +3,107 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario};
+use uwsim::{AuvAction, Env, Scenario};
 
 use crate::action::ACTION_DIM;
 use crate::baseline;
 use crate::error::Result;
 use crate::hmappo::Hmappo;
+use crate::maddpg::Maddpg;
 use crate::mappo::Mappo;
 use crate::seed::{Stream, derive};
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
-/// How the central AUV picks a team.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Selector {
-    /// The trained selector, greedy (each AUV joins when its probability exceeds ½).
-    Learned,
-    /// A uniformly random non-empty team.
-    Random,
-    /// The heuristic rule.
-    Heuristic,
+/// A method under evaluation: how a team is picked at the start of each slot and how the
+/// selected AUVs act each slice. Learned methods act deterministically.
+pub trait Method {
+    /// The team for the slot `env` is about to begin.
+    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Vec<bool>;
+    /// Every AUV's action for the next slice (AUVs outside the team are ignored by `env`).
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]);
 }
 
-/// How the selected AUVs act.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Controller {
-    /// The trained MAPPO actor's mean action.
-    Learned,
-    /// The heuristic rule.
-    Heuristic,
+/// H-MAPPO: the trained selector, greedy (each AUV joins when its probability exceeds ½), and
+/// the MAPPO actor's mean action.
+pub struct HmappoMethod<'a> {
+    agent: &'a Hmappo,
+    low: Mappo,
+}
+
+impl<'a> HmappoMethod<'a> {
+    /// Evaluates `agent`.
+    pub fn new(agent: &'a Hmappo) -> Self {
+        Self {
+            agent,
+            low: agent.low.clone(),
+        }
+    }
+}
+
+impl Method for HmappoMethod<'_> {
+    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Vec<bool> {
+        let picks = self.agent.select(env.high_observation(), 1, rng, true);
+        picks.into_iter().next().map(|p| p.0).unwrap_or_default()
+    }
+
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
+        let mean = self.low.act_mean(env.low_observations(), 1);
+        debug_assert_eq!(mean.len(), env.num_auvs() * ACTION_DIM);
+        for (n, act) in out.iter_mut().enumerate() {
+            *act = self
+                .agent
+                .map
+                .apply(&mean[n * ACTION_DIM..(n + 1) * ACTION_DIM]);
+        }
+    }
+}
+
+/// MADDPG without exploration noise: each AUV joins when its participation output is
+/// positive, then acts with its own actor.
+pub struct MaddpgMethod<'a>(pub &'a Maddpg);
+
+impl Method for MaddpgMethod<'_> {
+    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Vec<bool> {
+        let views = self.0.slot_views(env.high_observation());
+        let teams = self.0.teams(&views, 1, None);
+        teams.into_iter().next().map(|t| t.0).unwrap_or_default()
+    }
+
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
+        let raw = self
+            .0
+            .motions(env.low_observations(), env.selection(), 1, None);
+        for (n, act) in out.iter_mut().enumerate() {
+            *act = self.0.physical(&raw[n * ACTION_DIM..(n + 1) * ACTION_DIM]);
+        }
+    }
+}
+
+/// Random delegation: a uniformly random non-empty team, acting with another method's AUV
+/// policy (so that only the selection differs).
+pub struct RandomTeams<M>(pub M);
+
+impl<M: Method> Method for RandomTeams<M> {
+    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Vec<bool> {
+        baseline::random_selection(env.num_auvs(), rng)
+    }
+
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
+        self.0.actions(env, out)
+    }
+}
+
+/// The heuristic rule for both the team and the actions.
+pub struct Heuristic;
+
+impl Method for Heuristic {
+    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Vec<bool> {
+        baseline::heuristic_selection(env)
+    }
+
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
+        baseline::heuristic_actions(env, out)
+    }
 }
 
 /// One slot of a recorded episode.
@@ -48,12 +121,11 @@ pub struct SlotTrace {
     pub covert: Vec<bool>,
 }
 
-/// Plays `episodes` evaluation episodes (seeded from `seed`) with one method.
+/// Plays `episodes` evaluation episodes (seeded from `seed`) with one method; with `trace`,
+/// records every slot of the first episode.
 pub fn evaluate(
     scenario: &Scenario,
-    agent: Option<&Hmappo>,
-    selector: Selector,
-    controller: Controller,
+    method: &mut dyn Method,
     episodes: usize,
     seed: u64,
     mut trace: Option<&mut Vec<SlotTrace>>,
@@ -62,30 +134,16 @@ pub fn evaluate(
     let n = env.num_auvs();
     let mut stats = Vec::with_capacity(episodes);
     let mut actions = vec![AuvAction::default(); n];
-    let mut low = agent.map(|a| a.low.clone());
     for e in 0..episodes {
         env.reset(derive(seed, Stream::EvalEpisode, e as u64));
         let mut rng = ChaCha8Rng::seed_from_u64(derive(seed, Stream::EvalSampling, e as u64));
         let mut acc = EpisodeAccumulator::default();
         while !env.episode_done() {
-            let team = match (selector, agent) {
-                (Selector::Learned, Some(a)) => {
-                    a.select(env.high_observation(), 1, &mut rng, true)
-                        .remove(0)
-                        .0
-                }
-                (Selector::Random, _) => baseline::random_selection(n, &mut rng),
-                _ => baseline::heuristic_selection(&env),
-            };
+            let team = method.team(&env, &mut rng);
             env.begin_slot(&team)?;
             let mut slot = (e == 0).then(|| start_trace(&env));
             while env.in_slot() {
-                match (controller, agent, low.as_mut()) {
-                    (Controller::Learned, Some(a), Some(low)) => {
-                        learned_actions(a, low, &env, &mut actions)
-                    }
-                    _ => baseline::heuristic_actions(&env, &mut actions),
-                }
+                method.actions(&env, &mut actions);
                 let covert = env.step(&actions)?.info.covert;
                 if let Some(s) = slot.as_mut() {
                     s.positions
@@ -130,16 +188,6 @@ fn start_trace(env: &Env) -> SlotTrace {
     }
 }
 
-/// The MAPPO actor's mean action for every AUV of `env`, mapped to physical units.
-fn learned_actions(agent: &Hmappo, low: &mut Mappo, env: &Env, out: &mut [AuvAction]) {
-    let mean = low.act_mean(env.low_observations(), 1);
-    debug_assert_eq!(mean.len(), env.num_auvs() * ACTION_DIM);
-    debug_assert_eq!(env.low_observations().len(), env.num_auvs() * LOW_OBS_DIM);
-    for (n, act) in out.iter_mut().enumerate() {
-        *act = agent.map.apply(&mean[n * ACTION_DIM..(n + 1) * ACTION_DIM]);
-    }
-}
-
 /// Mean and half-width of the 95 % confidence interval (normal approximation, 1.96 σ/√n).
 pub fn mean_ci95(xs: &[f64]) -> (f64, f64) {
     let n = xs.len();
@@ -168,38 +216,11 @@ mod tests {
     #[test]
     fn methods_see_the_same_episodes() {
         let s = Scenario::default();
-        let a = evaluate(
-            &s,
-            None,
-            Selector::Heuristic,
-            Controller::Heuristic,
-            2,
-            9,
-            None,
-        )
-        .unwrap();
-        let b = evaluate(
-            &s,
-            None,
-            Selector::Heuristic,
-            Controller::Heuristic,
-            2,
-            9,
-            None,
-        )
-        .unwrap();
+        let a = evaluate(&s, &mut Heuristic, 2, 9, None).unwrap();
+        let b = evaluate(&s, &mut Heuristic, 2, 9, None).unwrap();
         assert_eq!(a, b);
         let mut trace = Vec::new();
-        let r = evaluate(
-            &s,
-            None,
-            Selector::Random,
-            Controller::Heuristic,
-            1,
-            9,
-            Some(&mut trace),
-        )
-        .unwrap();
+        let r = evaluate(&s, &mut RandomTeams(Heuristic), 1, 9, Some(&mut trace)).unwrap();
         assert_eq!(trace.len(), s.episode.slots_per_episode);
         assert!(r[0].completion_ratio > 0.5);
     }

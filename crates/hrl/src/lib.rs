@@ -2,8 +2,8 @@
 //!
 //! The learners of H-MAPPO: the central AUV's PPO over a Bernoulli selector (one decision per
 //! slot) and the AUVs' MAPPO with a shared Gaussian actor and a centralized critic (one decision
-//! per slice), trained together as in Algorithm 1 of the paper. The crate prints nothing; it
-//! returns plain statistics.
+//! per slice), trained together as in Algorithm 1 of the paper; and the flat MADDPG baseline.
+//! The crate prints nothing; it returns plain statistics.
 
 pub mod action;
 pub mod backend;
@@ -16,6 +16,8 @@ pub mod error;
 pub mod evaluate;
 pub mod gae;
 pub mod hmappo;
+pub mod learner;
+pub mod maddpg;
 pub mod mappo;
 pub mod nets;
 pub mod ppo;

@@ -49,6 +49,12 @@ impl Mlp {
         Self { layers }
     }
 
+    /// An MLP of the given layers (for tests that need chosen weights).
+    #[cfg(test)]
+    pub(crate) fn from_layers(layers: Vec<Linear>) -> Self {
+        Self { layers }
+    }
+
     /// Forward pass, `[batch, input] → [batch, output]`.
     pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
         let last = self.layers.len() - 1;

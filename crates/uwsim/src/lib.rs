@@ -29,5 +29,5 @@ pub mod task;
 
 pub use env::{AuvAction, AuvSlotRecord, Env, SliceInfo, SlotOutcome, StepResult};
 pub use error::{FieldIssue, Result, UwsimError};
-pub use observation::{LOW_OBS_DIM, high_obs_dim};
+pub use observation::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, high_obs_dim};
 pub use scenario::Scenario;

@@ -1,20 +1,24 @@
-//! `hmappo eval`: every checkpoint and baseline on the same seeded episodes.
+//! `hmappo eval`: every checkpoint and baseline on the same seeded episodes; `eval.json`, a
+//! table, and the radar and trajectories figures.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
-use hrl::checkpoint;
-use hrl::evaluate::{Controller, Selector, evaluate, mean_ci95};
-use hrl::hmappo::Hmappo;
+use hrl::checkpoint::{self, Agent};
+use hrl::evaluate::{
+    Heuristic, HmappoMethod, MaddpgMethod, Method, RandomTeams, SlotTrace, evaluate, mean_ci95,
+};
 use hrl::stats::EpisodeStats;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
+use uwsim::Scenario;
 
 use crate::args::EvalArgs;
+use crate::plot::{self, RadarMethod, World};
 use crate::settings::{InputError, Settings};
 
 /// A mean with the half-width of its 95 % confidence interval.
-#[derive(Debug, Clone, Copy, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
     /// Mean over episodes.
     pub mean: f64,
@@ -63,25 +67,124 @@ fn summarize(stats: &[EpisodeStats]) -> MethodMetrics {
         .collect()
 }
 
-/// Loads a checkpoint with the settings of the run it belongs to.
-fn load_run(ckpt: &Path) -> Result<(Settings, Hmappo)> {
+/// The four metrics of the paper's radar figure, with their axis labels.
+const RADAR_AXES: [(&str, &str); 4] = [
+    ("efficiency", "cooperation efficiency η"),
+    ("completion_ratio", "task completion ratio"),
+    ("covertness", "covertness"),
+    ("task_efficiency", "task efficiency (ς/kJ)"),
+];
+
+/// A trained learner with the settings of its run and its name in the tables.
+pub struct Run {
+    /// `hmappo`, `maddpg`, or with a suffix when several of one kind are compared.
+    pub name: String,
+    /// The run's settings (its `config.toml`).
+    pub settings: Settings,
+    /// The networks.
+    pub agent: Agent,
+}
+
+/// Loads a checkpoint with the settings of the run it belongs to (`config.toml` beside it).
+pub fn load_run(ckpt: &Path) -> Result<(Settings, Agent)> {
     let run = ckpt.parent().unwrap_or(Path::new("."));
     let cfg = run.join("config.toml");
     let settings = Settings::load(Some(&cfg))
         .with_context(|| format!("--checkpoint {}: the run's config", ckpt.display()))?;
-    let (agent, _) = checkpoint::load(ckpt, &settings.scenario, &settings.train)
+    let (agent, _) = checkpoint::load_agent(ckpt, &settings.scenario, &settings.train)
         .map_err(|e| InputError(format!("--checkpoint {}: {e}", ckpt.display())))?;
     Ok((settings, agent))
 }
 
+/// The evaluation method of a trained agent.
+fn learned(agent: &Agent) -> Box<dyn Method + '_> {
+    match agent {
+        Agent::Hmappo(a) => Box::new(HmappoMethod::new(a)),
+        Agent::Maddpg(a) => Box::new(MaddpgMethod(a)),
+    }
+}
+
+/// Random teams acting with the first H-MAPPO run's AUV policy (the first run's, if none).
+fn random_teams(runs: &[Run]) -> Box<dyn Method + '_> {
+    let run = runs
+        .iter()
+        .find(|r| matches!(r.agent, Agent::Hmappo(_)))
+        .unwrap_or(&runs[0]);
+    match &run.agent {
+        Agent::Hmappo(a) => Box::new(RandomTeams(HmappoMethod::new(a))),
+        Agent::Maddpg(a) => Box::new(RandomTeams(MaddpgMethod(a))),
+    }
+}
+
+/// Every run and baseline on the same `episodes` seeded from `seed`; the first run's first
+/// episode is recorded into `trace`.
+pub fn evaluate_all(
+    scenario: &Scenario,
+    runs: &[Run],
+    baselines: &[String],
+    episodes: usize,
+    seed: u64,
+    mut trace: Option<&mut Vec<SlotTrace>>,
+) -> Result<BTreeMap<String, MethodMetrics>> {
+    let mut methods = BTreeMap::new();
+    for (i, run) in runs.iter().enumerate() {
+        let t = if i == 0 { trace.as_deref_mut() } else { None };
+        let stats = evaluate(scenario, learned(&run.agent).as_mut(), episodes, seed, t)?;
+        methods.insert(run.name.clone(), summarize(&stats));
+    }
+    for b in baselines {
+        let mut method = match b.as_str() {
+            "random" => random_teams(runs),
+            _ => Box::new(Heuristic),
+        };
+        let stats = evaluate(scenario, method.as_mut(), episodes, seed, None)?;
+        methods.insert(b.clone(), summarize(&stats));
+    }
+    Ok(methods)
+}
+
+/// Names runs by their learner, numbered when one learner appears more than once.
+fn name_runs(loaded: Vec<(Settings, Agent)>) -> Vec<Run> {
+    let algo = |s: &Settings| s.train.algo.name();
+    let count = |name: &str| loaded.iter().filter(|(s, _)| algo(s) == name).count();
+    let counts: Vec<usize> = loaded.iter().map(|(s, _)| count(algo(s))).collect();
+    let mut seen = BTreeMap::<&str, usize>::new();
+    let mut runs = Vec::new();
+    for ((settings, agent), total) in loaded.iter().cloned().zip(counts) {
+        let base = algo(&settings);
+        let k = seen.entry(base).or_default();
+        *k += 1;
+        let name = if total > 1 {
+            format!("{base}_{k}")
+        } else {
+            base.to_string()
+        };
+        runs.push(Run {
+            name,
+            settings,
+            agent,
+        });
+    }
+    runs
+}
+
 /// Runs `hmappo eval`.
 pub fn run(args: &EvalArgs) -> Result<()> {
-    let runs: Vec<(Settings, Hmappo)> = args
+    let loaded: Vec<(Settings, Agent)> = args
         .checkpoint
         .iter()
         .map(|c| load_run(c))
         .collect::<Result<_>>()?;
-    let scenario = runs[0].0.scenario.clone();
+    let runs = name_runs(loaded);
+    let scenario = runs[0].settings.scenario.clone();
+    if let Some(i) = runs.iter().position(|r| r.settings.scenario != scenario) {
+        return Err(InputError(format!(
+            "--checkpoint {}: trained on another scenario than {}",
+            args.checkpoint[i].display(),
+            args.checkpoint[0].display()
+        ))
+        .into());
+    }
     let out = args.out.clone().unwrap_or_else(|| {
         args.checkpoint[0]
             .parent()
@@ -89,42 +192,15 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             .unwrap_or_else(|| PathBuf::from("."))
     });
     std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
-    let episodes = args.episodes as usize;
-    let mut methods = BTreeMap::new();
-    for (i, (settings, agent)) in runs.iter().enumerate() {
-        if settings.scenario != scenario {
-            return Err(InputError(format!(
-                "--checkpoint {}: trained on another scenario than {}",
-                args.checkpoint[i].display(),
-                args.checkpoint[0].display()
-            ))
-            .into());
-        }
-        let name = if runs.len() == 1 {
-            "hmappo".to_string()
-        } else {
-            format!("hmappo_{}", i + 1)
-        };
-        let stats = evaluate(
-            &scenario,
-            Some(agent),
-            Selector::Learned,
-            Controller::Learned,
-            episodes,
-            args.seed,
-            None,
-        )?;
-        methods.insert(name, summarize(&stats));
-    }
-    let first = &runs[0].1;
-    for b in &args.baselines {
-        let (sel, ctl) = match b.as_str() {
-            "random" => (Selector::Random, Controller::Learned),
-            _ => (Selector::Heuristic, Controller::Heuristic),
-        };
-        let stats = evaluate(&scenario, Some(first), sel, ctl, episodes, args.seed, None)?;
-        methods.insert(b.clone(), summarize(&stats));
-    }
+    let mut trace = Vec::new();
+    let methods = evaluate_all(
+        &scenario,
+        &runs,
+        &args.baselines,
+        args.episodes as usize,
+        args.seed,
+        Some(&mut trace),
+    )?;
     let doc = EvalDoc {
         episodes: args.episodes,
         seed: args.seed,
@@ -134,13 +210,49 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     let text = serde_json::to_string_pretty(&doc)?;
     std::fs::write(out.join("eval.json"), &text)
         .with_context(|| format!("cannot write {}", out.join("eval.json").display()))?;
+    draw_figures(&out, &doc, &scenario, &trace)?;
     if args.json {
         println!("{}", serde_json::to_string(&doc)?);
     } else {
         print!("{}", table(&doc));
-        eprintln!("wrote {}", out.join("eval.json").display());
+        eprintln!(
+            "wrote {} and {}",
+            out.join("eval.json").display(),
+            out.join("figures").display()
+        );
     }
     Ok(())
+}
+
+/// `figures/radar` (the four metrics of every method) and `figures/trajectories` (the first
+/// run's first episode).
+fn draw_figures(out: &Path, doc: &EvalDoc, scenario: &Scenario, trace: &[SlotTrace]) -> Result<()> {
+    let methods: Vec<RadarMethod> = doc
+        .methods
+        .iter()
+        .map(|(name, m)| RadarMethod {
+            name: name.clone(),
+            values: RADAR_AXES
+                .iter()
+                .map(|(k, _)| (m[k].mean, m[k].ci95))
+                .collect(),
+        })
+        .collect();
+    let labels: Vec<&str> = RADAR_AXES.iter().map(|(_, l)| *l).collect();
+    let title = format!(
+        "{} episodes, ε = {} (each axis scaled by its best method)",
+        doc.episodes, doc.epsilon
+    );
+    let figures = out.join("figures");
+    plot::radar(&figures.join("radar"), &title, &labels, &methods)?;
+    let g = &scenario.geometry;
+    let world = World {
+        box_min_m: g.box_min_m,
+        box_max_m: g.box_max_m,
+        eve_m: g.eavesdropper_m,
+        slice_s: scenario.episode.slice_s,
+    };
+    plot::trajectories(&figures.join("trajectories"), trace, &world)
 }
 
 fn table(doc: &EvalDoc) -> String {

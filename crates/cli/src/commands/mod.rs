@@ -2,6 +2,7 @@
 
 mod eval;
 mod link;
+mod sweep;
 mod train;
 
 use anyhow::Result;
@@ -13,6 +14,7 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Train(a) => train::run(&a),
         Command::Eval(a) => eval::run(&a),
+        Command::Sweep(a) => sweep::run(&a),
         Command::Link(a) => link::run(&a),
     }
 }

@@ -1,13 +1,14 @@
-//! `hmappo train`: trains H-MAPPO and writes the run folder.
+//! `hmappo train`: trains H-MAPPO or MADDPG and writes the run folder.
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, OnceLock};
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use hrl::checkpoint;
-use hrl::hmappo::Trainer;
+use hrl::config::Algo;
+use hrl::learner::{Learner, new_learner, resume_learner};
 
 use crate::args::TrainArgs;
 use crate::metrics::{self, MetricsWriter};
@@ -21,16 +22,30 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| default_out(&args.config, settings.train.seed));
+        .unwrap_or_else(|| default_out(&args.config, &settings));
     prepare_out(&out, args)?;
+    train_in(&out, &settings, args.resume).map(|_| ())
+}
+
+/// How a training run ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// All configured episodes are done.
+    Finished,
+    /// Ctrl-C: a checkpoint was saved; the run continues with `--resume`.
+    Interrupted,
+}
+
+/// Trains with `settings` in the run folder `out` (checked by the caller), from scratch or
+/// continuing its last checkpoint (`resume_run`).
+pub fn train_in(out: &Path, settings: &Settings, resume_run: bool) -> Result<Outcome> {
     let ckpt_dir = out.join("checkpoint");
-    let mut trainer = if args.resume {
-        resume(&ckpt_dir, &out, &settings)?
+    let mut trainer = if resume_run {
+        resume(&ckpt_dir, out, settings)?
     } else {
-        std::fs::create_dir_all(&out)
-            .with_context(|| format!("cannot create {}", out.display()))?;
+        std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
         let _ = std::fs::remove_file(out.join("metrics.csv"));
-        Trainer::new(settings.scenario.clone(), settings.train.clone())?
+        new_learner(&settings.scenario, &settings.train)?
     };
     std::fs::write(out.join("config.toml"), toml::to_string(&settings)?)
         .with_context(|| format!("cannot write {}", out.join("config.toml").display()))?;
@@ -44,14 +59,13 @@ pub fn run(args: &TrainArgs) -> Result<()> {
     while !trainer.finished() {
         if interrupted.load(Ordering::SeqCst) {
             let done = trainer.episodes_done();
-            let meta = checkpoint::meta_for(trainer.scenario(), trainer.config(), done);
-            checkpoint::save(&ckpt_dir, &trainer.agent, &meta)?;
+            trainer.save_checkpoint(&ckpt_dir)?;
             progress.finish(started.elapsed().as_secs_f64());
             eprintln!(
                 "interrupted: checkpoint at episode {done} saved in {}; continue with --resume",
                 ckpt_dir.display()
             );
-            return Ok(());
+            return Ok(Outcome::Interrupted);
         }
         let before = trainer.episodes_done();
         let stats = trainer.train_round().context("training stopped")?;
@@ -61,8 +75,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         progress.update(&stats);
         let done = trainer.episodes_done();
         if done / every > before / every || trainer.finished() {
-            let meta = checkpoint::meta_for(trainer.scenario(), trainer.config(), done);
-            checkpoint::save(&ckpt_dir, &trainer.agent, &meta)?;
+            trainer.save_checkpoint(&ckpt_dir)?;
         }
     }
     let wall = started.elapsed().as_secs_f64();
@@ -78,20 +91,25 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         "trained episodes {first_episode}..{total} in {wall:.1} s; run folder: {}",
         out.display()
     );
-    Ok(())
+    Ok(Outcome::Finished)
 }
 
-/// A flag raised by Ctrl-C (SIGINT): the loop then saves a checkpoint and stops cleanly between
-/// two rounds. If no handler can be installed, training runs without one.
+/// A flag raised by Ctrl-C (SIGINT), installed once per process: the loop then saves a
+/// checkpoint and stops cleanly between two rounds. If no handler can be installed, training
+/// runs without one.
 fn interrupt_flag() -> Arc<AtomicBool> {
-    let flag = Arc::new(AtomicBool::new(false));
-    let raised = flag.clone();
-    if ctrlc::set_handler(move || raised.store(true, Ordering::SeqCst)).is_err() {
-        eprintln!(
-            "warning: cannot catch Ctrl-C; an interrupted run resumes from its last checkpoint"
-        );
-    }
-    flag
+    static FLAG: OnceLock<Arc<AtomicBool>> = OnceLock::new();
+    FLAG.get_or_init(|| {
+        let flag = Arc::new(AtomicBool::new(false));
+        let raised = flag.clone();
+        if ctrlc::set_handler(move || raised.store(true, Ordering::SeqCst)).is_err() {
+            eprintln!(
+                "warning: cannot catch Ctrl-C; an interrupted run resumes from its last checkpoint"
+            );
+        }
+        flag
+    })
+    .clone()
 }
 
 /// The config with the command line's overrides applied, validated.
@@ -106,6 +124,9 @@ fn resolve_settings(args: &TrainArgs) -> Result<Settings> {
     if let Some(e) = args.epsilon {
         s.scenario.covert.epsilon = e;
     }
+    if let Some(algo) = args.algo {
+        s.train.algo = algo;
+    }
     if let Some(c) = args.checkpoint_every {
         s.train.checkpoint_every = c;
     }
@@ -113,9 +134,14 @@ fn resolve_settings(args: &TrainArgs) -> Result<Settings> {
     Ok(s)
 }
 
-fn default_out(config: &Path, seed: u64) -> PathBuf {
+/// `runs/<config name>-seed<N>` for H-MAPPO, `runs/<config name>-<algo>-seed<N>` otherwise.
+fn default_out(config: &Path, settings: &Settings) -> PathBuf {
     let stem = config.file_stem().and_then(|s| s.to_str()).unwrap_or("run");
-    PathBuf::from("runs").join(format!("{stem}-seed{seed}"))
+    let algo = match settings.train.algo {
+        Algo::Hmappo => String::new(),
+        other => format!("-{}", other.name()),
+    };
+    PathBuf::from("runs").join(format!("{stem}{algo}-seed{}", settings.train.seed))
 }
 
 /// Refuses an output path that cannot take this run, before any work starts.
@@ -150,8 +176,8 @@ fn prepare_out(out: &Path, args: &TrainArgs) -> Result<()> {
 
 /// Loads the last checkpoint of the run in `out`, checks it belongs to these settings, and drops
 /// the metrics rows written after it.
-fn resume(ckpt: &Path, out: &Path, settings: &Settings) -> Result<Trainer> {
-    let (agent, meta) = checkpoint::load(ckpt, &settings.scenario, &settings.train)?;
+fn resume(ckpt: &Path, out: &Path, settings: &Settings) -> Result<Box<dyn Learner>> {
+    let (learner, meta) = resume_learner(ckpt, &settings.scenario, &settings.train)?;
     let want = checkpoint::config_hash(&settings.scenario, &settings.train);
     if meta.config_hash != want {
         bail!(InputError(format!(
@@ -161,10 +187,5 @@ fn resume(ckpt: &Path, out: &Path, settings: &Settings) -> Result<Trainer> {
         )));
     }
     metrics::truncate_to(&out.join("metrics.csv"), meta.episodes_done)?;
-    Ok(Trainer::resume(
-        settings.scenario.clone(),
-        settings.train.clone(),
-        agent,
-        meta.episodes_done,
-    )?)
+    Ok(learner)
 }

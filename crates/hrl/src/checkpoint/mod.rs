@@ -1,9 +1,9 @@
-//! Checkpoints: both levels' networks, their optimizer states and value normalizers, and the
-//! metadata that ties them to a run, in one folder written atomically.
+//! Checkpoints: a learner's networks, optimizer states and whatever else it needs to continue
+//! exactly (value normalizers, replay buffers), and the metadata that ties them to a run, in one
+//! folder written atomically.
 //!
-//! Layout of `DIR/`: `meta.json`, `value_norms.json`, and for each of `high_actor`,
-//! `high_critic`, `low_actor`, `low_critic` a burnpack module record (`NAME.bpk`) and its Adam
-//! state (`NAME.adam.bpk`). A save writes a sibling `DIR.tmp`, syncs it, moves the old `DIR`
+//! Layout of `DIR/`: `meta.json`, then per learner ([`hmappo`], [`maddpg`]) a burnpack module
+//! record per network (`NAME.bpk`) and its Adam state (`NAME.adam.bpk`). A save writes a sibling `DIR.tmp`, syncs it, moves the old `DIR`
 //! aside to `DIR.old`, renames `DIR.tmp` to `DIR` and removes `DIR.old`. A process killed at any
 //! moment leaves either `DIR` or `DIR.old` complete; [`load`] falls back to `DIR.old`.
 
@@ -17,10 +17,13 @@ use serde::{Deserialize, Serialize};
 use uwsim::{LOW_OBS_DIM, Scenario, high_obs_dim};
 
 use crate::action::ACTION_DIM;
-use crate::config::TrainConfig;
+use crate::config::{Algo, TrainConfig};
 use crate::error::{HrlError, Result};
 use crate::hmappo::Hmappo;
-use crate::valuenorm::ValueNorm;
+use crate::maddpg::Maddpg;
+
+pub mod hmappo;
+pub mod maddpg;
 
 /// Version of the folder layout; bumped on incompatible changes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -31,7 +34,7 @@ pub const FORMAT_VERSION: u32 = 1;
 pub struct Meta {
     /// Layout version.
     pub format_version: u32,
-    /// The learner: `hmappo`.
+    /// The learner: `hmappo` or `maddpg`.
     pub algo: String,
     /// Episodes finished when it was written.
     pub episodes_done: usize,
@@ -51,13 +54,6 @@ pub struct Meta {
     pub actor_hidden: Vec<usize>,
     /// Critic hidden widths.
     pub critic_hidden: Vec<usize>,
-}
-
-#[derive(Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ValueNorms {
-    high: ValueNorm,
-    low: ValueNorm,
 }
 
 /// FNV-1a, 64 bits: a stable hash of bytes (unlike `std`'s, it never changes between builds).
@@ -82,7 +78,7 @@ pub fn meta_for(scenario: &Scenario, cfg: &TrainConfig, episodes_done: usize) ->
     let n = scenario.fleet.num_auvs;
     Meta {
         format_version: FORMAT_VERSION,
-        algo: "hmappo".into(),
+        algo: cfg.algo.name().into(),
         episodes_done,
         seed: cfg.seed,
         config_hash: config_hash(scenario, cfg),
@@ -111,15 +107,17 @@ fn sibling(dir: &Path, suffix: &str) -> PathBuf {
     dir.with_file_name(name)
 }
 
-/// Writes `agent` with `meta` to `dir` atomically (see the module documentation).
-pub fn save(dir: &Path, agent: &Hmappo, meta: &Meta) -> Result<()> {
+/// Writes a checkpoint with `meta` to `dir` atomically (see the module documentation); `write`
+/// fills the temporary folder with the learner's files.
+fn save_with(dir: &Path, meta: &Meta, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
     let tmp = sibling(dir, ".tmp");
     let old = sibling(dir, ".old");
     if tmp.exists() {
         fs::remove_dir_all(&tmp).map_err(|e| err(&tmp, format!("cannot clear: {e}")))?;
     }
     fs::create_dir_all(&tmp).map_err(|e| err(&tmp, format!("cannot create: {e}")))?;
-    write_contents(&tmp, agent, meta)?;
+    write_json(&tmp, "meta.json", meta)?;
+    write(&tmp)?;
     sync_dir(&tmp)?;
     if dir.exists() {
         if old.exists() {
@@ -137,55 +135,35 @@ pub fn save(dir: &Path, agent: &Hmappo, meta: &Meta) -> Result<()> {
     Ok(())
 }
 
-fn write_contents(tmp: &Path, agent: &Hmappo, meta: &Meta) -> Result<()> {
-    let write_json = |name: &str, text: String| {
-        let p = tmp.join(name);
-        fs::write(&p, text).map_err(|e| err(&p, format!("cannot write: {e}")))
-    };
-    write_json(
-        "meta.json",
-        serde_json::to_string_pretty(meta).map_err(|e| err(tmp, e.to_string()))?,
-    )?;
-    let norms = ValueNorms {
-        high: agent.high.value_norm.clone(),
-        low: agent.low.ac.value_norm.clone(),
-    };
-    write_json(
-        "value_norms.json",
-        serde_json::to_string_pretty(&norms).map_err(|e| err(tmp, e.to_string()))?,
-    )?;
-    save_module(
-        tmp,
-        "high_actor",
-        agent.high.actor.clone(),
-        &agent.high.actor_opt,
-    )?;
-    save_module(
-        tmp,
-        "high_critic",
-        agent.high.critic.clone(),
-        &agent.high.critic_opt,
-    )?;
-    save_module(
-        tmp,
-        "low_actor",
-        agent.low.ac.actor.clone(),
-        &agent.low.ac.actor_opt,
-    )?;
-    save_module(
-        tmp,
-        "low_critic",
-        agent.low.ac.critic.clone(),
-        &agent.low.ac.critic_opt,
-    )
+/// Writes `value` as pretty JSON to `dir/name`.
+fn write_json(dir: &Path, name: &str, value: &impl Serialize) -> Result<()> {
+    let p = dir.join(name);
+    let text = serde_json::to_string_pretty(value).map_err(|e| err(&p, e.to_string()))?;
+    fs::write(&p, text).map_err(|e| err(&p, format!("cannot write: {e}")))
 }
 
-fn save_module<M: Module>(dir: &Path, name: &str, module: M, opt: &ModuleOptimizer) -> Result<()> {
+/// Reads `dir/name` as JSON.
+fn read_json<T: serde::de::DeserializeOwned>(dir: &Path, name: &str) -> Result<T> {
+    let p = dir.join(name);
+    let text = fs::read_to_string(&p).map_err(|e| err(&p, format!("cannot read: {e}")))?;
+    serde_json::from_str(&text).map_err(|e| err(&p, format!("corrupted: {e}")))
+}
+
+/// Writes `module` to `dir/NAME.bpk` and, when given, its optimizer to `dir/NAME.adam.bpk`.
+fn save_module<M: Module>(
+    dir: &Path,
+    name: &str,
+    module: M,
+    opt: Option<&ModuleOptimizer>,
+) -> Result<()> {
     let p = dir.join(format!("{name}.bpk"));
     module
         .into_record()
         .save(&p)
         .map_err(|e| err(&p, format!("cannot write: {e}")))?;
+    let Some(opt) = opt else {
+        return Ok(());
+    };
     let p = dir.join(format!("{name}.adam.bpk"));
     opt.save(&p)
         .map_err(|e| err(&p, format!("cannot write: {e}")))
@@ -233,9 +211,9 @@ fn resolve(dir: &Path) -> Result<PathBuf> {
     Err(err(dir, "no checkpoint here (meta.json missing)"))
 }
 
-/// Loads the checkpoint in `dir` into networks built for `scenario` and `cfg`, after checking
-/// that its shapes fit. Returns the agent and the episodes it had finished.
-pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Hmappo, Meta)> {
+/// Reads the metadata in `dir` and checks that the checkpoint fits `scenario` and `cfg` (the
+/// learner and every shape); returns the metadata and the folder actually used.
+fn checked_meta(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Meta, PathBuf)> {
     let (meta, dir) = read_meta(dir)?;
     let want = meta_for(scenario, cfg, meta.episodes_done);
     let fits = [
@@ -251,44 +229,58 @@ pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Hmapp
         return Err(err(
             &dir,
             format!(
-                "trained for another scenario or network: {field} differs (checkpoint {meta:?}, config {want:?})"
+                "trained for another learner, scenario or network: {field} differs (checkpoint {meta:?}, config {want:?})"
             ),
         ));
     }
-    let mut agent = Hmappo::new(scenario, cfg);
-    let p = dir.join("value_norms.json");
-    let text = fs::read_to_string(&p).map_err(|e| err(&p, format!("cannot read: {e}")))?;
-    let norms: ValueNorms =
-        serde_json::from_str(&text).map_err(|e| err(&p, format!("corrupted: {e}")))?;
-    agent.high.value_norm = norms.high;
-    agent.low.ac.value_norm = norms.low;
-    let h = &mut agent.high;
-    (h.actor, h.actor_opt) = load_module(&dir, "high_actor", h.actor.clone(), h.actor_opt.clone())?;
-    (h.critic, h.critic_opt) =
-        load_module(&dir, "high_critic", h.critic.clone(), h.critic_opt.clone())?;
-    h.sync_inference();
-    let l = &mut agent.low.ac;
-    (l.actor, l.actor_opt) = load_module(&dir, "low_actor", l.actor.clone(), l.actor_opt.clone())?;
-    (l.critic, l.critic_opt) =
-        load_module(&dir, "low_critic", l.critic.clone(), l.critic_opt.clone())?;
-    l.sync_inference();
-    Ok((agent, meta))
+    Ok((meta, dir))
 }
 
-fn load_module<M: Module>(
+/// A trained learner, of either kind.
+#[derive(Clone)]
+pub enum Agent {
+    /// H-MAPPO's two levels.
+    Hmappo(Box<Hmappo>),
+    /// MADDPG's two decision levels.
+    Maddpg(Box<Maddpg>),
+}
+
+/// Loads the networks of the checkpoint in `dir`, of the learner `cfg.algo` names, after
+/// checking that it fits `scenario` and `cfg` (for evaluation: optimizer states load too, replay
+/// buffers do not).
+pub fn load_agent(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Agent, Meta)> {
+    Ok(match cfg.algo {
+        Algo::Hmappo => {
+            let (a, m) = hmappo::load(dir, scenario, cfg)?;
+            (Agent::Hmappo(Box::new(a)), m)
+        }
+        Algo::Maddpg => {
+            let (a, m) = maddpg::load(dir, scenario, cfg)?;
+            (Agent::Maddpg(Box::new(a)), m)
+        }
+    })
+}
+
+/// Loads `dir/NAME.bpk` into `module` and, when given, `dir/NAME.adam.bpk` into `opt`.
+fn load_network<M: Module>(
     dir: &Path,
     name: &str,
-    module: M,
-    opt: ModuleOptimizer,
-) -> Result<(M, ModuleOptimizer)> {
+    module: &mut M,
+    opt: Option<&mut ModuleOptimizer>,
+) -> Result<()> {
     let p = dir.join(format!("{name}.bpk"));
     let record = ModuleRecord::load(&p).map_err(|e| err(&p, format!("cannot read: {e}")))?;
-    let module = module
+    *module = module
+        .clone()
         .try_load_record(record)
         .map_err(|e| err(&p, format!("does not fit: {e}")))?;
+    let Some(opt) = opt else {
+        return Ok(());
+    };
     let p = dir.join(format!("{name}.adam.bpk"));
-    let opt = opt
+    *opt = opt
+        .clone()
         .load(&p)
         .map_err(|e| err(&p, format!("cannot read optimizer state: {e}")))?;
-    Ok((module, opt))
+    Ok(())
 }

@@ -1,0 +1,387 @@
+//! `hmappo sweep`: trains and evaluates every (ε, seed, learner) point in its own run folder,
+//! writes each point's evaluation to `point.json`, and merges the finished points into
+//! `sweep.csv` and `figures/sweep.{png,svg}`. A rerun skips finished points and resumes an
+//! interrupted one; `--shard I/N` runs a subset and `--collect DIR` merges afterwards.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result};
+use hrl::config::Algo;
+use serde::{Deserialize, Serialize};
+
+use super::eval::{Estimate, MethodMetrics, Run, evaluate_all, load_run};
+use super::train::{Outcome, train_in};
+use crate::args::SweepArgs;
+use crate::plot::{self, SweepSeries};
+use crate::settings::{InputError, Settings};
+
+/// One point of the sweep and its evaluation (`point.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointDoc {
+    /// ε of the point.
+    pub epsilon: f64,
+    /// Training seed.
+    pub seed: u64,
+    /// The learner trained.
+    pub algo: Algo,
+    /// Training episodes.
+    pub episodes: usize,
+    /// Evaluation episodes per method.
+    pub eval_episodes: u64,
+    /// Seed of the evaluation episodes.
+    pub eval_seed: u64,
+    /// Metrics per method: the learner and the baselines.
+    pub methods: BTreeMap<String, BTreeMap<String, Estimate>>,
+}
+
+/// What identifies a point.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Point {
+    epsilon: f64,
+    seed: u64,
+    algo: Algo,
+    /// Whether the baselines are evaluated here (the first learner's points).
+    baselines: bool,
+}
+
+impl Point {
+    fn folder(&self) -> String {
+        format!("eps{}-seed{}-{}", self.epsilon, self.seed, self.algo.name())
+    }
+}
+
+/// Runs `hmappo sweep`.
+pub fn run(args: &SweepArgs) -> Result<()> {
+    if let Some(dir) = &args.collect {
+        return collect(dir);
+    }
+    let config = args
+        .config
+        .as_deref()
+        .ok_or_else(|| InputError("--config: required".into()))?;
+    let base = Settings::load(Some(config))?;
+    let points = points(args, &base)?;
+    let out = args.out.clone().unwrap_or_else(|| {
+        let stem = config
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("sweep");
+        PathBuf::from("runs").join(format!("sweep-{stem}"))
+    });
+    if out.exists() && !out.is_dir() {
+        return Err(InputError(format!(
+            "--out {}: exists and is not a folder",
+            out.display()
+        ))
+        .into());
+    }
+    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    let (index, count) = args.shard.map_or((0, 1), |s| (s.index, s.count));
+    let mine: Vec<(usize, Point)> = points
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|(i, _)| i % count == index)
+        .collect();
+    for (k, (i, p)) in mine.iter().enumerate() {
+        eprintln!(
+            "point {}/{} (#{i} of {}): epsilon {}, seed {}, {}",
+            k + 1,
+            mine.len(),
+            points.len(),
+            p.epsilon,
+            p.seed,
+            p.algo.name()
+        );
+        if run_point(&out, &base, args, p)? == Outcome::Interrupted {
+            eprintln!("sweep interrupted; rerun the same command to continue");
+            return Ok(());
+        }
+    }
+    if args.shard.is_none() {
+        collect(&out)?;
+    } else {
+        eprintln!(
+            "shard done; merge all shards with: hmappo sweep --collect {}",
+            out.display()
+        );
+    }
+    Ok(())
+}
+
+/// Every point of the sweep, ε outermost, then the seed, then the learner.
+fn points(args: &SweepArgs, base: &Settings) -> Result<Vec<Point>> {
+    if let Some(e) = args
+        .epsilon
+        .iter()
+        .find(|e| !(e.is_finite() && **e > 0.0 && **e < 1.0))
+    {
+        return Err(InputError(format!("--epsilon: {e} is not in (0, 1)")).into());
+    }
+    let seeds = if args.seeds.is_empty() {
+        vec![base.train.seed]
+    } else {
+        args.seeds.clone()
+    };
+    let mut out = Vec::new();
+    for &epsilon in &args.epsilon {
+        for &seed in &seeds {
+            for (j, &algo) in args.algos.iter().enumerate() {
+                out.push(Point {
+                    epsilon,
+                    seed,
+                    algo,
+                    baselines: j == 0,
+                });
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The settings of one point.
+fn point_settings(base: &Settings, args: &SweepArgs, p: &Point) -> Result<Settings> {
+    let mut s = base.clone();
+    s.scenario.covert.epsilon = p.epsilon;
+    s.train.seed = p.seed;
+    s.train.algo = p.algo;
+    if let Some(e) = args.episodes {
+        s.train.episodes = e;
+    }
+    s.validate("sweep point")?;
+    Ok(s)
+}
+
+/// Trains (or resumes) and evaluates one point unless its `point.json` says it is done.
+fn run_point(out: &Path, base: &Settings, args: &SweepArgs, p: &Point) -> Result<Outcome> {
+    let settings = point_settings(base, args, p)?;
+    let dir = out.join(p.folder());
+    let doc_path = dir.join("point.json");
+    if let Some(doc) = read_point(&doc_path)? {
+        let same = doc.episodes == settings.train.episodes
+            && doc.eval_episodes == args.eval_episodes
+            && doc.eval_seed == args.eval_seed;
+        if same {
+            eprintln!("  finished earlier: {}", doc_path.display());
+            return Ok(Outcome::Finished);
+        }
+        return Err(InputError(format!(
+            "{}: this point was run with other episodes or evaluation settings; use another --out",
+            doc_path.display()
+        ))
+        .into());
+    }
+    let resume = dir.join("checkpoint").exists();
+    if train_in(&dir, &settings, resume)? == Outcome::Interrupted {
+        return Ok(Outcome::Interrupted);
+    }
+    let (settings, agent) = load_run(&dir.join("checkpoint"))?;
+    let runs = [Run {
+        name: p.algo.name().to_string(),
+        settings,
+        agent,
+    }];
+    let baselines = if p.baselines {
+        args.baselines.clone()
+    } else {
+        Vec::new()
+    };
+    let methods = evaluate_all(
+        &runs[0].settings.scenario,
+        &runs,
+        &baselines,
+        args.eval_episodes as usize,
+        args.eval_seed,
+        None,
+    )?;
+    let doc = PointDoc {
+        epsilon: p.epsilon,
+        seed: p.seed,
+        algo: p.algo,
+        episodes: runs[0].settings.train.episodes,
+        eval_episodes: args.eval_episodes,
+        eval_seed: args.eval_seed,
+        methods: methods
+            .into_iter()
+            .map(|(k, v)| (k, to_owned_keys(v)))
+            .collect(),
+    };
+    let tmp = dir.join("point.json.tmp");
+    std::fs::write(&tmp, serde_json::to_string_pretty(&doc)?)
+        .with_context(|| format!("cannot write {}", tmp.display()))?;
+    std::fs::rename(&tmp, &doc_path)
+        .with_context(|| format!("cannot write {}", doc_path.display()))?;
+    Ok(Outcome::Finished)
+}
+
+fn to_owned_keys(m: MethodMetrics) -> BTreeMap<String, Estimate> {
+    m.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
+}
+
+fn read_point(path: &Path) -> Result<Option<PointDoc>> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let doc = serde_json::from_str(&text)
+        .map_err(|e| InputError(format!("{}: not a sweep point: {e}", path.display())))?;
+    Ok(Some(doc))
+}
+
+/// The columns of `sweep.csv` after epsilon, seed, algo and method: each metric's mean and
+/// 95 % half-width.
+const METRICS: [&str; 8] = [
+    "efficiency",
+    "completion_ratio",
+    "covertness",
+    "task_efficiency",
+    "coverage",
+    "task_time_s",
+    "energy_j",
+    "selected_mean",
+];
+
+/// Reads every `*/point.json` under `dir` (sorted by ε, seed, learner).
+fn finished_points(dir: &Path) -> Result<Vec<PointDoc>> {
+    let entries = std::fs::read_dir(dir)
+        .map_err(|e| InputError(format!("--collect {}: {e}", dir.display())))?;
+    let mut docs = Vec::new();
+    for entry in entries.flatten() {
+        if let Some(doc) = read_point(&entry.path().join("point.json"))? {
+            docs.push(doc);
+        }
+    }
+    docs.sort_by(|a, b| {
+        (a.epsilon, a.seed, a.algo.name())
+            .partial_cmp(&(b.epsilon, b.seed, b.algo.name()))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    Ok(docs)
+}
+
+/// Writes `dir/sweep.csv` and `dir/figures/sweep.{png,svg}` from the finished points.
+fn collect(dir: &Path) -> Result<()> {
+    let docs = finished_points(dir)?;
+    if docs.is_empty() {
+        return Err(InputError(format!("{}: no finished sweep points", dir.display())).into());
+    }
+    let mut csv = String::from("epsilon,seed,algo,method");
+    for m in METRICS {
+        csv += &format!(",{m},{m}_ci95");
+    }
+    csv += "\n";
+    for d in &docs {
+        for (method, metrics) in &d.methods {
+            csv += &format!("{},{},{},{method}", d.epsilon, d.seed, d.algo.name());
+            for m in METRICS {
+                let e = metrics.get(m).copied().unwrap_or(Estimate {
+                    mean: f64::NAN,
+                    ci95: f64::NAN,
+                });
+                csv += &format!(",{},{}", e.mean, e.ci95);
+            }
+            csv += "\n";
+        }
+    }
+    let path = dir.join("sweep.csv");
+    std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
+    let series = |metric: &str| over_seeds(&docs, metric);
+    plot::sweep(
+        &dir.join("figures").join("sweep"),
+        &series("efficiency"),
+        &series("covertness"),
+    )?;
+    eprintln!(
+        "{} points: wrote {} and {}",
+        docs.len(),
+        path.display(),
+        dir.join("figures").display()
+    );
+    Ok(())
+}
+
+/// Per method and ε, the mean of the points' means over seeds with a Student-t 95 % interval.
+fn over_seeds(docs: &[PointDoc], metric: &str) -> Vec<SweepSeries> {
+    let mut by_method: BTreeMap<&str, BTreeMap<u64, (f64, Vec<f64>)>> = BTreeMap::new();
+    for d in docs {
+        for (method, metrics) in &d.methods {
+            if let Some(e) = metrics.get(metric) {
+                let entry = by_method
+                    .entry(method)
+                    .or_default()
+                    .entry(d.epsilon.to_bits())
+                    .or_insert((d.epsilon, Vec::new()));
+                entry.1.push(e.mean);
+            }
+        }
+    }
+    by_method
+        .into_iter()
+        .map(|(name, points)| {
+            let mut pts: Vec<(f64, f64, f64)> = points
+                .into_values()
+                .map(|(eps, xs)| {
+                    let (m, h) = mean_ci95_t(&xs);
+                    (eps, m, h)
+                })
+                .collect();
+            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            SweepSeries {
+                name: name.to_string(),
+                points: pts,
+            }
+        })
+        .collect()
+}
+
+/// Mean and 95 % half-width t₀.₉₇₅(n−1)·s/√n (0 for one sample): with a handful of seeds the
+/// normal 1.96 would understate the interval.
+pub fn mean_ci95_t(xs: &[f64]) -> (f64, f64) {
+    // t quantiles 0.975 for 1..=10 degrees of freedom; 1.96 beyond 30.
+    const T: [f64; 10] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+    ];
+    let n = xs.len();
+    if n == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mean = xs.iter().sum::<f64>() / n as f64;
+    if n < 2 {
+        return (mean, 0.0);
+    }
+    let sd = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
+    let df = n - 1;
+    let t = match df {
+        1..=10 => T[df - 1],
+        11..=30 => 2.228 - (df - 10) as f64 * (2.228 - 2.042) / 20.0,
+        _ => 1.96,
+    };
+    (mean, t * sd / (n as f64).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn t_interval_of_known_samples() {
+        // s = 1, n = 3: 4.303 / √3 = 2.484339
+        let (m, h) = mean_ci95_t(&[1.0, 2.0, 3.0]);
+        assert!((m - 2.0).abs() < 1e-12 && (h - 2.484_339).abs() < 1e-6);
+        assert_eq!(mean_ci95_t(&[5.0]), (5.0, 0.0));
+    }
+
+    #[test]
+    fn folders_name_the_point() {
+        let p = Point {
+            epsilon: 0.05,
+            seed: 2,
+            algo: Algo::Maddpg,
+            baselines: false,
+        };
+        assert_eq!(p.folder(), "eps0.05-seed2-maddpg");
+    }
+}

@@ -1,0 +1,96 @@
+//! The paper's figures, as PNG and SVG: labelled axes with units, legends, one colour per method
+//! everywhere. The PNG text uses the bundled DejaVu Sans font (a fresh machine may have none).
+
+use std::path::Path;
+
+mod convergence;
+mod radar;
+mod sweep;
+mod trajectories;
+
+pub use convergence::convergence;
+pub use radar::{RadarMethod, radar};
+use std::sync::Once;
+pub use sweep::{SweepSeries, sweep};
+pub use trajectories::{World, trajectories};
+
+use anyhow::{Result, anyhow};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// The bundled font (DejaVu Sans; licence in `crates/cli/assets/DejaVuSans-LICENSE.txt`).
+static FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+static REGISTER: Once = Once::new();
+
+/// The font family every figure uses.
+pub const FAMILY: &str = "sans-serif";
+
+fn register_font() {
+    REGISTER.call_once(|| {
+        // The bytes are a valid TrueType font, checked by the plot tests.
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
+    });
+}
+
+/// The colour of a method, the same in every figure.
+pub fn method_colour(name: &str) -> RGBColor {
+    match name {
+        n if n.starts_with("hmappo") => RGBColor(0, 114, 178),
+        "maddpg" => RGBColor(213, 94, 0),
+        "random" => RGBColor(128, 128, 128),
+        "heuristic" => RGBColor(0, 158, 115),
+        _ => RGBColor(204, 121, 167),
+    }
+}
+
+/// The range of `ys` padded by 5 % (0..1 when empty).
+pub fn range(ys: &[f64]) -> (f64, f64) {
+    let lo = ys.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !lo.is_finite() || !hi.is_finite() {
+        return (0.0, 1.0);
+    }
+    let pad = ((hi - lo) * 0.05).max(1e-9);
+    (lo - pad, hi + pad)
+}
+
+/// Writes `stem.png` and `stem.svg` of `size` pixels, drawn by one closure per backend
+/// (closures cannot be generic).
+pub fn both_with(
+    stem: &Path,
+    size: (u32, u32),
+    png: impl Fn(&DrawingArea<BitMapBackend<'_>, Shift>) -> Result<()>,
+    svg: impl Fn(&DrawingArea<SVGBackend<'_>, Shift>) -> Result<()>,
+) -> Result<()> {
+    register_font();
+    if let Some(dir) = stem.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    let png_path = stem.with_extension("png");
+    {
+        let root = BitMapBackend::new(&png_path, size).into_drawing_area();
+        root.fill(&WHITE)
+            .map_err(|e| anyhow!("{}: {e}", png_path.display()))?;
+        png(&root)?;
+        root.present()
+            .map_err(|e| anyhow!("{}: {e}", png_path.display()))?;
+    }
+    let svg_path = stem.with_extension("svg");
+    let root = SVGBackend::new(&svg_path, size).into_drawing_area();
+    root.fill(&WHITE)
+        .map_err(|e| anyhow!("{}: {e}", svg_path.display()))?;
+    svg(&root)?;
+    root.present()
+        .map_err(|e| anyhow!("{}: {e}", svg_path.display()))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bundled_font_is_valid() {
+        assert!(plotters::style::register_font("test-font", FontStyle::Normal, FONT).is_ok());
+    }
+}

@@ -1,0 +1,130 @@
+//! MADDPG's checkpoint files: for each group (`slot`, `slice`) and agent `i`, the networks
+//! `G_actor_i` and `G_critic_i` with their Adam states and the targets `G_target_actor_i` and
+//! `G_target_critic_i`; and the two replay buffers `slot_replay.bin` and `slice_replay.bin`.
+
+use std::path::Path;
+
+use uwsim::Scenario;
+
+use super::{Meta, checked_meta, err, load_network, save_module, save_with};
+use crate::config::TrainConfig;
+use crate::error::Result;
+use crate::maddpg::Maddpg;
+use crate::maddpg::group::AgentGroup;
+use crate::maddpg::replay::ReplayBuffer;
+
+/// Writes `agent` and its replay buffers (slot, slice) with `meta` to `dir` atomically.
+pub fn save(
+    dir: &Path,
+    agent: &Maddpg,
+    buffers: (&ReplayBuffer, &ReplayBuffer),
+    meta: &Meta,
+) -> Result<()> {
+    save_with(dir, meta, |tmp| {
+        save_group(tmp, "slot", &agent.slot)?;
+        save_group(tmp, "slice", &agent.slice)?;
+        for (name, buf) in [("slot", buffers.0), ("slice", buffers.1)] {
+            let p = tmp.join(format!("{name}_replay.bin"));
+            buf.save(&p)
+                .map_err(|e| err(&p, format!("cannot write: {e}")))?;
+        }
+        Ok(())
+    })
+}
+
+fn save_group(dir: &Path, name: &str, g: &AgentGroup) -> Result<()> {
+    for i in 0..g.actors.len() {
+        save_module(
+            dir,
+            &format!("{name}_actor_{i}"),
+            g.actors[i].clone(),
+            Some(&g.actor_opts[i]),
+        )?;
+        save_module(
+            dir,
+            &format!("{name}_critic_{i}"),
+            g.critics[i].clone(),
+            Some(&g.critic_opts[i]),
+        )?;
+        save_module(
+            dir,
+            &format!("{name}_target_actor_{i}"),
+            g.target_actors[i].clone(),
+            None,
+        )?;
+        save_module(
+            dir,
+            &format!("{name}_target_critic_{i}"),
+            g.target_critics[i].clone(),
+            None,
+        )?;
+    }
+    Ok(())
+}
+
+fn load_group(dir: &Path, name: &str, g: &mut AgentGroup) -> Result<()> {
+    for i in 0..g.actors.len() {
+        load_network(
+            dir,
+            &format!("{name}_actor_{i}"),
+            &mut g.actors[i],
+            Some(&mut g.actor_opts[i]),
+        )?;
+        load_network(
+            dir,
+            &format!("{name}_critic_{i}"),
+            &mut g.critics[i],
+            Some(&mut g.critic_opts[i]),
+        )?;
+        load_network(
+            dir,
+            &format!("{name}_target_actor_{i}"),
+            &mut g.target_actors[i],
+            None,
+        )?;
+        load_network(
+            dir,
+            &format!("{name}_target_critic_{i}"),
+            &mut g.target_critics[i],
+            None,
+        )?;
+    }
+    g.sync_inference();
+    Ok(())
+}
+
+/// Loads the networks of the checkpoint in `dir` (built for `scenario` and `cfg`, shapes
+/// checked). Returns the agent and the checkpoint's metadata.
+pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Maddpg, Meta)> {
+    let (meta, dir) = checked_meta(dir, scenario, cfg)?;
+    let mut agent = Maddpg::new(scenario, cfg);
+    load_group(&dir, "slot", &mut agent.slot)?;
+    load_group(&dir, "slice", &mut agent.slice)?;
+    Ok((agent, meta))
+}
+
+/// Loads the replay buffers (slot, slice) of the checkpoint in `dir`, checked against `agent`'s
+/// shapes and `cfg`'s capacities.
+pub fn load_buffers(
+    dir: &Path,
+    agent: &Maddpg,
+    cfg: &TrainConfig,
+) -> Result<(ReplayBuffer, ReplayBuffer)> {
+    let (_, dir) = super::read_meta(dir)?;
+    let one = |name: &str, shape, capacity| {
+        let p = dir.join(format!("{name}_replay.bin"));
+        ReplayBuffer::load(&p, shape, capacity).map_err(|e| err(&p, e))
+    };
+    Ok((
+        one(
+            "slot",
+            agent.slot.shape().transition,
+            cfg.maddpg.buffer_slots,
+        )?,
+        one(
+            "slice",
+            agent.slice.shape().transition,
+            cfg.maddpg.buffer_slices,
+        )?,
+    ))
+}

@@ -1,0 +1,90 @@
+//! What a training command drives, whichever learner it trains: rounds of episodes, progress,
+//! and checkpoints that a later run resumes from exactly.
+
+use std::path::Path;
+
+use uwsim::Scenario;
+
+use crate::checkpoint::{self, Meta};
+use crate::config::{Algo, TrainConfig};
+use crate::error::Result;
+use crate::hmappo::Trainer;
+use crate::maddpg::trainer::MaddpgTrainer;
+use crate::stats::EpisodeStats;
+
+/// A learner in training.
+pub trait Learner {
+    /// Runs one round of episodes with its updates; one statistics row per episode, in order.
+    fn train_round(&mut self) -> Result<Vec<EpisodeStats>>;
+    /// Episodes finished so far.
+    fn episodes_done(&self) -> usize;
+    /// Whether the configured number of episodes is done.
+    fn finished(&self) -> bool;
+    /// Writes a checkpoint of everything needed to continue exactly to `dir`, atomically.
+    fn save_checkpoint(&self, dir: &Path) -> Result<()>;
+}
+
+impl Learner for Trainer {
+    fn train_round(&mut self) -> Result<Vec<EpisodeStats>> {
+        Trainer::train_round(self)
+    }
+    fn episodes_done(&self) -> usize {
+        Trainer::episodes_done(self)
+    }
+    fn finished(&self) -> bool {
+        Trainer::finished(self)
+    }
+    fn save_checkpoint(&self, dir: &Path) -> Result<()> {
+        let meta = checkpoint::meta_for(self.scenario(), self.config(), self.episodes_done());
+        checkpoint::hmappo::save(dir, &self.agent, &meta)
+    }
+}
+
+impl Learner for MaddpgTrainer {
+    fn train_round(&mut self) -> Result<Vec<EpisodeStats>> {
+        MaddpgTrainer::train_round(self)
+    }
+    fn episodes_done(&self) -> usize {
+        MaddpgTrainer::episodes_done(self)
+    }
+    fn finished(&self) -> bool {
+        MaddpgTrainer::finished(self)
+    }
+    fn save_checkpoint(&self, dir: &Path) -> Result<()> {
+        let meta = checkpoint::meta_for(self.scenario(), self.config(), self.episodes_done());
+        let buffers = (&self.slot_replay, &self.slice_replay);
+        checkpoint::maddpg::save(dir, &self.agent, buffers, &meta)
+    }
+}
+
+/// A fresh learner of the kind `cfg.algo` names, at episode 0.
+pub fn new_learner(scenario: &Scenario, cfg: &TrainConfig) -> Result<Box<dyn Learner>> {
+    Ok(match cfg.algo {
+        Algo::Hmappo => Box::new(Trainer::new(scenario.clone(), cfg.clone())?),
+        Algo::Maddpg => Box::new(MaddpgTrainer::new(scenario.clone(), cfg.clone())?),
+    })
+}
+
+/// The learner saved in the checkpoint `dir`, ready to continue; fails when the checkpoint
+/// does not fit `scenario` and `cfg`.
+pub fn resume_learner(
+    dir: &Path,
+    scenario: &Scenario,
+    cfg: &TrainConfig,
+) -> Result<(Box<dyn Learner>, Meta)> {
+    let (s, c) = (scenario.clone(), cfg.clone());
+    Ok(match cfg.algo {
+        Algo::Hmappo => {
+            let (agent, meta) = checkpoint::hmappo::load(dir, scenario, cfg)?;
+            let done = meta.episodes_done;
+            (Box::new(Trainer::resume(s, c, agent, done)?), meta)
+        }
+        Algo::Maddpg => {
+            let (agent, meta) = checkpoint::maddpg::load(dir, scenario, cfg)?;
+            let buffers = checkpoint::maddpg::load_buffers(dir, &agent, cfg)?;
+            let done = meta.episodes_done;
+            let t = MaddpgTrainer::resume(s, c, agent, buffers, done)?;
+            (Box::new(t), meta)
+        }
+    })
+}

@@ -1,0 +1,168 @@
+//! Settings of the MADDPG baseline (the `[train.maddpg]` table), one `validate` naming each bad
+//! field. The reference defaults (openai/maddpg: lr 1e-2, γ 0.95, batch 1024, buffer 1e6,
+//! clip 0.5) are tuned for tiny particle worlds; the values here are ours, chosen for networks
+//! of 64-64 and a budget of 2000 episodes, and explained in `docs/ALGORITHMS.md`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{HrlError, Result};
+
+/// MADDPG's hyperparameters.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MaddpgConfig {
+    /// Adam step size of every actor.
+    pub lr_actor: f64,
+    /// Adam step size of every critic.
+    pub lr_critic: f64,
+    /// Discount γ of both decision levels (the reference value 0.95).
+    pub gamma: f64,
+    /// Soft-update rate τ of the target networks: θ' ← τ θ + (1 − τ) θ'.
+    pub tau: f64,
+    /// Transitions per gradient step of the slice-level (motion and power) learner.
+    pub batch: usize,
+    /// Transitions per gradient step of the slot-level (participation) learner.
+    pub slot_batch: usize,
+    /// Capacity of the slice-level replay buffer, transitions (one per environment and slice).
+    pub buffer_slices: usize,
+    /// Capacity of the slot-level replay buffer, transitions (one per environment and slot).
+    pub buffer_slots: usize,
+    /// Slice transitions collected before the first gradient step.
+    pub warmup_slices: usize,
+    /// Gradient steps of the slice-level learner after each slot (of all environments).
+    pub updates_per_slot: usize,
+    /// Gradient steps of the slot-level learner after each slot.
+    pub slot_updates_per_slot: usize,
+    /// Standard deviation of the Gaussian exploration noise on the tanh outputs at episode 0.
+    pub noise_start: f64,
+    /// Standard deviation of the noise once annealed.
+    pub noise_end: f64,
+    /// Episodes over which the noise anneals linearly from `noise_start` to `noise_end`.
+    pub noise_anneal_episodes: usize,
+    /// Global-norm clip of each network's gradient (the reference value 0.5).
+    pub max_grad_norm: f64,
+    /// Weight of the squared pre-tanh outputs in each actor's loss (keeps tanh unsaturated,
+    /// as the reference code does).
+    pub action_reg: f64,
+}
+
+impl Default for MaddpgConfig {
+    fn default() -> Self {
+        Self {
+            lr_actor: 1e-3,
+            lr_critic: 1e-3,
+            gamma: 0.95,
+            tau: 0.01,
+            batch: 256,
+            slot_batch: 64,
+            buffer_slices: 50_000,
+            buffer_slots: 5_000,
+            warmup_slices: 2_000,
+            updates_per_slot: 8,
+            slot_updates_per_slot: 2,
+            noise_start: 0.3,
+            noise_end: 0.05,
+            noise_anneal_episodes: 1_500,
+            max_grad_norm: 0.5,
+            action_reg: 1e-3,
+        }
+    }
+}
+
+impl MaddpgConfig {
+    /// The exploration noise's standard deviation during `episode`.
+    pub fn noise_std(&self, episode: usize) -> f64 {
+        let progress = if self.noise_anneal_episodes == 0 {
+            1.0
+        } else {
+            (episode as f64 / self.noise_anneal_episodes as f64).min(1.0)
+        };
+        self.noise_start + (self.noise_end - self.noise_start) * progress
+    }
+
+    /// Checks every field; the error names the first bad one (`maddpg.<field>`).
+    pub fn validate(&self) -> Result<()> {
+        let bad = |name: &str, reason: String| HrlError::InvalidConfig {
+            field: format!("maddpg.{name}"),
+            reason,
+        };
+        for (name, v) in [
+            ("lr_actor", self.lr_actor),
+            ("lr_critic", self.lr_critic),
+            ("max_grad_norm", self.max_grad_norm),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(bad(name, format!("must be a finite number > 0, got {v}")));
+            }
+        }
+        for (name, v) in [("gamma", self.gamma), ("tau", self.tau)] {
+            if !(0.0..=1.0).contains(&v) {
+                return Err(bad(name, format!("must be in [0, 1], got {v}")));
+            }
+        }
+        for (name, v) in [
+            ("noise_start", self.noise_start),
+            ("noise_end", self.noise_end),
+            ("action_reg", self.action_reg),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(name, format!("must be a finite number >= 0, got {v}")));
+            }
+        }
+        for (name, v) in [
+            ("batch", self.batch),
+            ("slot_batch", self.slot_batch),
+            ("buffer_slices", self.buffer_slices),
+            ("buffer_slots", self.buffer_slots),
+        ] {
+            if v == 0 || v > 10_000_000 {
+                return Err(bad(name, format!("must be in [1, 10000000], got {v}")));
+            }
+        }
+        if self.batch > self.buffer_slices {
+            return Err(bad(
+                "batch",
+                format!("must not exceed buffer_slices ({})", self.buffer_slices),
+            ));
+        }
+        if self.slot_batch > self.buffer_slots {
+            return Err(bad(
+                "slot_batch",
+                format!("must not exceed buffer_slots ({})", self.buffer_slots),
+            ));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn noise_anneals_linearly_then_holds() {
+        let c = MaddpgConfig::default();
+        assert_eq!(c.noise_std(0), 0.3);
+        assert!((c.noise_std(750) - 0.175).abs() < 1e-12);
+        assert!((c.noise_std(5000) - 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_fields_are_named() {
+        let c = MaddpgConfig {
+            tau: 1.5,
+            ..MaddpgConfig::default()
+        };
+        assert!(c.validate().unwrap_err().to_string().contains("maddpg.tau"));
+        let c = MaddpgConfig {
+            batch: 100_000,
+            ..MaddpgConfig::default()
+        };
+        assert!(
+            c.validate()
+                .unwrap_err()
+                .to_string()
+                .contains("maddpg.batch")
+        );
+    }
+}

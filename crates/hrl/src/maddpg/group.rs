@@ -1,0 +1,470 @@
+//! One MADDPG learner over one decision timescale (Lowe et al., 2017): a deterministic tanh
+//! actor per agent over its own observation, a centralized Q-critic per agent over every
+//! agent's observation and action, target copies of both that follow by soft updates, Adam per
+//! network and global-norm gradient clipping per network.
+//!
+//! With `hard` outputs (the participation decision) an actor's forward value is the sign of its
+//! tanh output, ±1, and its gradient is that of the tanh (the straight-through estimator).
+//! Agents masked out of a transition contribute zero actions to every critic input and no rows
+//! to their own losses.
+
+use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
+use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::tensor::{Device, Tensor, TensorData};
+use rand::Rng;
+
+use crate::error::{HrlError, Result};
+use crate::nets::{Mlp, POLICY_HEAD_GAIN, VALUE_HEAD_GAIN};
+use crate::ppo::{UpdateStats, all_finite, clip_global_norm};
+
+use super::config::MaddpgConfig;
+use super::replay::{Batch, TransitionShape};
+
+/// The sizes of one group.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GroupShape {
+    /// Agents, observation and action widths.
+    pub transition: TransitionShape,
+    /// Hidden widths of each actor.
+    pub actor_hidden: Vec<usize>,
+    /// Hidden widths of each critic.
+    pub critic_hidden: Vec<usize>,
+    /// Whether the actions are hard ±1 decisions (straight-through).
+    pub hard: bool,
+}
+
+/// Actors, critics, their targets and optimizers for N agents.
+#[derive(Clone)]
+pub struct AgentGroup {
+    /// Each agent's actor (autodiff device).
+    pub actors: Vec<Mlp>,
+    /// Each agent's centralized critic (autodiff device).
+    pub critics: Vec<Mlp>,
+    /// Target actors (inference device).
+    pub target_actors: Vec<Mlp>,
+    /// Target critics (inference device).
+    pub target_critics: Vec<Mlp>,
+    /// Adam of each actor.
+    pub actor_opts: Vec<ModuleOptimizer>,
+    /// Adam of each critic.
+    pub critic_opts: Vec<ModuleOptimizer>,
+    infer_actors: Vec<Mlp>,
+    shape: GroupShape,
+    device: Device,
+    level: &'static str,
+}
+
+impl AgentGroup {
+    /// Fresh networks drawn from `rng` on the autodiff `device`; the targets start equal to
+    /// them. `level` names the group in error messages.
+    pub fn new(shape: GroupShape, rng: &mut impl Rng, device: Device, level: &'static str) -> Self {
+        let t = shape.transition;
+        let critic_in = t.agents * (t.obs_dim + t.action_dim);
+        let actors: Vec<Mlp> = (0..t.agents)
+            .map(|_| {
+                let h = &shape.actor_hidden;
+                Mlp::new(t.obs_dim, h, t.action_dim, POLICY_HEAD_GAIN, rng, &device)
+            })
+            .collect();
+        let critics: Vec<Mlp> = (0..t.agents)
+            .map(|_| {
+                Mlp::new(
+                    critic_in,
+                    &shape.critic_hidden,
+                    1,
+                    VALUE_HEAD_GAIN,
+                    rng,
+                    &device,
+                )
+            })
+            .collect();
+        let adam = AdamConfig::new().init();
+        Self {
+            target_actors: actors.iter().map(|m| m.valid()).collect(),
+            target_critics: critics.iter().map(|m| m.valid()).collect(),
+            infer_actors: actors.iter().map(|m| m.valid()).collect(),
+            actor_opts: vec![adam.clone(); t.agents],
+            critic_opts: vec![adam; t.agents],
+            actors,
+            critics,
+            shape,
+            device,
+            level,
+        }
+    }
+
+    /// The group's sizes.
+    pub fn shape(&self) -> &GroupShape {
+        &self.shape
+    }
+
+    /// The inference device.
+    fn inner(&self) -> Device {
+        self.device.clone().inner()
+    }
+
+    /// Refreshes the inference copies of the actors (after an update or a load).
+    pub fn sync_inference(&mut self) {
+        self.infer_actors = self.actors.iter().map(|m| m.valid()).collect();
+    }
+
+    /// Agent `agent`'s deterministic outputs for `rows` observations (`rows × obs_dim`): tanh
+    /// values in (−1, 1), before any thresholding.
+    pub fn act(&self, agent: usize, obs: &[f32], rows: usize) -> Vec<f32> {
+        let od = self.shape.transition.obs_dim;
+        let x = Tensor::<2>::from_data(TensorData::new(obs.to_vec(), [rows, od]), &self.inner());
+        self.infer_actors[agent]
+            .forward(x)
+            .tanh()
+            .into_data()
+            .try_to_vec::<f32>()
+            .unwrap_or_default()
+    }
+
+    /// A policy's action from its pre-tanh output `z`: tanh, or for hard groups its sign with
+    /// the tanh's gradient (straight-through).
+    fn policy_output(hard: bool, z: Tensor<2>) -> Tensor<2> {
+        let a = z.tanh();
+        if hard {
+            let sign = a.clone().sign().detach();
+            a.clone() + (sign - a.detach())
+        } else {
+            a
+        }
+    }
+
+    /// The TD targets `y_i = r_i + γ · not_done · Q'_i(s', μ'(o'))` of every agent for `b`,
+    /// `rows × N`, with the target actors' next actions zeroed for agents masked out.
+    pub fn targets(&self, b: &Batch, gamma: f64) -> Vec<f32> {
+        let t = self.shape.transition;
+        let (n, rows) = (t.agents, b.rows);
+        let d = self.inner();
+        let next_obs = Tensor::<2>::from_data(
+            TensorData::new(b.next_obs.clone(), [rows, n * t.obs_dim]),
+            &d,
+        );
+        let mask = Tensor::<2>::from_data(TensorData::new(b.mask.clone(), [rows, n]), &d);
+        let next_actions: Vec<Tensor<2>> = (0..n)
+            .map(|j| {
+                let o = next_obs.clone().narrow(1, j * t.obs_dim, t.obs_dim);
+                let a = Self::policy_output(self.shape.hard, self.target_actors[j].forward(o));
+                a * mask.clone().narrow(1, j, 1)
+            })
+            .collect();
+        let input = Tensor::cat(vec![next_obs, Tensor::cat(next_actions, 1)], 1);
+        let q_next: Vec<Tensor<2>> = self
+            .target_critics
+            .iter()
+            .map(|c| c.forward(input.clone()))
+            .collect();
+        let q_next = Tensor::cat(q_next, 1);
+        let r = Tensor::<2>::from_data(TensorData::new(b.rewards.clone(), [rows, n]), &d);
+        let not_done = Tensor::<2>::from_data(TensorData::new(b.not_done.clone(), [rows, 1]), &d);
+        (r + q_next * not_done.mul_scalar(gamma))
+            .into_data()
+            .try_to_vec::<f32>()
+            .unwrap_or_default()
+    }
+
+    /// One gradient step of every critic and then every actor on `b`, then the soft update of
+    /// the targets. `episode` goes into error messages.
+    pub fn update(&mut self, b: &Batch, cfg: &MaddpgConfig, episode: usize) -> Result<UpdateStats> {
+        let y = self.targets(b, cfg.gamma);
+        let t = self.shape.transition;
+        let (n, rows) = (t.agents, b.rows);
+        let d = self.device.clone();
+        let t2 = |v: &[f32], cols: usize| {
+            Tensor::<2>::from_data(TensorData::new(v.to_vec(), [rows, cols]), &d)
+        };
+        let obs = t2(&b.obs, n * t.obs_dim);
+        let actions = t2(&b.actions, n * t.action_dim);
+        let mask = t2(&b.mask, n);
+        let y = t2(&y, n);
+        let active: Vec<f32> = (0..n)
+            .map(|i| (0..rows).map(|r| b.mask[r * n + i]).sum::<f32>())
+            .collect();
+
+        // Critics: masked mean squared TD error, one backward pass for all (disjoint parameters).
+        let input = Tensor::cat(vec![obs.clone(), actions.clone()], 1);
+        let mut critic_loss: Option<Tensor<1>> = None;
+        for i in (0..n).filter(|&i| active[i] > 0.0) {
+            let q = self.critics[i].forward(input.clone());
+            let err = (q - y.clone().narrow(1, i, 1)).square() * mask.clone().narrow(1, i, 1);
+            let loss = err.sum().div_scalar(active[i]);
+            critic_loss = Some(match critic_loss {
+                Some(l) => l + loss,
+                None => loss,
+            });
+        }
+        let Some(critic_loss) = critic_loss else {
+            return Ok(UpdateStats::default());
+        };
+        let critic_loss_v = self.read_loss(critic_loss.clone(), "critic", episode)?;
+        let mut grads = critic_loss.backward();
+        let mut critic_norm = 0.0;
+        for i in (0..n).filter(|&i| active[i] > 0.0) {
+            let g = GradientsParams::from_module(&mut grads, &self.critics[i]);
+            let (g, norm) = clip_global_norm(g, &self.critics[i], cfg.max_grad_norm);
+            self.check_norm(norm, "critic", episode)?;
+            critic_norm += norm / n as f64;
+            self.critics[i] = self.critic_opts[i].step(cfg.lr_critic, self.critics[i].clone(), g);
+        }
+
+        // Actors: each maximizes its own critic with its own action replaced by μ_i(o_i).
+        let mut actor_loss: Option<Tensor<1>> = None;
+        for i in (0..n).filter(|&i| active[i] > 0.0) {
+            let z = self.actors[i].forward(obs.clone().narrow(1, i * t.obs_dim, t.obs_dim));
+            let m_i = mask.clone().narrow(1, i, 1);
+            let a_i = Self::policy_output(self.shape.hard, z.clone()) * m_i.clone();
+            let blocks: Vec<Tensor<2>> = (0..n)
+                .map(|j| {
+                    if j == i {
+                        a_i.clone()
+                    } else {
+                        actions.clone().narrow(1, j * t.action_dim, t.action_dim)
+                    }
+                })
+                .collect();
+            let q =
+                self.critics[i].forward(Tensor::cat(vec![obs.clone(), Tensor::cat(blocks, 1)], 1));
+            let reg = (z.square() * m_i.clone())
+                .sum()
+                .div_scalar(active[i] * t.action_dim as f32);
+            let loss = (q * m_i).sum().div_scalar(-active[i]) + reg.mul_scalar(cfg.action_reg);
+            actor_loss = Some(match actor_loss {
+                Some(l) => l + loss,
+                None => loss,
+            });
+        }
+        let actor_loss = actor_loss.expect("some agent is active");
+        let actor_loss_v = self.read_loss(actor_loss.clone(), "actor", episode)?;
+        let mut grads = actor_loss.backward();
+        let mut actor_norm = 0.0;
+        for i in (0..n).filter(|&i| active[i] > 0.0) {
+            let g = GradientsParams::from_module(&mut grads, &self.actors[i]);
+            let (g, norm) = clip_global_norm(g, &self.actors[i], cfg.max_grad_norm);
+            self.check_norm(norm, "actor", episode)?;
+            actor_norm += norm / n as f64;
+            self.actors[i] = self.actor_opts[i].step(cfg.lr_actor, self.actors[i].clone(), g);
+        }
+        self.check_parameters(episode)?;
+        self.soft_update(cfg.tau);
+        self.sync_inference();
+        Ok(UpdateStats {
+            actor_loss: actor_loss_v,
+            critic_loss: critic_loss_v,
+            actor_grad_norm: actor_norm,
+            critic_grad_norm: critic_norm,
+            ..UpdateStats::default()
+        })
+    }
+
+    /// Reads a scalar loss back, failing on NaN or infinity.
+    fn read_loss(&self, loss: Tensor<1>, network: &'static str, episode: usize) -> Result<f64> {
+        let v = loss.detach().into_scalar::<f32>() as f64;
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(self.non_finite(network, "loss", episode))
+        }
+    }
+
+    fn check_norm(&self, norm: f64, network: &'static str, episode: usize) -> Result<()> {
+        if norm.is_finite() {
+            Ok(())
+        } else {
+            Err(self.non_finite(network, "gradient", episode))
+        }
+    }
+
+    fn check_parameters(&self, episode: usize) -> Result<()> {
+        if !self.actors.iter().all(all_finite) {
+            return Err(self.non_finite("actor", "parameters", episode));
+        }
+        if !self.critics.iter().all(all_finite) {
+            return Err(self.non_finite("critic", "parameters", episode));
+        }
+        Ok(())
+    }
+
+    fn non_finite(&self, network: &'static str, what: &'static str, episode: usize) -> HrlError {
+        HrlError::NonFinite {
+            level: self.level,
+            network,
+            what,
+            episode,
+        }
+    }
+
+    /// θ' ← τ θ + (1 − τ) θ' for every target network.
+    pub fn soft_update(&mut self, tau: f64) {
+        for (target, online) in self.target_actors.iter_mut().zip(&self.actors) {
+            *target = blend(target.clone(), &online.valid(), tau);
+        }
+        for (target, online) in self.target_critics.iter_mut().zip(&self.critics) {
+            *target = blend(target.clone(), &online.valid(), tau);
+        }
+    }
+}
+
+/// Collects a module's float parameters, flattened, in visiting order.
+struct Flatten(Vec<Tensor<1>>);
+
+impl ModuleVisitor for Flatten {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        self.0.push(param.val().flatten(0, D - 1));
+    }
+}
+
+/// Replaces each float parameter `p'` by `τ p + (1 − τ) p'`, taking `p` in visiting order.
+struct Blend {
+    online: std::vec::IntoIter<Tensor<1>>,
+    tau: f64,
+}
+
+impl ModuleMapper for Blend {
+    fn map_float<const D: usize>(&mut self, param: Param<Tensor<D>>) -> Param<Tensor<D>> {
+        let Some(online) = self.online.next() else {
+            return param;
+        };
+        let tau = self.tau;
+        param.map(|target| {
+            let shape = target.shape();
+            target.mul_scalar(1.0 - tau) + online.reshape(shape).mul_scalar(tau)
+        })
+    }
+}
+
+/// `target` moved a fraction `tau` of the way to `online` (both on the same device, same
+/// architecture).
+fn blend<M: Module>(target: M, online: &M, tau: f64) -> M {
+    let mut flat = Flatten(Vec::new());
+    online.visit(&mut flat);
+    target.map(&mut Blend {
+        online: flat.0.into_iter(),
+        tau,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use burn::nn::Linear;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::backend::Backend;
+
+    fn params<M: Module>(m: &M) -> Vec<f32> {
+        let mut flat = Flatten(Vec::new());
+        m.visit(&mut flat);
+        flat.0
+            .into_iter()
+            .flat_map(|t| t.into_data().try_to_vec::<f32>().unwrap())
+            .collect()
+    }
+
+    fn group(agents: usize, hidden: &[usize]) -> AgentGroup {
+        let shape = GroupShape {
+            transition: TransitionShape {
+                agents,
+                obs_dim: 1,
+                action_dim: 1,
+            },
+            actor_hidden: hidden.to_vec(),
+            critic_hidden: hidden.to_vec(),
+            hard: false,
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        AgentGroup::new(shape, &mut rng, Backend::Flex.device(), "test")
+    }
+
+    #[test]
+    fn soft_update_moves_targets_a_fraction_tau() {
+        let mut g = group(2, &[4]);
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let d = Backend::Flex.device();
+        let other = Mlp::new(2 * 2, &[4], 1, 1.0, &mut rng, &d);
+        g.critics[1] = other;
+        let (before, online) = (params(&g.target_critics[1]), params(&g.critics[1]));
+        assert_ne!(before, online);
+        g.soft_update(0.25);
+        let after = params(&g.target_critics[1]);
+        for ((a, b), o) in after.iter().zip(&before).zip(&online) {
+            assert!((a - (0.25 * o + 0.75 * b)).abs() < 1e-6);
+        }
+        // τ = 1 copies, τ = 0 keeps.
+        g.soft_update(1.0);
+        assert_eq!(params(&g.target_critics[1]), online);
+        let kept = params(&g.target_actors[0]);
+        g.soft_update(0.0);
+        assert_eq!(params(&g.target_actors[0]), kept);
+    }
+
+    /// A linear layer with the given weight (`[d_in, d_out]`, row-major) and bias.
+    fn linear(w: Vec<f32>, d_in: usize, bias: Vec<f32>, d: &Device) -> Linear {
+        let d_out = bias.len();
+        Linear {
+            weight: Param::from_tensor(Tensor::from_data(TensorData::new(w, [d_in, d_out]), d)),
+            bias: Some(Param::from_tensor(Tensor::from_data(
+                TensorData::new(bias, [d_out]),
+                d,
+            ))),
+        }
+    }
+
+    #[test]
+    fn targets_match_a_hand_worked_case() {
+        // Two agents, one observation and one action each. Target actors: a' = tanh(atanh(0.5))
+        // = 0.5 whatever the observation. Target critics (linear over [o1, o2, a1, a2]):
+        // Q'_1 = a1 + a2 + 0.5, Q'_2 = 2 o1 + 0.
+        let mut g = group(2, &[]);
+        let d = Backend::Flex.device().inner();
+        let c = 0.5f32.atanh();
+        g.target_actors = vec![Mlp::from_layers(vec![linear(vec![0.0], 1, vec![c], &d)]); 2];
+        g.target_critics = vec![
+            Mlp::from_layers(vec![linear(vec![0.0, 0.0, 1.0, 1.0], 4, vec![0.5], &d)]),
+            Mlp::from_layers(vec![linear(vec![2.0, 0.0, 0.0, 0.0], 4, vec![0.0], &d)]),
+        ];
+        let b = Batch {
+            rows: 3,
+            obs: vec![0.0; 6],
+            actions: vec![0.0; 6],
+            rewards: vec![1.0, 1.0, 1.0, -1.0, 1.0, 1.0],
+            next_obs: vec![0.3, 0.0, 0.3, 0.0, 0.3, 0.0],
+            // Row 0: both take part. Row 1: agent 2 masked out. Row 2: terminal.
+            mask: vec![1.0, 1.0, 1.0, 0.0, 1.0, 1.0],
+            not_done: vec![1.0, 1.0, 0.0],
+        };
+        let y = g.targets(&b, 0.9);
+        // Row 0: y1 = 1 + 0.9·(0.5 + 0.5 + 0.5) = 2.35, y2 = 1 + 0.9·0.6 = 1.54.
+        // Row 1: a2' masked to 0: y1 = 1 + 0.9·(0.5 + 0.5) = 1.9; y2 = −1 + 0.54 = −0.46.
+        // Row 2: terminal: y = r.
+        let want = [2.35, 1.54, 1.9, -0.46, 1.0, 1.0];
+        for (got, want) in y.iter().zip(want) {
+            assert!((got - want).abs() < 1e-5, "{y:?}");
+        }
+    }
+
+    #[test]
+    fn hard_outputs_are_signs_with_the_tanh_gradient() {
+        let d = Backend::Flex.device();
+        let z =
+            Tensor::<2>::from_data(TensorData::new(vec![0.3f32, -2.0], [2, 1]), &d).require_grad();
+        let a = AgentGroup::policy_output(true, z.clone());
+        assert_eq!(
+            a.clone().into_data().try_to_vec::<f32>().unwrap(),
+            vec![1.0, -1.0]
+        );
+        let grads = a.sum().backward();
+        let g = z
+            .grad(&grads)
+            .unwrap()
+            .into_data()
+            .try_to_vec::<f32>()
+            .unwrap();
+        // d tanh(z)/dz = 1 − tanh²(z)
+        assert!((g[0] - (1.0 - 0.3f32.tanh().powi(2))).abs() < 1e-6);
+        assert!((g[1] - (1.0 - 2.0f32.tanh().powi(2))).abs() < 1e-6);
+    }
+}

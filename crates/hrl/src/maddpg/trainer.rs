@@ -1,0 +1,261 @@
+//! The MADDPG trainer: K environments in lockstep, every slot each AUV decides whether to join,
+//! every slice the joined AUVs act; transitions go to two replay buffers (slots and slices) and
+//! both learners take a few gradient steps after each slot.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario};
+
+use crate::action::ACTION_DIM;
+use crate::config::TrainConfig;
+use crate::error::Result;
+use crate::ppo::UpdateStats;
+use crate::seed::{Stream, derive};
+use crate::stats::{EpisodeAccumulator, EpisodeStats};
+
+use super::replay::{Batch, ReplayBuffer, Transition};
+use super::{Maddpg, SLOT_OBS_DIM};
+
+/// A slot transition waiting for the next slot's views.
+struct PendingSlot {
+    views: Vec<f32>,
+    taken: Vec<f32>,
+    reward: f32,
+}
+
+/// The MADDPG trainer: networks, replay buffers, environments and progress.
+pub struct MaddpgTrainer {
+    /// The networks being trained.
+    pub agent: Maddpg,
+    /// Slot-level (participation) transitions.
+    pub slot_replay: ReplayBuffer,
+    /// Slice-level (power and thrust) transitions.
+    pub slice_replay: ReplayBuffer,
+    scenario: Scenario,
+    cfg: TrainConfig,
+    envs: Vec<Env>,
+    episodes_done: usize,
+}
+
+impl MaddpgTrainer {
+    /// A trainer at episode 0 (validates both configs).
+    pub fn new(scenario: Scenario, cfg: TrainConfig) -> Result<Self> {
+        cfg.validate()?;
+        let envs = (0..cfg.num_envs)
+            .map(|_| Env::new(scenario.clone()))
+            .collect::<uwsim::Result<Vec<_>>>()?;
+        let agent = Maddpg::new(&scenario, &cfg);
+        let m = &cfg.maddpg;
+        Ok(Self {
+            slot_replay: ReplayBuffer::new(agent.slot.shape().transition, m.buffer_slots),
+            slice_replay: ReplayBuffer::new(agent.slice.shape().transition, m.buffer_slices),
+            agent,
+            scenario,
+            cfg,
+            envs,
+            episodes_done: 0,
+        })
+    }
+
+    /// A trainer that continues from `agent` and its buffers after `episodes_done` episodes.
+    pub fn resume(
+        scenario: Scenario,
+        cfg: TrainConfig,
+        agent: Maddpg,
+        buffers: (ReplayBuffer, ReplayBuffer),
+        episodes_done: usize,
+    ) -> Result<Self> {
+        let mut t = Self::new(scenario, cfg)?;
+        t.agent = agent;
+        (t.slot_replay, t.slice_replay) = buffers;
+        t.episodes_done = episodes_done;
+        Ok(t)
+    }
+
+    /// Episodes finished so far.
+    pub fn episodes_done(&self) -> usize {
+        self.episodes_done
+    }
+
+    /// Whether the configured number of episodes is done.
+    pub fn finished(&self) -> bool {
+        self.episodes_done >= self.cfg.episodes
+    }
+
+    /// The training settings.
+    pub fn config(&self) -> &TrainConfig {
+        &self.cfg
+    }
+
+    /// The scenario.
+    pub fn scenario(&self) -> &Scenario {
+        &self.scenario
+    }
+
+    /// Runs one round: up to K episodes in lockstep with their updates. Returns one statistics
+    /// row per episode, in episode order.
+    pub fn train_round(&mut self) -> Result<Vec<EpisodeStats>> {
+        let k_envs = self
+            .cfg
+            .num_envs
+            .min(self.cfg.episodes - self.episodes_done);
+        let first = self.episodes_done;
+        let round = (first / self.cfg.num_envs) as u64;
+        let mut rng = ChaCha8Rng::seed_from_u64(derive(self.cfg.seed, Stream::TrainRound, round));
+        for (k, env) in self.envs.iter_mut().take(k_envs).enumerate() {
+            env.reset(derive(
+                self.cfg.seed,
+                Stream::TrainEpisode,
+                (first + k) as u64,
+            ));
+        }
+        let noise = self.cfg.maddpg.noise_std(first);
+        let mut acc = vec![EpisodeAccumulator::default(); k_envs];
+        let mut pending: Vec<Option<PendingSlot>> = (0..k_envs).map(|_| None).collect();
+        let (mut slot_stats, mut slice_stats) = (Vec::new(), Vec::new());
+        let mut batch = Batch::default();
+        for _ in 0..self.scenario.episode.slots_per_episode {
+            let views = self.slot_views(k_envs);
+            self.close_slots(&mut pending, &views, false);
+            let teams = self.agent.teams(&views, k_envs, Some((noise, &mut rng)));
+            for (k, (team, _)) in teams.iter().enumerate() {
+                self.envs[k].begin_slot(team)?;
+            }
+            self.run_slot(k_envs, noise, &mut rng)?;
+            let width = self.agent.num_auvs() * SLOT_OBS_DIM;
+            for (k, (_, taken)) in teams.into_iter().enumerate() {
+                if let Some(o) = self.envs[k].slot_outcome() {
+                    acc[k].add(o);
+                    pending[k] = Some(PendingSlot {
+                        views: views[k * width..(k + 1) * width].to_vec(),
+                        taken,
+                        reward: o.high_reward as f32,
+                    });
+                }
+            }
+            self.update(
+                &mut rng,
+                &mut batch,
+                first,
+                &mut slot_stats,
+                &mut slice_stats,
+            )?;
+        }
+        let views = self.slot_views(k_envs);
+        self.close_slots(&mut pending, &views, true);
+        self.episodes_done += k_envs;
+        let (low, high) = (
+            UpdateStats::mean(&slice_stats),
+            UpdateStats::mean(&slot_stats),
+        );
+        Ok(acc
+            .iter()
+            .enumerate()
+            .map(|(k, a)| EpisodeStats {
+                low_update: low,
+                high_update: high,
+                ..a.finish(first + k)
+            })
+            .collect())
+    }
+
+    /// The slot views of the first `k_envs` environments, concatenated.
+    fn slot_views(&self, k_envs: usize) -> Vec<f32> {
+        self.envs
+            .iter()
+            .take(k_envs)
+            .flat_map(|e| self.agent.slot_views(e.high_observation()))
+            .collect()
+    }
+
+    /// Stores each environment's pending slot transition with `next_views` as its next state.
+    fn close_slots(&mut self, pending: &mut [Option<PendingSlot>], next_views: &[f32], last: bool) {
+        let n = self.agent.num_auvs();
+        let width = n * SLOT_OBS_DIM;
+        for (k, p) in pending.iter_mut().enumerate() {
+            if let Some(p) = p.take() {
+                self.slot_replay.push(&Transition {
+                    obs: &p.views,
+                    actions: &p.taken,
+                    rewards: &vec![p.reward; n],
+                    next_obs: &next_views[k * width..(k + 1) * width],
+                    mask: &vec![1.0; n],
+                    terminal: last,
+                });
+            }
+        }
+    }
+
+    /// Gradient steps of both learners once their buffers hold enough transitions.
+    fn update(
+        &mut self,
+        rng: &mut ChaCha8Rng,
+        batch: &mut Batch,
+        episode: usize,
+        slot_stats: &mut Vec<UpdateStats>,
+        slice_stats: &mut Vec<UpdateStats>,
+    ) -> Result<()> {
+        let m = &self.cfg.maddpg;
+        if self.slice_replay.len() >= m.warmup_slices.max(m.batch) {
+            for _ in 0..m.updates_per_slot {
+                self.slice_replay.sample(m.batch, rng, batch);
+                slice_stats.push(self.agent.slice.update(batch, m, episode)?);
+            }
+        }
+        if self.slot_replay.len() >= m.slot_batch {
+            for _ in 0..m.slot_updates_per_slot {
+                self.slot_replay.sample(m.slot_batch, rng, batch);
+                slot_stats.push(self.agent.slot.update(batch, m, episode)?);
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs the slices of one slot in every environment until all slots ended, storing every
+    /// environment's joint transition of each slice.
+    fn run_slot(&mut self, k_envs: usize, noise: f64, rng: &mut ChaCha8Rng) -> Result<()> {
+        let n = self.agent.num_auvs();
+        let width = n * LOW_OBS_DIM;
+        let mut obs = vec![0.0f32; k_envs * width];
+        let mut selected = vec![false; k_envs * n];
+        let mut actions = vec![AuvAction::default(); n];
+        let mut running = vec![true; k_envs];
+        while running.iter().any(|&r| r) {
+            for (k, env) in self.envs.iter().take(k_envs).enumerate() {
+                obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
+                selected[k * n..(k + 1) * n].copy_from_slice(env.selection());
+            }
+            let raw = self
+                .agent
+                .motions(&obs, &selected, k_envs, Some((noise, &mut *rng)));
+            for k in 0..k_envs {
+                if !running[k] {
+                    continue;
+                }
+                let raw_k = &raw[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM];
+                for (a, act) in actions.iter_mut().enumerate() {
+                    *act = self
+                        .agent
+                        .physical(&raw_k[a * ACTION_DIM..(a + 1) * ACTION_DIM]);
+                }
+                let env = &mut self.envs[k];
+                let step = env.step(&actions)?.clone();
+                let rewards: Vec<f32> = env.rewards().iter().map(|&r| r as f32).collect();
+                let mask: Vec<f32> = selected[k * n..(k + 1) * n]
+                    .iter()
+                    .map(|&s| if s { 1.0 } else { 0.0 })
+                    .collect();
+                self.slice_replay.push(&Transition {
+                    obs: &obs[k * width..(k + 1) * width],
+                    actions: raw_k,
+                    rewards: &rewards,
+                    next_obs: env.low_observations(),
+                    mask: &mask,
+                    terminal: step.terminated,
+                });
+                running[k] = !(step.terminated || step.truncated);
+            }
+        }
+        Ok(())
+    }
+}
