@@ -73,6 +73,12 @@ fn smoke_train_then_eval() {
         }
     }
     assert!(run.join("eval.json").exists());
+    for f in ["radar", "trajectories", "convergence"] {
+        for ext in ["png", "svg"] {
+            let p = run.join("figures").join(format!("{f}.{ext}"));
+            assert!(std::fs::metadata(&p).unwrap().len() > 1000, "{}", p.display());
+        }
+    }
     // Same seed, same metrics (apart from wall_s); a second run needs --force.
     let again = hmappo(&["train", "--config", SMOKE, "--out", r]);
     assert_eq!(again.status.code(), Some(2));
@@ -198,4 +204,34 @@ fn ctrl_c_saves_a_checkpoint_and_exits_cleanly() {
         &more,
     ]);
     assert_eq!(rows(), done + 9);
+}
+
+#[test]
+fn maddpg_trains_and_evaluates_next_to_hmappo() {
+    let dir = tempfile::tempdir().unwrap();
+    let (h, m) = (dir.path().join("h"), dir.path().join("m"));
+    let common = ["--config", SMOKE, "--episodes", "8"];
+    ok(&[&["train", "--out", h.to_str().unwrap()], &common[..]].concat());
+    let algo = ["--algo", "maddpg"];
+    ok(&[&["train", "--out", m.to_str().unwrap()], &common[..], &algo[..]].concat());
+    assert!(m.join("checkpoint/slice_replay.bin").exists());
+    let meta = std::fs::read_to_string(m.join("checkpoint/meta.json")).unwrap();
+    assert!(meta.contains("\"maddpg\""), "{meta}");
+    let out = ok(&[
+        "eval",
+        "--checkpoint",
+        h.join("checkpoint").to_str().unwrap(),
+        "--checkpoint",
+        m.join("checkpoint").to_str().unwrap(),
+        "--episodes",
+        "2",
+        "--out",
+        dir.path().join("cmp").to_str().unwrap(),
+        "--json",
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for name in ["hmappo", "maddpg", "random", "heuristic"] {
+        assert!(doc["methods"][name]["efficiency"]["mean"].is_number(), "{name}");
+    }
+    assert!(dir.path().join("cmp/figures/radar.png").exists());
 }

@@ -1,0 +1,80 @@
+//! `hmappo sweep` end to end: every point trained and evaluated, reruns skip finished points,
+//! and sharded runs merged with `--collect` give the same `sweep.csv` as one unsharded sweep.
+
+use std::process::Command;
+
+const SMOKE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/smoke.toml");
+
+fn hmappo(args: &[&str]) -> std::process::Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_hmappo"))
+        .args(args)
+        .output()
+        .expect("the binary runs");
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn sweep(out: &std::path::Path, extra: &[&str]) -> std::process::Output {
+    let base = [
+        "sweep",
+        "--config",
+        SMOKE,
+        "--epsilon",
+        "0.02,0.1",
+        "--episodes",
+        "8",
+        "--eval-episodes",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    hmappo(&[&base[..], extra].concat())
+}
+
+#[test]
+fn sweep_then_rerun_then_shards_and_collect() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    sweep(&whole, &[]);
+    let csv = std::fs::read_to_string(whole.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(lines[0].starts_with("epsilon,seed,algo,method,efficiency,efficiency_ci95"));
+    // 2 points × (hmappo, random, heuristic).
+    assert_eq!(lines.len(), 1 + 2 * 3, "{csv}");
+    assert!(lines.iter().any(|l| l.starts_with("0.02,1,hmappo,hmappo,")));
+    assert!(lines.iter().any(|l| l.starts_with("0.1,1,hmappo,heuristic,")));
+    for ext in ["png", "svg"] {
+        assert!(whole.join(format!("figures/sweep.{ext}")).exists());
+    }
+    // A rerun trains nothing.
+    let again = sweep(&whole, &[]);
+    let log = String::from_utf8_lossy(&again.stderr);
+    assert_eq!(log.matches("finished earlier").count(), 2, "{log}");
+    assert_eq!(std::fs::read_to_string(whole.join("sweep.csv")).unwrap(), csv);
+    // Two shards, then collect.
+    let sharded = dir.path().join("sharded");
+    for shard in ["0/2", "1/2"] {
+        sweep(&sharded, &["--shard", shard]);
+    }
+    assert!(!sharded.join("sweep.csv").exists());
+    hmappo(&["sweep", "--collect", sharded.to_str().unwrap()]);
+    assert_eq!(std::fs::read_to_string(sharded.join("sweep.csv")).unwrap(), csv);
+}
+
+#[test]
+fn bad_sweep_flags_are_named() {
+    for (args, needle) in [
+        (vec!["sweep", "--config", SMOKE, "--epsilon", "0,0.1"], "--epsilon"),
+        (vec!["sweep", "--config", SMOKE, "--epsilon", "0.1", "--shard", "2/2"], "--shard"),
+        (vec!["sweep", "--collect", "/nonexistent/dir"], "--collect"),
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_hmappo")).args(&args).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
