@@ -26,6 +26,26 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Print the link budget of one acoustic link as the environment computes it.
     Link(LinkArgs),
+    /// Measure the environment and learner hot paths on this machine.
+    Bench(BenchArgs),
+}
+
+/// `hmappo bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Print one JSON object on stdout instead of a table.
+    #[arg(long)]
+    pub json: bool,
+    /// burn backend of the learner measurements.
+    #[arg(long, value_name = "NAME", default_value = "flex")]
+    pub backend: hrl::backend::Backend,
+    /// Threads of the all-cores environment measurement [default: the cores available].
+    /// burn's own thread pool follows RAYON_NUM_THREADS.
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    pub threads: Option<u64>,
+    /// Timed repetitions per measurement (the median is reported), after a warm-up.
+    #[arg(long, value_name = "N", default_value_t = 7, value_parser = clap::value_parser!(u64).range(1..=1000))]
+    pub repetitions: u64,
 }
 
 /// `hmappo sweep`.

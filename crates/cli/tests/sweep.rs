@@ -46,7 +46,11 @@ fn sweep_then_rerun_then_shards_and_collect() {
     // 2 points × (hmappo, random, heuristic).
     assert_eq!(lines.len(), 1 + 2 * 3, "{csv}");
     assert!(lines.iter().any(|l| l.starts_with("0.02,1,hmappo,hmappo,")));
-    assert!(lines.iter().any(|l| l.starts_with("0.1,1,hmappo,heuristic,")));
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("0.1,1,hmappo,heuristic,"))
+    );
     for ext in ["png", "svg"] {
         assert!(whole.join(format!("figures/sweep.{ext}")).exists());
     }
@@ -54,7 +58,10 @@ fn sweep_then_rerun_then_shards_and_collect() {
     let again = sweep(&whole, &[]);
     let log = String::from_utf8_lossy(&again.stderr);
     assert_eq!(log.matches("finished earlier").count(), 2, "{log}");
-    assert_eq!(std::fs::read_to_string(whole.join("sweep.csv")).unwrap(), csv);
+    assert_eq!(
+        std::fs::read_to_string(whole.join("sweep.csv")).unwrap(),
+        csv
+    );
     // Two shards, then collect.
     let sharded = dir.path().join("sharded");
     for shard in ["0/2", "1/2"] {
@@ -62,17 +69,37 @@ fn sweep_then_rerun_then_shards_and_collect() {
     }
     assert!(!sharded.join("sweep.csv").exists());
     hmappo(&["sweep", "--collect", sharded.to_str().unwrap()]);
-    assert_eq!(std::fs::read_to_string(sharded.join("sweep.csv")).unwrap(), csv);
+    assert_eq!(
+        std::fs::read_to_string(sharded.join("sweep.csv")).unwrap(),
+        csv
+    );
 }
 
 #[test]
 fn bad_sweep_flags_are_named() {
     for (args, needle) in [
-        (vec!["sweep", "--config", SMOKE, "--epsilon", "0,0.1"], "--epsilon"),
-        (vec!["sweep", "--config", SMOKE, "--epsilon", "0.1", "--shard", "2/2"], "--shard"),
+        (
+            vec!["sweep", "--config", SMOKE, "--epsilon", "0,0.1"],
+            "--epsilon",
+        ),
+        (
+            vec![
+                "sweep",
+                "--config",
+                SMOKE,
+                "--epsilon",
+                "0.1",
+                "--shard",
+                "2/2",
+            ],
+            "--shard",
+        ),
         (vec!["sweep", "--collect", "/nonexistent/dir"], "--collect"),
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_hmappo")).args(&args).output().unwrap();
+        let out = Command::new(env!("CARGO_BIN_EXE_hmappo"))
+            .args(&args)
+            .output()
+            .unwrap();
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");

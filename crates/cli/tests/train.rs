@@ -76,7 +76,11 @@ fn smoke_train_then_eval() {
     for f in ["radar", "trajectories", "convergence"] {
         for ext in ["png", "svg"] {
             let p = run.join("figures").join(format!("{f}.{ext}"));
-            assert!(std::fs::metadata(&p).unwrap().len() > 1000, "{}", p.display());
+            assert!(
+                std::fs::metadata(&p).unwrap().len() > 1000,
+                "{}",
+                p.display()
+            );
         }
     }
     // Same seed, same metrics (apart from wall_s); a second run needs --force.
@@ -213,7 +217,12 @@ fn maddpg_trains_and_evaluates_next_to_hmappo() {
     let common = ["--config", SMOKE, "--episodes", "8"];
     ok(&[&["train", "--out", h.to_str().unwrap()], &common[..]].concat());
     let algo = ["--algo", "maddpg"];
-    ok(&[&["train", "--out", m.to_str().unwrap()], &common[..], &algo[..]].concat());
+    ok(&[
+        &["train", "--out", m.to_str().unwrap()],
+        &common[..],
+        &algo[..],
+    ]
+    .concat());
     assert!(m.join("checkpoint/slice_replay.bin").exists());
     let meta = std::fs::read_to_string(m.join("checkpoint/meta.json")).unwrap();
     assert!(meta.contains("\"maddpg\""), "{meta}");
@@ -231,7 +240,10 @@ fn maddpg_trains_and_evaluates_next_to_hmappo() {
     ]);
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for name in ["hmappo", "maddpg", "random", "heuristic"] {
-        assert!(doc["methods"][name]["efficiency"]["mean"].is_number(), "{name}");
+        assert!(
+            doc["methods"][name]["efficiency"]["mean"].is_number(),
+            "{name}"
+        );
     }
     assert!(dir.path().join("cmp/figures/radar.png").exists());
 }

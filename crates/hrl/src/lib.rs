@@ -24,5 +24,6 @@ pub mod ppo;
 pub mod seed;
 pub mod stats;
 pub mod valuenorm;
+pub mod workload;
 
 pub use error::{HrlError, Result};

@@ -26,6 +26,7 @@ pub mod observation;
 pub mod reward;
 pub mod scenario;
 pub mod task;
+pub mod workload;
 
 pub use env::{AuvAction, AuvSlotRecord, Env, SliceInfo, SlotOutcome, StepResult};
 pub use error::{FieldIssue, Result, UwsimError};

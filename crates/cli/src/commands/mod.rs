@@ -1,5 +1,6 @@
 //! One file per subcommand.
 
+mod bench;
 mod eval;
 mod link;
 mod sweep;
@@ -16,5 +17,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Eval(a) => eval::run(&a),
         Command::Sweep(a) => sweep::run(&a),
         Command::Link(a) => link::run(&a),
+        Command::Bench(a) => bench::run(&a),
     }
 }
