@@ -1,16 +1,10 @@
 //! `hmappo`: train, evaluate and sweep the dual-timescale H-MAPPO learners on the underwater
 //! covert-detection simulator, and compute link budgets.
 
-mod args;
-mod commands;
-mod metrics;
-mod plot;
-mod progress;
-mod settings;
-
 use std::process::ExitCode;
 
 use clap::Parser;
+use hmappo::{args, commands, settings};
 
 /// Exit code for bad input (flags, configs).
 const EXIT_USAGE: u8 = 2;

@@ -27,14 +27,27 @@ pub struct Settings {
     pub train: TrainConfig,
 }
 
+/// Parses TOML into settings; a value of the wrong type is reported with its TOML path.
+fn parse(text: &str) -> std::result::Result<Settings, String> {
+    let de = toml::Deserializer::parse(text).map_err(|e| one_line(&e.to_string()))?;
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let reason = one_line(&e.inner().to_string());
+        if path.is_empty() || path == "." {
+            reason
+        } else {
+            format!("{path}: {reason}")
+        }
+    })
+}
+
 impl Settings {
     /// Parses and validates TOML text; `origin` names the source in messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
         if text.trim().is_empty() {
             return Err(InputError(format!("{origin}: the config is empty")).into());
         }
-        let settings: Settings = toml::from_str(text)
-            .map_err(|e| InputError(format!("{origin}: {}", one_line(&e.to_string()))))?;
+        let settings = parse(text).map_err(|e| InputError(format!("{origin}: {e}")))?;
         settings.validate(origin)?;
         Ok(settings)
     }
@@ -123,5 +136,128 @@ mod tests {
         assert!(format!("{e:#}").contains("bogus"), "{e:#}");
         let e = Settings::from_toml("", "t").unwrap_err();
         assert!(format!("{e:#}").contains("empty"), "{e:#}");
+    }
+
+    /// One config per way a config can be wrong, and what its error must name.
+    const BAD: &[(&str, &str, &str)] = &[
+        ("empty file", "  \n", "empty"),
+        ("not TOML", "[scenario\nx = ", "TOML parse error"),
+        ("unknown key", "[train]\nepisodez = 3\n", "train.episodez"),
+        (
+            "wrong type",
+            "[scenario.fleet]\nnum_auvs = \"five\"\n",
+            "scenario.fleet.num_auvs",
+        ),
+        (
+            "wrong type in a list",
+            "[train]\nactor_hidden = [64, \"x\"]\n",
+            "train.actor_hidden",
+        ),
+        (
+            "NaN",
+            "[scenario.covert]\nepsilon = nan\n",
+            "scenario.covert.epsilon",
+        ),
+        (
+            "infinity",
+            "[scenario.episode]\nslice_s = inf\n",
+            "scenario.episode.slice_s",
+        ),
+        (
+            "NaN in train",
+            "[train.low]\nlr_actor = nan\n",
+            "train.low.lr_actor",
+        ),
+        (
+            "epsilon <= 0",
+            "[scenario.covert]\nepsilon = 0.0\n",
+            "scenario.covert.epsilon",
+        ),
+        (
+            "P_min >= P_max",
+            "[scenario.fleet]\np_min_w = 3.0\n",
+            "scenario.fleet.p_min_w",
+        ),
+        (
+            "N = 0",
+            "[scenario.fleet]\nnum_auvs = 0\n",
+            "scenario.fleet.num_auvs",
+        ),
+        (
+            "negative energy",
+            "[scenario.fleet]\nenergy_unit_j = -1.0\n",
+            "scenario.fleet.energy_unit_j",
+        ),
+        (
+            "slice <= 0",
+            "[scenario.episode]\nslice_s = 0.0\n",
+            "scenario.episode.slice_s",
+        ),
+        (
+            "area outside the box",
+            "[scenario.task]\narea_length_m = 500.0\n",
+            "scenario.task.area_length_m",
+        ),
+        (
+            "central AUV outside the box",
+            "[scenario.geometry]\ncentral_m = [0.0, 0.0, 20.0]\n",
+            "scenario.geometry.central_m",
+        ),
+        (
+            "eavesdropper outside the box",
+            "[scenario.geometry]\neavesdropper_m = [500.0, 0.0, -10.0]\n",
+            "scenario.geometry.eavesdropper_m",
+        ),
+        (
+            "negative count",
+            "[train]\nnum_envs = -2\n",
+            "train.num_envs",
+        ),
+    ];
+
+    #[test]
+    fn every_class_of_bad_config_names_its_field() {
+        for (class, text, needle) in BAD {
+            let e = Settings::from_toml(text, "t").expect_err(class);
+            let msg = format!("{e:#}");
+            assert!(msg.contains(needle), "{class}: {msg}");
+            assert!(
+                e.chain().any(|c| c.downcast_ref::<InputError>().is_some()),
+                "{class}: not an input error (exit code 2)"
+            );
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(256))]
+
+        /// Any text at all: parsed or refused, never a panic.
+        #[test]
+        fn arbitrary_text_never_panics(text in ".{0,200}") {
+            let _ = Settings::from_toml(&text, "fuzz");
+        }
+
+        /// The paper config with one number replaced by any float (NaN and infinities included):
+        /// either valid, or refused with an error that names the key.
+        #[test]
+        fn one_changed_number_is_accepted_or_named(line in 0usize..200, x in proptest::num::f64::ANY) {
+            let lines: Vec<&str> = PAPER_TOML.lines().collect();
+            let idx = line % lines.len();
+            let Some((key, rest)) = lines[idx].split_once(" = ") else { return Ok(()); };
+            let value = rest.split('#').next().unwrap_or("").trim();
+            if value.parse::<f64>().is_err() || value.contains('"') {
+                return Ok(());
+            }
+            let number = if x.is_nan() { "nan".to_string() } else if x.is_infinite() {
+                if x > 0.0 { "inf".into() } else { "-inf".into() }
+            } else { format!("{x:?}") };
+            let mut changed = lines.clone();
+            let replaced = format!("{} = {number}", key.trim());
+            changed[idx] = &replaced;
+            if let Err(e) = Settings::from_toml(&changed.join("\n"), "fuzz") {
+                let msg = format!("{e:#}");
+                proptest::prop_assert!(msg.contains(key.trim()), "{replaced}: {msg}");
+            }
+        }
     }
 }

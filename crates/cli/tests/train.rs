@@ -247,3 +247,82 @@ fn maddpg_trains_and_evaluates_next_to_hmappo() {
     }
     assert!(dir.path().join("cmp/figures/radar.png").exists());
 }
+
+/// A checkpoint's JSON files by name with their text, and its network files by name only
+/// (network records embed parameter ids, which differ between processes).
+fn checkpoint_summary(dir: &Path) -> Vec<(String, String)> {
+    let mut files: Vec<(String, String)> = std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let p = e.unwrap().path();
+            let name = p.file_name().unwrap().to_string_lossy().into_owned();
+            let content = if name.ends_with(".json") {
+                std::fs::read_to_string(&p).unwrap()
+            } else {
+                String::new()
+            };
+            (name, content)
+        })
+        .collect();
+    files.sort();
+    files
+}
+
+#[test]
+fn a_run_killed_with_sigkill_resumes_to_the_uninterrupted_result() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, killed) = (dir.path().join("whole"), dir.path().join("killed"));
+    let budget = ["--episodes", "32", "--checkpoint-every", "8"];
+    let args = |out: &Path| -> Vec<String> {
+        ["train", "--config", SMOKE, "--out", out.to_str().unwrap()]
+            .iter()
+            .chain(&budget)
+            .map(|s| s.to_string())
+            .collect()
+    };
+    let a = args(&whole);
+    ok(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let b = args(&killed);
+    let mut child = Command::new(env!("CARGO_BIN_EXE_hmappo"))
+        .args(&b)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    // Kill as soon as the first checkpoint is complete, mid-run.
+    while !killed.join("checkpoint/meta.json").exists() {
+        if child.try_wait().unwrap().is_some() {
+            break;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let mut resume = b.clone();
+    resume.push("--resume".into());
+    ok(&resume.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(metrics_without_wall(&whole), metrics_without_wall(&killed));
+    let (cw, ck) = (whole.join("checkpoint"), killed.join("checkpoint"));
+    assert_eq!(checkpoint_summary(&cw), checkpoint_summary(&ck));
+    // The final networks act identically: the same evaluation to the last bit.
+    let eval = |c: &Path, out: &Path| {
+        let args = [
+            "eval",
+            "--checkpoint",
+            c.to_str().unwrap(),
+            "--episodes",
+            "2",
+        ];
+        let rest = [
+            "--baselines",
+            "random",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        ok(&[&args[..], &rest[..]].concat()).stdout
+    };
+    assert_eq!(
+        eval(&cw, &dir.path().join("ew")),
+        eval(&ck, &dir.path().join("ek"))
+    );
+}

@@ -69,7 +69,7 @@ where
     let mut chart = ChartBuilder::on(root)
         .caption(title, (FAMILY, 22))
         .margin(20)
-        .build_cartesian_2d(-1.55f64..1.55, -1.3f64..1.3)
+        .build_cartesian_2d(-2.0f64..2.0, -1.3f64..1.3)
         .map_err(err)?;
     let grey = RGBColor(190, 190, 190);
     for ring in [0.25, 0.5, 0.75, 1.0] {
@@ -138,7 +138,7 @@ where
 pub fn radar(stem: &Path, title: &str, axes: &[&str], methods: &[RadarMethod]) -> Result<()> {
     both_with(
         stem,
-        (820, 720),
+        (1000, 720),
         |r| draw(r, title, axes, methods),
         |r| draw(r, title, axes, methods),
     )

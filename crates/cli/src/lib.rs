@@ -1,0 +1,11 @@
+//! The `hmappo` command line as a library: argument definitions, the commands, settings files,
+//! metrics files, figures and progress display. The binary (`src/main.rs`) parses the arguments,
+//! runs the command and maps errors to exit codes; the fuzz targets reach the config parser
+//! through [`settings`].
+
+pub mod args;
+pub mod commands;
+pub mod metrics;
+pub mod plot;
+pub mod progress;
+pub mod settings;
