@@ -326,3 +326,41 @@ fn a_run_killed_with_sigkill_resumes_to_the_uninterrupted_result() {
         eval(&ck, &dir.path().join("ek"))
     );
 }
+
+#[test]
+fn a_numerical_fault_stops_training_and_keeps_the_last_checkpoint() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let r = run.to_str().unwrap();
+    ok(&["train", "--config", SMOKE, "--out", r, "--episodes", "8"]);
+    // Poison the low level's value normalizer: its mean becomes infinite, every value NaN.
+    let norms = run.join("checkpoint/value_norms.json");
+    let mut doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&norms).unwrap()).unwrap();
+    doc["low"]["mean"] = 1e300.into();
+    doc["low"]["debias"] = 1e-300.into();
+    std::fs::write(&norms, doc.to_string()).unwrap();
+    let before = std::fs::read_to_string(&norms).unwrap();
+    let out = hmappo(&[
+        "train",
+        "--config",
+        SMOKE,
+        "--out",
+        r,
+        "--episodes",
+        "16",
+        "--resume",
+    ]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("non-finite") && err.contains("low level") && err.contains("episode 8"),
+        "{err}"
+    );
+    assert!(!err.contains("panicked"), "{err}");
+    // The checkpoint is the last good one (episode 8), untouched; metrics end there too.
+    let meta = std::fs::read_to_string(run.join("checkpoint/meta.json")).unwrap();
+    assert!(meta.contains("\"episodes_done\": 8"), "{meta}");
+    assert_eq!(std::fs::read_to_string(&norms).unwrap(), before);
+    assert_eq!(metrics_without_wall(&run).len(), 9);
+}
