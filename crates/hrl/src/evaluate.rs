@@ -188,30 +188,9 @@ fn start_trace(env: &Env) -> SlotTrace {
     }
 }
 
-/// Mean and half-width of the 95 % confidence interval (normal approximation, 1.96 σ/√n).
-pub fn mean_ci95(xs: &[f64]) -> (f64, f64) {
-    let n = xs.len();
-    if n == 0 {
-        return (f64::NAN, f64::NAN);
-    }
-    let mean = xs.iter().sum::<f64>() / n as f64;
-    if n < 2 {
-        return (mean, 0.0);
-    }
-    let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
-    (mean, 1.96 * (var / n as f64).sqrt())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn ci_of_known_samples() {
-        let (m, h) = mean_ci95(&[1.0, 2.0, 3.0, 4.0]);
-        // s = 1.290994, h = 1.96·s/2 = 1.265174
-        assert!((m - 2.5).abs() < 1e-12 && (h - 1.265_174).abs() < 1e-6);
-    }
 
     #[test]
     fn methods_see_the_same_episodes() {

@@ -16,6 +16,7 @@ use crate::buffer::{Row, TrajectoryBuffer};
 use crate::config::TrainConfig;
 use crate::dist;
 use crate::error::Result;
+use crate::lockstep::{Round, begin_round, episode_rows};
 use crate::mappo::{ActOutput, Mappo, MappoShape};
 use crate::nets::{BernoulliActor, Critic};
 use crate::ppo::{ActorCritic, UpdateStats};
@@ -167,20 +168,11 @@ impl Trainer {
     /// Runs one round: up to K episodes in lockstep, with the updates of both levels. Returns
     /// one statistics row per episode, in episode order.
     pub fn train_round(&mut self) -> Result<Vec<EpisodeStats>> {
-        let k_envs = self
-            .cfg
-            .num_envs
-            .min(self.cfg.episodes - self.episodes_done);
-        let first = self.episodes_done;
-        let round = (first / self.cfg.num_envs) as u64;
-        let mut rng = ChaCha8Rng::seed_from_u64(derive(self.cfg.seed, Stream::TrainRound, round));
-        for (k, env) in self.envs.iter_mut().take(k_envs).enumerate() {
-            env.reset(derive(
-                self.cfg.seed,
-                Stream::TrainEpisode,
-                (first + k) as u64,
-            ));
-        }
+        let Round {
+            envs: k_envs,
+            first,
+            mut rng,
+        } = begin_round(&self.cfg, self.episodes_done, &mut self.envs);
         let n = self.agent.num_auvs;
         let hd = high_obs_dim(n);
         let mut high_buf = TrajectoryBuffer::new(k_envs, hd, hd, n);
@@ -209,19 +201,7 @@ impl Trainer {
             }
         }
         self.episodes_done += k_envs;
-        let (low, high) = (
-            UpdateStats::mean(&updates.low),
-            UpdateStats::mean(&updates.high),
-        );
-        Ok(acc
-            .iter()
-            .enumerate()
-            .map(|(k, a)| EpisodeStats {
-                low_update: low,
-                high_update: high,
-                ..a.finish(first + k)
-            })
-            .collect())
+        Ok(episode_rows(&acc, first, &updates.low, &updates.high))
     }
 
     /// Trains the central AUV on the slots collected since its last update (every

@@ -17,6 +17,7 @@ pub mod evaluate;
 pub mod gae;
 pub mod hmappo;
 pub mod learner;
+pub mod lockstep;
 pub mod maddpg;
 pub mod mappo;
 pub mod nets;

@@ -117,9 +117,59 @@ pub fn explained_variance(values: &[f64], returns: &[f64]) -> f64 {
     1.0 - var(&|i| returns[i] - values[i]) / var_r
 }
 
+/// Mean and standard error of the mean (NaN for no samples, 0 error for one).
+fn mean_sem(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len();
+    if n == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let mean = xs.iter().sum::<f64>() / n as f64;
+    if n < 2 {
+        return (mean, 0.0);
+    }
+    let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    (mean, (var / n as f64).sqrt())
+}
+
+/// Mean and half-width of the 95 % confidence interval, normal approximation (1.96 standard
+/// errors): for many samples, such as evaluation episodes.
+pub fn mean_ci95(xs: &[f64]) -> (f64, f64) {
+    let (mean, sem) = mean_sem(xs);
+    (mean, 1.96 * sem)
+}
+
+/// Mean and half-width of the 95 % confidence interval with Student's t quantile t₀.₉₇₅(n − 1):
+/// for a handful of samples, such as seeds, where 1.96 would understate the interval.
+pub fn mean_ci95_t(xs: &[f64]) -> (f64, f64) {
+    // t₀.₉₇₅ for 1..=10 degrees of freedom; linear to 2.042 at 30; 1.96 beyond.
+    const T: [f64; 10] = [
+        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
+    ];
+    let (mean, sem) = mean_sem(xs);
+    let df = xs.len().saturating_sub(1);
+    let t = match df {
+        0 => 0.0,
+        1..=10 => T[df - 1],
+        11..=30 => 2.228 - (df - 10) as f64 * (2.228 - 2.042) / 20.0,
+        _ => 1.96,
+    };
+    (mean, t * sem)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ci_of_known_samples() {
+        let (m, h) = mean_ci95(&[1.0, 2.0, 3.0, 4.0]);
+        // s = 1.290994, h = 1.96·s/2 = 1.265174
+        assert!((m - 2.5).abs() < 1e-12 && (h - 1.265_174).abs() < 1e-6);
+        // s = 1, n = 3: 4.303 / √3 = 2.484339
+        let (m, h) = mean_ci95_t(&[1.0, 2.0, 3.0]);
+        assert!((m - 2.0).abs() < 1e-12 && (h - 2.484_339).abs() < 1e-6);
+        assert_eq!(mean_ci95_t(&[5.0]), (5.0, 0.0));
+    }
 
     #[test]
     fn explained_variance_cases() {

@@ -7,9 +7,10 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use hrl::checkpoint::{self, Agent};
 use hrl::evaluate::{
-    Heuristic, HmappoMethod, MaddpgMethod, Method, RandomTeams, SlotTrace, evaluate, mean_ci95,
+    Heuristic, HmappoMethod, MaddpgMethod, Method, RandomTeams, SlotTrace, evaluate,
 };
 use hrl::stats::EpisodeStats;
+use hrl::stats::mean_ci95;
 use serde::{Deserialize, Serialize};
 use uwsim::Scenario;
 

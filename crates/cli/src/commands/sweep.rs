@@ -8,6 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use hrl::config::Algo;
+use hrl::stats::mean_ci95_t;
 use serde::{Deserialize, Serialize};
 
 use super::eval::{Estimate, MethodMetrics, Run, evaluate_all, load_run};
@@ -337,42 +338,9 @@ fn over_seeds(docs: &[PointDoc], metric: &str) -> Vec<SweepSeries> {
         .collect()
 }
 
-/// Mean and 95 % half-width t₀.₉₇₅(n−1)·s/√n (0 for one sample): with a handful of seeds the
-/// normal 1.96 would understate the interval.
-pub fn mean_ci95_t(xs: &[f64]) -> (f64, f64) {
-    // t quantiles 0.975 for 1..=10 degrees of freedom; 1.96 beyond 30.
-    const T: [f64; 10] = [
-        12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
-    ];
-    let n = xs.len();
-    if n == 0 {
-        return (f64::NAN, f64::NAN);
-    }
-    let mean = xs.iter().sum::<f64>() / n as f64;
-    if n < 2 {
-        return (mean, 0.0);
-    }
-    let sd = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt();
-    let df = n - 1;
-    let t = match df {
-        1..=10 => T[df - 1],
-        11..=30 => 2.228 - (df - 10) as f64 * (2.228 - 2.042) / 20.0,
-        _ => 1.96,
-    };
-    (mean, t * sd / (n as f64).sqrt())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn t_interval_of_known_samples() {
-        // s = 1, n = 3: 4.303 / √3 = 2.484339
-        let (m, h) = mean_ci95_t(&[1.0, 2.0, 3.0]);
-        assert!((m - 2.0).abs() < 1e-12 && (h - 2.484_339).abs() < 1e-6);
-        assert_eq!(mean_ci95_t(&[5.0]), (5.0, 0.0));
-    }
 
     #[test]
     fn folders_name_the_point() {

@@ -7,7 +7,7 @@ use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FAMILY, both_with, method_colour, range};
+use super::{FAMILY, both_with, legend, method_colour, range};
 
 /// Trailing moving average over `window` points.
 pub fn moving_average(ys: &[f64], window: usize) -> Vec<f64> {
@@ -75,14 +75,7 @@ where
             if window == 1 { "" } else { "s" }
         ))
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
-    chart
-        .configure_series_labels()
-        .label_font((FAMILY, 15))
-        .background_style(WHITE.mix(0.8))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     Ok(())
 }
 

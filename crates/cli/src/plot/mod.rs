@@ -15,7 +15,7 @@ pub use sweep::{SweepSeries, sweep};
 pub use trajectories::{World, trajectories};
 
 use anyhow::{Result, anyhow};
-use plotters::coord::Shift;
+use plotters::coord::{CoordTranslate, Shift};
 use plotters::prelude::*;
 
 /// The bundled font (DejaVu Sans; licence in `crates/cli/assets/DejaVuSans-LICENSE.txt`).
@@ -52,6 +52,24 @@ pub fn range(ys: &[f64]) -> (f64, f64) {
     }
     let pad = ((hi - lo) * 0.05).max(1e-9);
     (lo - pad, hi + pad)
+}
+
+/// Draws the series labels of `chart` (every figure's legend: a framed box at `position`).
+pub fn legend<'a, DB: DrawingBackend + 'a, CT: CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    chart
+        .configure_series_labels()
+        .label_font((FAMILY, 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(position)
+        .draw()
+        .map_err(|e| anyhow!("drawing a legend: {e:?}"))
 }
 
 /// Writes `stem.png` and `stem.svg` of `size` pixels, drawn by one closure per backend

@@ -11,7 +11,7 @@ use plotters::prelude::*;
 
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::{FAMILY, both_with, method_colour};
+use super::{FAMILY, both_with, legend, method_colour};
 
 /// One method's (mean, 95 % half-width) on each axis.
 #[derive(Debug, Clone)]
@@ -80,7 +80,7 @@ where
         chart
             .draw_series(LineSeries::new(vec![(0.0, 0.0), point(1.0, i, n)], grey))
             .map_err(err)?;
-        let (x, y) = point(1.13, i, n);
+        let (x, y) = point(1.18, i, n);
         let style = TextStyle::from((FAMILY, 16).into_font()).pos(Pos::new(
             if x.abs() < 1e-6 {
                 HPos::Center
@@ -122,14 +122,7 @@ where
                 .map_err(err)?;
         }
     }
-    chart
-        .configure_series_labels()
-        .label_font((FAMILY, 15))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 

@@ -8,7 +8,7 @@ use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FAMILY, both_with, method_colour, range};
+use super::{FAMILY, both_with, legend, method_colour, range};
 
 /// One method's points on one panel: (ε, mean, 95 % half-width), sorted by ε.
 #[derive(Debug, Clone)]
@@ -91,14 +91,7 @@ where
                 .map_err(err)?;
         }
     }
-    chart
-        .configure_series_labels()
-        .label_font((FAMILY, 15))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     Ok(())
 }
 

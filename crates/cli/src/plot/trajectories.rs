@@ -10,7 +10,7 @@ use hrl::evaluate::SlotTrace;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FAMILY, both_with};
+use super::{FAMILY, both_with, legend};
 
 /// What the figure shows besides the traces.
 #[derive(Debug, Clone, Copy)]
@@ -163,14 +163,7 @@ where
         .map_err(err)?
         .label("eavesdropper")
         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, BLACK.filled()));
-    chart
-        .configure_series_labels()
-        .label_font((FAMILY, 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperLeft)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 
@@ -229,14 +222,7 @@ where
         .map_err(err)?
         .label("eavesdropper depth")
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-    chart
-        .configure_series_labels()
-        .label_font((FAMILY, 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::LowerRight)
-        .draw()
-        .map_err(err)?;
+    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
     Ok(())
 }
 

@@ -2,15 +2,14 @@
 //! every slice the joined AUVs act; transitions go to two replay buffers (slots and slices) and
 //! both learners take a few gradient steps after each slot.
 
-use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario};
 
 use crate::action::ACTION_DIM;
 use crate::config::TrainConfig;
 use crate::error::Result;
+use crate::lockstep::{Round, begin_round, episode_rows};
 use crate::ppo::UpdateStats;
-use crate::seed::{Stream, derive};
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
 use super::replay::{Batch, ReplayBuffer, Transition};
@@ -95,20 +94,11 @@ impl MaddpgTrainer {
     /// Runs one round: up to K episodes in lockstep with their updates. Returns one statistics
     /// row per episode, in episode order.
     pub fn train_round(&mut self) -> Result<Vec<EpisodeStats>> {
-        let k_envs = self
-            .cfg
-            .num_envs
-            .min(self.cfg.episodes - self.episodes_done);
-        let first = self.episodes_done;
-        let round = (first / self.cfg.num_envs) as u64;
-        let mut rng = ChaCha8Rng::seed_from_u64(derive(self.cfg.seed, Stream::TrainRound, round));
-        for (k, env) in self.envs.iter_mut().take(k_envs).enumerate() {
-            env.reset(derive(
-                self.cfg.seed,
-                Stream::TrainEpisode,
-                (first + k) as u64,
-            ));
-        }
+        let Round {
+            envs: k_envs,
+            first,
+            mut rng,
+        } = begin_round(&self.cfg, self.episodes_done, &mut self.envs);
         let noise = self.cfg.maddpg.noise_std(first);
         let mut acc = vec![EpisodeAccumulator::default(); k_envs];
         let mut pending: Vec<Option<PendingSlot>> = (0..k_envs).map(|_| None).collect();
@@ -144,19 +134,7 @@ impl MaddpgTrainer {
         let views = self.slot_views(k_envs);
         self.close_slots(&mut pending, &views, true);
         self.episodes_done += k_envs;
-        let (low, high) = (
-            UpdateStats::mean(&slice_stats),
-            UpdateStats::mean(&slot_stats),
-        );
-        Ok(acc
-            .iter()
-            .enumerate()
-            .map(|(k, a)| EpisodeStats {
-                low_update: low,
-                high_update: high,
-                ..a.finish(first + k)
-            })
-            .collect())
+        Ok(episode_rows(&acc, first, &slice_stats, &slot_stats))
     }
 
     /// The slot views of the first `k_envs` environments, concatenated.
