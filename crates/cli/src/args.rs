@@ -20,7 +20,8 @@ pub enum Command {
     /// Train H-MAPPO (or MADDPG) on a scenario; writes config.toml, metrics.csv, checkpoint/ and
     /// figures/ to --out.
     Train(TrainArgs),
-    /// Evaluate checkpoints and baselines on the same seeded episodes; writes eval.json.
+    /// Evaluate checkpoints and baselines on the same seeded episodes; writes eval.json and the
+    /// radar and trajectories figures.
     Eval(EvalArgs),
     /// Train and evaluate every (ε, seed, algo) point; writes sweep.csv and figures/sweep.
     Sweep(SweepArgs),

@@ -24,6 +24,7 @@ fn panel<DB: DrawingBackend>(
     title: &str,
     y_desc: &str,
     series: &[SweepSeries],
+    legend_at: SeriesLabelPosition,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -55,9 +56,16 @@ where
     chart
         .configure_mesh()
         .x_desc("covertness parameter ε")
+        .x_labels(4)
         .y_desc(y_desc)
         .x_label_formatter(&|x| format!("{x}"))
-        .y_label_formatter(&|y| format!("{y:.3e}"))
+        .y_label_formatter(&|y| {
+            if y.abs() >= 0.01 || *y == 0.0 {
+                format!("{y:.3}")
+            } else {
+                format!("{y:.1e}")
+            }
+        })
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
         .draw()
@@ -91,7 +99,7 @@ where
                 .map_err(err)?;
         }
     }
-    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+    legend(&mut chart, legend_at)?;
     Ok(())
 }
 
@@ -106,8 +114,9 @@ pub fn sweep(stem: &Path, efficiency: &[SweepSeries], covertness: &[SweepSeries]
         DB::ErrorType: 'static,
     {
         let panels = root.split_evenly((1, 2));
-        panel(&panels[0], "Cooperation efficiency", "η (1/s)", eff)?;
-        panel(&panels[1], "Covertness", "share of covert slices", cov)
+        let (upper, lower) = (SeriesLabelPosition::UpperLeft, SeriesLabelPosition::LowerRight);
+        panel(&panels[0], "Cooperation efficiency", "η (1/s)", eff, upper)?;
+        panel(&panels[1], "Covertness", "share of covert slices", cov, lower)
     }
     both_with(
         stem,
