@@ -27,6 +27,13 @@ pub struct Settings {
     pub train: TrainConfig,
 }
 
+/// Creates the output folder `out` (and its parents); failing that is an input error naming
+/// `--out`.
+pub fn create_out(out: &Path) -> Result<()> {
+    std::fs::create_dir_all(out)
+        .map_err(|e| InputError(format!("--out {}: cannot create: {e}", out.display())).into())
+}
+
 /// Parses TOML into settings; a value of the wrong type is reported with its TOML path.
 fn parse(text: &str) -> std::result::Result<Settings, String> {
     let de = toml::Deserializer::parse(text).map_err(|e| one_line(&e.to_string()))?;

@@ -29,6 +29,8 @@ fn sweep(out: &std::path::Path, extra: &[&str]) -> std::process::Output {
         "8",
         "--eval-episodes",
         "2",
+        "--algos",
+        "hmappo,maddpg",
         "--out",
         out.to_str().unwrap(),
     ];
@@ -43,8 +45,9 @@ fn sweep_then_rerun_then_shards_and_collect() {
     let csv = std::fs::read_to_string(whole.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert!(lines[0].starts_with("epsilon,seed,algo,method,efficiency,efficiency_ci95"));
-    // 2 points × (hmappo, random, heuristic).
-    assert_eq!(lines.len(), 1 + 2 * 3, "{csv}");
+    // 2 ε × (hmappo with random and heuristic, maddpg).
+    assert_eq!(lines.len(), 1 + 2 * 4, "{csv}");
+    assert!(lines.iter().any(|l| l.starts_with("0.1,1,maddpg,maddpg,")));
     assert!(lines.iter().any(|l| l.starts_with("0.02,1,hmappo,hmappo,")));
     assert!(
         lines
@@ -57,7 +60,7 @@ fn sweep_then_rerun_then_shards_and_collect() {
     // A rerun trains nothing.
     let again = sweep(&whole, &[]);
     let log = String::from_utf8_lossy(&again.stderr);
-    assert_eq!(log.matches("finished earlier").count(), 2, "{log}");
+    assert_eq!(log.matches("finished earlier").count(), 4, "{log}");
     assert_eq!(
         std::fs::read_to_string(whole.join("sweep.csv")).unwrap(),
         csv

@@ -364,3 +364,17 @@ fn a_numerical_fault_stops_training_and_keeps_the_last_checkpoint() {
     assert_eq!(std::fs::read_to_string(&norms).unwrap(), before);
     assert_eq!(metrics_without_wall(&run).len(), 9);
 }
+
+#[test]
+fn an_output_path_that_cannot_take_a_run_is_refused_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("a-file");
+    std::fs::write(&file, "not a folder").unwrap();
+    for out in [file.clone(), file.join("below-a-file")] {
+        let o = hmappo(&["train", "--config", SMOKE, "--out", out.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{}", out.display());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains("--out"), "{err}");
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
+}

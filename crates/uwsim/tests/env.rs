@@ -295,4 +295,53 @@ proptest! {
             prop_assert!(out.high_reward.is_finite() && out.task_time_s.is_finite());
         }
     }
+
+    /// Random valid scenarios (team size, ε, Eve's position, batteries, slot length) with
+    /// random actions over whole episodes: every observation, reward and outcome stays finite.
+    #[test]
+    fn random_scenarios_emit_only_finite_numbers(
+        seed in any::<u64>(),
+        num_auvs in 1usize..8,
+        epsilon in 0.001f64..0.5,
+        eve in proptest::array::uniform3(-1.0f64..1.0),
+        energy_units in 1.0f64..20_000.0,
+        slices in 1usize..12,
+        actions in proptest::collection::vec(arb_action(), 8),
+        team_bits in any::<u8>(),
+    ) {
+        let mut s = Scenario::default();
+        s.fleet.num_auvs = num_auvs;
+        s.covert.epsilon = epsilon;
+        let g = &s.geometry;
+        s.geometry.eavesdropper_m = [
+            0.5 * (g.box_min_m[0] + g.box_max_m[0]) + eve[0] * 0.5 * (g.box_max_m[0] - g.box_min_m[0]),
+            0.5 * (g.box_min_m[1] + g.box_max_m[1]) + eve[1] * 0.5 * (g.box_max_m[1] - g.box_min_m[1]),
+            0.5 * (g.box_min_m[2] + g.box_max_m[2]) + eve[2] * 0.5 * (g.box_max_m[2] - g.box_min_m[2]),
+        ];
+        s.fleet.initial_energy_min_units = energy_units;
+        s.fleet.initial_energy_max_units = energy_units;
+        s.episode.slices_per_slot = slices;
+        s.episode.slots_per_episode = 3;
+        let mut e = Env::new(s).unwrap();
+        e.reset(seed);
+        let finite = |xs: &[f32]| xs.iter().all(|x| x.is_finite());
+        prop_assert!(finite(e.high_observation()));
+        let mut k = 0;
+        while !e.episode_done() {
+            let mut team: Vec<bool> = (0..num_auvs).map(|i| team_bits >> (i % 8) & 1 == 1).collect();
+            if !team.iter().any(|&b| b) { team[0] = true; }
+            e.begin_slot(&team).unwrap();
+            while e.in_slot() {
+                let a: Vec<AuvAction> = (0..num_auvs).map(|i| actions[(k + i) % actions.len()]).collect();
+                k += 1;
+                let r = e.step(&a).unwrap().clone();
+                prop_assert!(r.info.team_snr.is_finite() && r.info.kl_divergence.is_finite());
+                prop_assert!(finite(e.low_observations()) && finite(e.high_observation()));
+                prop_assert!(e.rewards().iter().all(|x| x.is_finite()));
+            }
+            let o = e.slot_outcome().unwrap();
+            prop_assert!(o.high_reward.is_finite() && o.efficiency_per_s.is_finite());
+            prop_assert!(o.energy_j.is_finite() && o.mean_low_reward.is_finite());
+        }
+    }
 }

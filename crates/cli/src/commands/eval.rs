@@ -16,7 +16,7 @@ use uwsim::Scenario;
 
 use crate::args::EvalArgs;
 use crate::plot::{self, RadarMethod, World};
-use crate::settings::{InputError, Settings};
+use crate::settings::{InputError, Settings, create_out};
 
 /// A mean with the half-width of its 95 % confidence interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -192,7 +192,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
             .map(Path::to_path_buf)
             .unwrap_or_else(|| PathBuf::from("."))
     });
-    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    create_out(&out)?;
     let mut trace = Vec::new();
     let methods = evaluate_all(
         &scenario,

@@ -15,7 +15,7 @@ use super::eval::{Estimate, MethodMetrics, Run, evaluate_all, load_run};
 use super::train::{Outcome, train_in};
 use crate::args::SweepArgs;
 use crate::plot::{self, SweepSeries};
-use crate::settings::{InputError, Settings};
+use crate::settings::{InputError, Settings, create_out};
 
 /// One point of the sweep and its evaluation (`point.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -78,7 +78,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         ))
         .into());
     }
-    std::fs::create_dir_all(&out).with_context(|| format!("cannot create {}", out.display()))?;
+    create_out(&out)?;
     let (index, count) = args.shard.map_or((0, 1), |s| (s.index, s.count));
     let mine: Vec<(usize, Point)> = points
         .iter()

@@ -14,7 +14,7 @@ use crate::args::TrainArgs;
 use crate::metrics::{self, MetricsWriter};
 use crate::plot;
 use crate::progress::Progress;
-use crate::settings::{InputError, Settings};
+use crate::settings::{InputError, Settings, create_out};
 
 /// Runs `hmappo train`.
 pub fn run(args: &TrainArgs) -> Result<()> {
@@ -43,7 +43,7 @@ pub fn train_in(out: &Path, settings: &Settings, resume_run: bool) -> Result<Out
     let mut trainer = if resume_run {
         resume(&ckpt_dir, out, settings)?
     } else {
-        std::fs::create_dir_all(out).with_context(|| format!("cannot create {}", out.display()))?;
+        create_out(out)?;
         let _ = std::fs::remove_file(out.join("metrics.csv"));
         new_learner(&settings.scenario, &settings.train)?
     };

@@ -114,9 +114,18 @@ pub fn sweep(stem: &Path, efficiency: &[SweepSeries], covertness: &[SweepSeries]
         DB::ErrorType: 'static,
     {
         let panels = root.split_evenly((1, 2));
-        let (upper, lower) = (SeriesLabelPosition::UpperLeft, SeriesLabelPosition::LowerRight);
+        let (upper, lower) = (
+            SeriesLabelPosition::UpperLeft,
+            SeriesLabelPosition::LowerRight,
+        );
         panel(&panels[0], "Cooperation efficiency", "η (1/s)", eff, upper)?;
-        panel(&panels[1], "Covertness", "share of covert slices", cov, lower)
+        panel(
+            &panels[1],
+            "Covertness",
+            "share of covert slices",
+            cov,
+            lower,
+        )
     }
     both_with(
         stem,
