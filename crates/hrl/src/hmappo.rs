@@ -9,14 +9,14 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario, high_obs_dim};
+use uwsim::{AuvAction, LOW_OBS_DIM, Scenario, high_obs_dim};
 
 use crate::action::{ACTION_DIM, ActionMap};
 use crate::buffer::{Row, TrajectoryBuffer};
 use crate::config::TrainConfig;
 use crate::dist;
 use crate::error::Result;
-use crate::lockstep::{Round, begin_round, episode_rows};
+use crate::lockstep::{Lockstep, Round, episode_rows};
 use crate::mappo::{ActOutput, Mappo, MappoShape};
 use crate::nets::{BernoulliActor, Critic};
 use crate::ppo::{ActorCritic, UpdateStats};
@@ -110,26 +110,16 @@ struct RoundUpdates {
 pub struct Trainer {
     /// The networks being trained.
     pub agent: Hmappo,
-    scenario: Scenario,
-    cfg: TrainConfig,
-    envs: Vec<Env>,
-    episodes_done: usize,
+    /// Scenario, settings, environments and progress.
+    pub run: Lockstep,
 }
 
 impl Trainer {
     /// A trainer at episode 0 (validates both configs).
     pub fn new(scenario: Scenario, cfg: TrainConfig) -> Result<Self> {
-        cfg.validate()?;
-        let envs = (0..cfg.num_envs)
-            .map(|_| Env::new(scenario.clone()))
-            .collect::<uwsim::Result<Vec<_>>>()?;
-        Ok(Self {
-            agent: Hmappo::new(&scenario, &cfg),
-            scenario,
-            cfg,
-            envs,
-            episodes_done: 0,
-        })
+        let run = Lockstep::new(scenario, cfg)?;
+        let agent = Hmappo::new(&run.scenario, &run.cfg);
+        Ok(Self { agent, run })
     }
 
     /// A trainer that continues from `agent` after `episodes_done` episodes.
@@ -139,30 +129,9 @@ impl Trainer {
         agent: Hmappo,
         episodes_done: usize,
     ) -> Result<Self> {
-        let mut t = Self::new(scenario, cfg)?;
-        t.agent = agent;
-        t.episodes_done = episodes_done;
-        Ok(t)
-    }
-
-    /// Episodes finished so far.
-    pub fn episodes_done(&self) -> usize {
-        self.episodes_done
-    }
-
-    /// Whether the configured number of episodes is done.
-    pub fn finished(&self) -> bool {
-        self.episodes_done >= self.cfg.episodes
-    }
-
-    /// The training settings.
-    pub fn config(&self) -> &TrainConfig {
-        &self.cfg
-    }
-
-    /// The scenario.
-    pub fn scenario(&self) -> &Scenario {
-        &self.scenario
+        let mut run = Lockstep::new(scenario, cfg)?;
+        run.episodes_done = episodes_done;
+        Ok(Self { agent, run })
     }
 
     /// Runs one round: up to K episodes in lockstep, with the updates of both levels. Returns
@@ -172,35 +141,38 @@ impl Trainer {
             envs: k_envs,
             first,
             mut rng,
-        } = begin_round(&self.cfg, self.episodes_done, &mut self.envs);
+        } = self.run.begin_round();
         let n = self.agent.num_auvs;
         let hd = high_obs_dim(n);
         let mut high_buf = TrajectoryBuffer::new(k_envs, hd, hd, n);
         let mut low_buf = self.agent.low.buffer(k_envs);
         let mut acc = vec![EpisodeAccumulator::default(); k_envs];
         let mut updates = RoundUpdates::default();
-        let slots = self.scenario.episode.slots_per_episode;
+        let slots = self.run.scenario.episode.slots_per_episode;
         for slot in 0..slots {
             self.select_teams(k_envs, &mut rng, &mut high_buf)?;
             self.run_slot(k_envs, &mut rng, &mut low_buf)?;
-            for (k, env) in self.envs.iter().take(k_envs).enumerate() {
+            for (k, env) in self.run.envs.iter().take(k_envs).enumerate() {
                 if let Some(o) = env.slot_outcome() {
                     high_buf.reward(k, o.high_reward);
                     acc[k].add(o);
                 }
             }
             let s = &low_buf.samples;
-            updates
-                .low
-                .push(self.agent.low.ac.train(s, &self.cfg.low, &mut rng, first)?);
+            updates.low.push(
+                self.agent
+                    .low
+                    .ac
+                    .train(s, &self.run.cfg.low, &mut rng, first)?,
+            );
             low_buf.clear();
             let last = slot + 1 == slots;
-            let period = self.cfg.high_update_slots;
+            let period = self.run.cfg.high_update_slots;
             if last || (period > 0 && high_buf.samples.len() >= period) {
                 self.update_high(k_envs, last, &mut high_buf, &mut rng, first, &mut updates)?;
             }
         }
-        self.episodes_done += k_envs;
+        self.run.episodes_done += k_envs;
         Ok(episode_rows(&acc, first, &updates.low, &updates.high))
     }
 
@@ -224,19 +196,26 @@ impl Trainer {
             self.agent.high.values(&obs, k_envs)
         };
         for (k, v) in next.into_iter().enumerate() {
-            buf.finish(k, episode_over, v, self.cfg.gamma, self.cfg.gae_lambda);
+            buf.finish(
+                k,
+                episode_over,
+                v,
+                self.run.cfg.gamma,
+                self.run.cfg.gae_lambda,
+            );
         }
         let s = &buf.samples;
         updates
             .high
-            .push(self.agent.high.train(s, &self.cfg.high, rng, episode)?);
+            .push(self.agent.high.train(s, &self.run.cfg.high, rng, episode)?);
         buf.clear();
         Ok(())
     }
 
     /// The high-level observations of the first `k_envs` environments, concatenated.
     fn high_observations(&self, k_envs: usize) -> Vec<f32> {
-        self.envs
+        self.run
+            .envs
             .iter()
             .take(k_envs)
             .flat_map(|e| e.high_observation().iter().copied())
@@ -267,7 +246,7 @@ impl Trainer {
                     value: values[k],
                 },
             );
-            self.envs[k].begin_slot(bits)?;
+            self.run.envs[k].begin_slot(bits)?;
         }
         Ok(())
     }
@@ -289,7 +268,7 @@ impl Trainer {
         let mut ended: Vec<Option<bool>> = vec![None; k_envs];
         let mut final_obs = vec![0.0f32; k_envs * width];
         while ended.iter().any(Option::is_none) {
-            for (k, env) in self.envs.iter().take(k_envs).enumerate() {
+            for (k, env) in self.run.envs.iter().take(k_envs).enumerate() {
                 obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
             }
             self.agent.low.act(&obs, k_envs, rng, &mut out);
@@ -297,7 +276,7 @@ impl Trainer {
                 if ended[k].is_some() {
                     continue;
                 }
-                let env = &mut self.envs[k];
+                let env = &mut self.run.envs[k];
                 for (a, act) in actions.iter_mut().enumerate() {
                     let row = k * n + a;
                     *act = self
@@ -325,7 +304,13 @@ impl Trainer {
                 let key = k * n + a;
                 if buf.is_open(key) {
                     let v = if terminated { 0.0 } else { bootstrap[key] };
-                    buf.finish(key, terminated, v, self.cfg.gamma, self.cfg.gae_lambda);
+                    buf.finish(
+                        key,
+                        terminated,
+                        v,
+                        self.run.cfg.gamma,
+                        self.run.cfg.gae_lambda,
+                    );
                 }
             }
         }

@@ -9,6 +9,7 @@ use crate::checkpoint::{self, Meta};
 use crate::config::{Algo, TrainConfig};
 use crate::error::Result;
 use crate::hmappo::Trainer;
+use crate::lockstep::Lockstep;
 use crate::maddpg::trainer::MaddpgTrainer;
 use crate::stats::EpisodeStats;
 
@@ -16,27 +17,35 @@ use crate::stats::EpisodeStats;
 pub trait Learner {
     /// Runs one round of episodes with its updates; one statistics row per episode, in order.
     fn train_round(&mut self) -> Result<Vec<EpisodeStats>>;
-    /// Episodes finished so far.
-    fn episodes_done(&self) -> usize;
-    /// Whether the configured number of episodes is done.
-    fn finished(&self) -> bool;
+    /// The run's scenario, settings, environments and progress.
+    fn run(&self) -> &Lockstep;
     /// Writes a checkpoint of everything needed to continue exactly to `dir`, atomically.
     fn save_checkpoint(&self, dir: &Path) -> Result<()>;
+
+    /// Episodes finished so far.
+    fn episodes_done(&self) -> usize {
+        self.run().episodes_done
+    }
+    /// Whether the configured number of episodes is done.
+    fn finished(&self) -> bool {
+        self.run().finished()
+    }
+    /// The metadata a checkpoint written now carries.
+    fn meta(&self) -> Meta {
+        let r = self.run();
+        checkpoint::meta_for(&r.scenario, &r.cfg, r.episodes_done)
+    }
 }
 
 impl Learner for Trainer {
     fn train_round(&mut self) -> Result<Vec<EpisodeStats>> {
         Trainer::train_round(self)
     }
-    fn episodes_done(&self) -> usize {
-        Trainer::episodes_done(self)
-    }
-    fn finished(&self) -> bool {
-        Trainer::finished(self)
+    fn run(&self) -> &Lockstep {
+        &self.run
     }
     fn save_checkpoint(&self, dir: &Path) -> Result<()> {
-        let meta = checkpoint::meta_for(self.scenario(), self.config(), self.episodes_done());
-        checkpoint::hmappo::save(dir, &self.agent, &meta)
+        checkpoint::hmappo::save(dir, &self.agent, &self.meta())
     }
 }
 
@@ -44,16 +53,12 @@ impl Learner for MaddpgTrainer {
     fn train_round(&mut self) -> Result<Vec<EpisodeStats>> {
         MaddpgTrainer::train_round(self)
     }
-    fn episodes_done(&self) -> usize {
-        MaddpgTrainer::episodes_done(self)
-    }
-    fn finished(&self) -> bool {
-        MaddpgTrainer::finished(self)
+    fn run(&self) -> &Lockstep {
+        &self.run
     }
     fn save_checkpoint(&self, dir: &Path) -> Result<()> {
-        let meta = checkpoint::meta_for(self.scenario(), self.config(), self.episodes_done());
         let buffers = (&self.slot_replay, &self.slice_replay);
-        checkpoint::maddpg::save(dir, &self.agent, buffers, &meta)
+        checkpoint::maddpg::save(dir, &self.agent, buffers, &self.meta())
     }
 }
 

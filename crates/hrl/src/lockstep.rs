@@ -3,9 +3,10 @@
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use uwsim::Env;
+use uwsim::{Env, Scenario};
 
 use crate::config::TrainConfig;
+use crate::error::Result;
 use crate::ppo::UpdateStats;
 use crate::seed::{Stream, derive};
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
@@ -20,19 +21,52 @@ pub struct Round {
     pub rng: ChaCha8Rng,
 }
 
-/// Starts the round after `episodes_done` episodes: resets the environments it uses to their
-/// episodes' seeds.
-pub fn begin_round(cfg: &TrainConfig, episodes_done: usize, envs: &mut [Env]) -> Round {
-    let k = cfg.num_envs.min(cfg.episodes - episodes_done);
-    let round = (episodes_done / cfg.num_envs) as u64;
-    for (i, env) in envs.iter_mut().take(k).enumerate() {
-        let episode = (episodes_done + i) as u64;
-        env.reset(derive(cfg.seed, Stream::TrainEpisode, episode));
+/// A run's scenario, settings, environments and progress.
+pub struct Lockstep {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The training settings.
+    pub cfg: TrainConfig,
+    /// The K environments.
+    pub envs: Vec<Env>,
+    /// Episodes finished so far.
+    pub episodes_done: usize,
+}
+
+impl Lockstep {
+    /// K environments of `scenario` at episode 0 (validates `cfg`).
+    pub fn new(scenario: Scenario, cfg: TrainConfig) -> Result<Self> {
+        cfg.validate()?;
+        let envs = (0..cfg.num_envs)
+            .map(|_| Env::new(scenario.clone()))
+            .collect::<uwsim::Result<Vec<_>>>()?;
+        Ok(Self {
+            scenario,
+            cfg,
+            envs,
+            episodes_done: 0,
+        })
     }
-    Round {
-        envs: k,
-        first: episodes_done,
-        rng: ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::TrainRound, round)),
+
+    /// Whether the configured number of episodes is done.
+    pub fn finished(&self) -> bool {
+        self.episodes_done >= self.cfg.episodes
+    }
+
+    /// Starts the next round: resets the environments it uses to their episodes' seeds.
+    pub fn begin_round(&mut self) -> Round {
+        let (cfg, done) = (&self.cfg, self.episodes_done);
+        let k = cfg.num_envs.min(cfg.episodes - done);
+        let round = (done / cfg.num_envs) as u64;
+        for (i, env) in self.envs.iter_mut().take(k).enumerate() {
+            let episode = (done + i) as u64;
+            env.reset(derive(cfg.seed, Stream::TrainEpisode, episode));
+        }
+        Round {
+            envs: k,
+            first: done,
+            rng: ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::TrainRound, round)),
+        }
     }
 }
 

@@ -3,12 +3,12 @@
 //! both learners take a few gradient steps after each slot.
 
 use rand_chacha::ChaCha8Rng;
-use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario};
+use uwsim::{AuvAction, LOW_OBS_DIM, Scenario};
 
 use crate::action::ACTION_DIM;
 use crate::config::TrainConfig;
 use crate::error::Result;
-use crate::lockstep::{Round, begin_round, episode_rows};
+use crate::lockstep::{Lockstep, Round, episode_rows};
 use crate::ppo::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
@@ -30,29 +30,21 @@ pub struct MaddpgTrainer {
     pub slot_replay: ReplayBuffer,
     /// Slice-level (power and thrust) transitions.
     pub slice_replay: ReplayBuffer,
-    scenario: Scenario,
-    cfg: TrainConfig,
-    envs: Vec<Env>,
-    episodes_done: usize,
+    /// Scenario, settings, environments and progress.
+    pub run: Lockstep,
 }
 
 impl MaddpgTrainer {
     /// A trainer at episode 0 (validates both configs).
     pub fn new(scenario: Scenario, cfg: TrainConfig) -> Result<Self> {
-        cfg.validate()?;
-        let envs = (0..cfg.num_envs)
-            .map(|_| Env::new(scenario.clone()))
-            .collect::<uwsim::Result<Vec<_>>>()?;
-        let agent = Maddpg::new(&scenario, &cfg);
-        let m = &cfg.maddpg;
+        let run = Lockstep::new(scenario, cfg)?;
+        let agent = Maddpg::new(&run.scenario, &run.cfg);
+        let m = &run.cfg.maddpg;
         Ok(Self {
             slot_replay: ReplayBuffer::new(agent.slot.shape().transition, m.buffer_slots),
             slice_replay: ReplayBuffer::new(agent.slice.shape().transition, m.buffer_slices),
             agent,
-            scenario,
-            cfg,
-            envs,
-            episodes_done: 0,
+            run,
         })
     }
 
@@ -67,28 +59,8 @@ impl MaddpgTrainer {
         let mut t = Self::new(scenario, cfg)?;
         t.agent = agent;
         (t.slot_replay, t.slice_replay) = buffers;
-        t.episodes_done = episodes_done;
+        t.run.episodes_done = episodes_done;
         Ok(t)
-    }
-
-    /// Episodes finished so far.
-    pub fn episodes_done(&self) -> usize {
-        self.episodes_done
-    }
-
-    /// Whether the configured number of episodes is done.
-    pub fn finished(&self) -> bool {
-        self.episodes_done >= self.cfg.episodes
-    }
-
-    /// The training settings.
-    pub fn config(&self) -> &TrainConfig {
-        &self.cfg
-    }
-
-    /// The scenario.
-    pub fn scenario(&self) -> &Scenario {
-        &self.scenario
     }
 
     /// Runs one round: up to K episodes in lockstep with their updates. Returns one statistics
@@ -98,23 +70,23 @@ impl MaddpgTrainer {
             envs: k_envs,
             first,
             mut rng,
-        } = begin_round(&self.cfg, self.episodes_done, &mut self.envs);
-        let noise = self.cfg.maddpg.noise_std(first);
+        } = self.run.begin_round();
+        let noise = self.run.cfg.maddpg.noise_std(first);
         let mut acc = vec![EpisodeAccumulator::default(); k_envs];
         let mut pending: Vec<Option<PendingSlot>> = (0..k_envs).map(|_| None).collect();
         let (mut slot_stats, mut slice_stats) = (Vec::new(), Vec::new());
         let mut batch = Batch::default();
-        for _ in 0..self.scenario.episode.slots_per_episode {
+        for _ in 0..self.run.scenario.episode.slots_per_episode {
             let views = self.slot_views(k_envs);
             self.close_slots(&mut pending, &views, false);
             let teams = self.agent.teams(&views, k_envs, Some((noise, &mut rng)));
             for (k, (team, _)) in teams.iter().enumerate() {
-                self.envs[k].begin_slot(team)?;
+                self.run.envs[k].begin_slot(team)?;
             }
             self.run_slot(k_envs, noise, &mut rng)?;
             let width = self.agent.num_auvs() * SLOT_OBS_DIM;
             for (k, (_, taken)) in teams.into_iter().enumerate() {
-                if let Some(o) = self.envs[k].slot_outcome() {
+                if let Some(o) = self.run.envs[k].slot_outcome() {
                     acc[k].add(o);
                     pending[k] = Some(PendingSlot {
                         views: views[k * width..(k + 1) * width].to_vec(),
@@ -133,13 +105,14 @@ impl MaddpgTrainer {
         }
         let views = self.slot_views(k_envs);
         self.close_slots(&mut pending, &views, true);
-        self.episodes_done += k_envs;
+        self.run.episodes_done += k_envs;
         Ok(episode_rows(&acc, first, &slice_stats, &slot_stats))
     }
 
     /// The slot views of the first `k_envs` environments, concatenated.
     fn slot_views(&self, k_envs: usize) -> Vec<f32> {
-        self.envs
+        self.run
+            .envs
             .iter()
             .take(k_envs)
             .flat_map(|e| self.agent.slot_views(e.high_observation()))
@@ -173,7 +146,7 @@ impl MaddpgTrainer {
         slot_stats: &mut Vec<UpdateStats>,
         slice_stats: &mut Vec<UpdateStats>,
     ) -> Result<()> {
-        let m = &self.cfg.maddpg;
+        let m = &self.run.cfg.maddpg;
         if self.slice_replay.len() >= m.warmup_slices.max(m.batch) {
             for _ in 0..m.updates_per_slot {
                 self.slice_replay.sample(m.batch, rng, batch);
@@ -199,7 +172,7 @@ impl MaddpgTrainer {
         let mut actions = vec![AuvAction::default(); n];
         let mut running = vec![true; k_envs];
         while running.iter().any(|&r| r) {
-            for (k, env) in self.envs.iter().take(k_envs).enumerate() {
+            for (k, env) in self.run.envs.iter().take(k_envs).enumerate() {
                 obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
                 selected[k * n..(k + 1) * n].copy_from_slice(env.selection());
             }
@@ -216,7 +189,7 @@ impl MaddpgTrainer {
                         .agent
                         .physical(&raw_k[a * ACTION_DIM..(a + 1) * ACTION_DIM]);
                 }
-                let env = &mut self.envs[k];
+                let env = &mut self.run.envs[k];
                 let step = env.step(&actions)?.clone();
                 let rewards: Vec<f32> = env.rewards().iter().map(|&r| r as f32).collect();
                 let mask: Vec<f32> = selected[k * n..(k + 1) * n]
