@@ -43,8 +43,8 @@ impl Progress {
         let n = stats.len().max(1) as f64;
         let high = stats.iter().map(|s| s.high_reward).sum::<f64>() / n;
         let low = stats.iter().map(|s| s.low_reward).sum::<f64>() / n;
-        let eta = stats.iter().map(|s| s.efficiency).sum::<f64>() / n;
-        let msg = format!("high {high:.3} low {low:.4} eta {eta:.5}/s");
+        let efficiency = stats.iter().map(|s| s.efficiency).sum::<f64>() / n;
+        let msg = format!("high {high:.3} low {low:.4} η {efficiency:.2e}/s");
         match &self.bar {
             Some(b) => {
                 b.set_position(self.done);
