@@ -85,8 +85,7 @@ pub fn resume_learner(
             (Box::new(Trainer::resume(s, c, agent, done)?), meta)
         }
         Algo::Maddpg => {
-            let (agent, meta) = checkpoint::maddpg::load(dir, scenario, cfg)?;
-            let buffers = checkpoint::maddpg::load_buffers(dir, &agent, cfg)?;
+            let (agent, buffers, meta) = checkpoint::maddpg::load_for_training(dir, scenario, cfg)?;
             let done = meta.episodes_done;
             let t = MaddpgTrainer::resume(s, c, agent, buffers, done)?;
             (Box::new(t), meta)

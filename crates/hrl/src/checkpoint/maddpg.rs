@@ -97,34 +97,34 @@ fn load_group(dir: &Path, name: &str, g: &mut AgentGroup) -> Result<()> {
 /// checked). Returns the agent and the checkpoint's metadata.
 pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Maddpg, Meta)> {
     let (meta, dir) = checked_meta(dir, scenario, cfg)?;
-    let mut agent = Maddpg::new(scenario, cfg);
-    load_group(&dir, "slot", &mut agent.slot)?;
-    load_group(&dir, "slice", &mut agent.slice)?;
-    Ok((agent, meta))
+    Ok((load_networks(&dir, scenario, cfg)?, meta))
 }
 
-/// Loads the replay buffers (slot, slice) of the checkpoint in `dir`, checked against `agent`'s
-/// shapes and `cfg`'s capacities.
-pub fn load_buffers(
+/// Loads the networks and the replay buffers (slot, slice) of the checkpoint in `dir`, all from
+/// the one folder its metadata resolves to, to continue training.
+pub fn load_for_training(
     dir: &Path,
-    agent: &Maddpg,
+    scenario: &Scenario,
     cfg: &TrainConfig,
-) -> Result<(ReplayBuffer, ReplayBuffer)> {
-    let (_, dir) = super::read_meta(dir)?;
+) -> Result<(Maddpg, (ReplayBuffer, ReplayBuffer), Meta)> {
+    let (meta, dir) = checked_meta(dir, scenario, cfg)?;
+    let agent = load_networks(&dir, scenario, cfg)?;
     let one = |name: &str, shape, capacity| {
         let p = dir.join(format!("{name}_replay.bin"));
         ReplayBuffer::load(&p, shape, capacity).map_err(|e| err(&p, e))
     };
-    Ok((
-        one(
-            "slot",
-            agent.slot.shape().transition,
-            cfg.maddpg.buffer_slots,
-        )?,
-        one(
-            "slice",
-            agent.slice.shape().transition,
-            cfg.maddpg.buffer_slices,
-        )?,
-    ))
+    let m = &cfg.maddpg;
+    let buffers = (
+        one("slot", agent.slot.shape().transition, m.buffer_slots)?,
+        one("slice", agent.slice.shape().transition, m.buffer_slices)?,
+    );
+    Ok((agent, buffers, meta))
+}
+
+/// The networks in the resolved checkpoint folder `dir`.
+fn load_networks(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<Maddpg> {
+    let mut agent = Maddpg::new(scenario, cfg);
+    load_group(dir, "slot", &mut agent.slot)?;
+    load_group(dir, "slice", &mut agent.slice)?;
+    Ok(agent)
 }
