@@ -44,9 +44,10 @@ pub struct EvalDoc {
 }
 
 /// A metric's name in `eval.json` and how to read it off an episode.
-type Metric = (&'static str, fn(&EpisodeStats) -> f64);
+pub type Metric = (&'static str, fn(&EpisodeStats) -> f64);
 
-const METRICS: [Metric; 8] = [
+/// The metrics of `eval.json` (and the columns of `sweep.csv`), in order.
+pub const METRICS: [Metric; 8] = [
     ("efficiency", |s| s.efficiency),
     ("completion_ratio", |s| s.completion_ratio),
     ("covertness", |s| s.covertness),

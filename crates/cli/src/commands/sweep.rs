@@ -11,7 +11,7 @@ use hrl::config::Algo;
 use hrl::stats::mean_ci95_t;
 use serde::{Deserialize, Serialize};
 
-use super::eval::{Estimate, MethodMetrics, Run, evaluate_all, load_run};
+use super::eval::{Estimate, METRICS, MethodMetrics, Run, evaluate_all, load_run};
 use super::train::{Outcome, train_in};
 use crate::args::SweepArgs;
 use crate::plot::{self, SweepSeries};
@@ -232,19 +232,6 @@ fn read_point(path: &Path) -> Result<Option<PointDoc>> {
     Ok(Some(doc))
 }
 
-/// The columns of `sweep.csv` after epsilon, seed, algo and method: each metric's mean and
-/// 95 % half-width.
-const METRICS: [&str; 8] = [
-    "efficiency",
-    "completion_ratio",
-    "covertness",
-    "task_efficiency",
-    "coverage",
-    "task_time_s",
-    "energy_j",
-    "selected_mean",
-];
-
 /// Reads every `*/point.json` under `dir` (sorted by ε, seed, learner).
 fn finished_points(dir: &Path) -> Result<Vec<PointDoc>> {
     let entries = std::fs::read_dir(dir)
@@ -269,15 +256,16 @@ fn collect(dir: &Path) -> Result<()> {
     if docs.is_empty() {
         return Err(InputError(format!("{}: no finished sweep points", dir.display())).into());
     }
+    // After epsilon, seed, algo and method: each metric's mean and 95 % half-width.
     let mut csv = String::from("epsilon,seed,algo,method");
-    for m in METRICS {
+    for (m, _) in METRICS {
         csv += &format!(",{m},{m}_ci95");
     }
     csv += "\n";
     for d in &docs {
         for (method, metrics) in &d.methods {
             csv += &format!("{},{},{},{method}", d.epsilon, d.seed, d.algo.name());
-            for m in METRICS {
+            for (m, _) in METRICS {
                 let e = metrics.get(m).copied().unwrap_or(Estimate {
                     mean: f64::NAN,
                     ci95: f64::NAN,
