@@ -168,13 +168,21 @@ impl MaddpgTrainer {
         let n = self.agent.num_auvs();
         let width = n * LOW_OBS_DIM;
         let mut obs = vec![0.0f32; k_envs * width];
-        let mut selected = vec![false; k_envs * n];
+        // The teams are fixed for the slot.
+        let selected: Vec<bool> = self.run.envs[..k_envs]
+            .iter()
+            .flat_map(|e| e.selection().iter().copied())
+            .collect();
+        let mask: Vec<f32> = selected
+            .iter()
+            .map(|&s| if s { 1.0 } else { 0.0 })
+            .collect();
+        let mut rewards = vec![0.0f32; n];
         let mut actions = vec![AuvAction::default(); n];
         let mut running = vec![true; k_envs];
         while running.iter().any(|&r| r) {
             for (k, env) in self.run.envs.iter().take(k_envs).enumerate() {
                 obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
-                selected[k * n..(k + 1) * n].copy_from_slice(env.selection());
             }
             let raw = self
                 .agent
@@ -190,21 +198,22 @@ impl MaddpgTrainer {
                         .physical(&raw_k[a * ACTION_DIM..(a + 1) * ACTION_DIM]);
                 }
                 let env = &mut self.run.envs[k];
-                let step = env.step(&actions)?.clone();
-                let rewards: Vec<f32> = env.rewards().iter().map(|&r| r as f32).collect();
-                let mask: Vec<f32> = selected[k * n..(k + 1) * n]
-                    .iter()
-                    .map(|&s| if s { 1.0 } else { 0.0 })
-                    .collect();
+                let (terminated, truncated) = {
+                    let step = env.step(&actions)?;
+                    (step.terminated, step.truncated)
+                };
+                for (r, &x) in rewards.iter_mut().zip(env.rewards()) {
+                    *r = x as f32;
+                }
                 self.slice_replay.push(&Transition {
                     obs: &obs[k * width..(k + 1) * width],
                     actions: raw_k,
                     rewards: &rewards,
                     next_obs: env.low_observations(),
-                    mask: &mask,
-                    terminal: step.terminated,
+                    mask: &mask[k * n..(k + 1) * n],
+                    terminal: terminated,
                 });
-                running[k] = !(step.terminated || step.truncated);
+                running[k] = !(terminated || truncated);
             }
         }
         Ok(())
