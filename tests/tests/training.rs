@@ -151,3 +151,53 @@ fn a_truncated_replay_buffer_is_refused() {
     let err = resume_learner(&ckpt, &s, &c).err().expect("must refuse");
     assert!(err.to_string().contains("slice_replay.bin"), "{err}");
 }
+
+#[test]
+fn a_missing_or_corrupted_checkpoint_is_refused_by_name() {
+    let (s, c) = tiny(Algo::Hmappo);
+    let dir = tempfile::tempdir().unwrap();
+    let ckpt = dir.path().join("checkpoint");
+    let err = resume_learner(&ckpt, &s, &c)
+        .err()
+        .expect("nothing to load");
+    assert!(err.to_string().contains("no checkpoint here"), "{err}");
+    new_learner(&s, &c).unwrap().save_checkpoint(&ckpt).unwrap();
+    std::fs::write(ckpt.join("meta.json"), "{ not json").unwrap();
+    let err = resume_learner(&ckpt, &s, &c).err().expect("corrupted");
+    assert!(err.to_string().contains("meta.json"), "{err}");
+}
+
+/// A save cut short by a kill leaves the last complete checkpoint loadable, whichever step of
+/// the save (write `DIR.tmp`, move `DIR` to `DIR.old`, rename `DIR.tmp`) it stopped at.
+#[test]
+fn a_save_cut_short_at_any_step_leaves_the_last_checkpoint_loadable() {
+    for algo in [Algo::Hmappo, Algo::Maddpg] {
+        let (s, c) = tiny(algo);
+        let dir = tempfile::tempdir().unwrap();
+        let ckpt = dir.path().join("checkpoint");
+        let (tmp, old) = (
+            dir.path().join("checkpoint.tmp"),
+            dir.path().join("checkpoint.old"),
+        );
+        let mut t = new_learner(&s, &c).unwrap();
+        t.train_round().unwrap();
+        t.save_checkpoint(&ckpt).unwrap();
+        // Killed while writing DIR.tmp: a partial folder beside the complete DIR.
+        std::fs::create_dir_all(&tmp).unwrap();
+        std::fs::write(tmp.join("meta.json"), "{ half").unwrap();
+        let (_, meta) = resume_learner(&ckpt, &s, &c).unwrap();
+        assert_eq!(meta.episodes_done, 2);
+        // Killed between moving DIR aside and renaming DIR.tmp: only DIR.old is complete.
+        std::fs::rename(&ckpt, &old).unwrap();
+        let (mut resumed, meta) = resume_learner(&ckpt, &s, &c).unwrap();
+        assert_eq!(
+            meta.episodes_done, 2,
+            "{algo:?} must fall back to checkpoint.old"
+        );
+        // The next save completes and cleans up after the cut-short one.
+        resumed.train_round().unwrap();
+        resumed.save_checkpoint(&ckpt).unwrap();
+        assert!(!tmp.exists() && !old.exists());
+        assert_eq!(resume_learner(&ckpt, &s, &c).unwrap().1.episodes_done, 4);
+    }
+}
