@@ -25,6 +25,10 @@ pub enum Command {
     Eval(EvalArgs),
     /// Train and evaluate every (ε, seed, algo) point; writes sweep.csv and figures/sweep.
     Sweep(SweepArgs),
+    /// Play fixed team sizes, the heuristic and the oracle at each ε on the same seeded
+    /// episodes: the model's covertness trade-off before any learning. Writes tradeoff.json and
+    /// figures/tradeoff.
+    Tradeoff(TradeoffArgs),
     /// Print the link budget of one acoustic link as the environment computes it.
     Link(LinkArgs),
     /// Measure the environment and learner hot paths on this machine.
@@ -84,8 +88,9 @@ pub struct SweepArgs {
     /// Seed of the evaluation episodes.
     #[arg(long, value_name = "N", default_value_t = 12345)]
     pub eval_seed: u64,
-    /// Baselines evaluated at the first learner's points, comma-separated: random, heuristic.
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic", value_parser = ["random", "heuristic"])]
+    /// Baselines evaluated at the first learner's points, comma-separated: random, heuristic,
+    /// oracle (the best team of each slot, found by flying all 2^N − 1 with the heuristic).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle"])]
     pub baselines: Vec<String>,
     /// Output folder: one run folder per point, sweep.csv, figures/ [default:
     /// runs/sweep-<config name>].
@@ -138,8 +143,9 @@ pub struct EvalArgs {
     #[arg(long, value_name = "DIR", required = true)]
     pub checkpoint: Vec<PathBuf>,
     /// Baselines to run too, comma-separated: random (random teams, the first checkpoint's
-    /// AUV policy) and heuristic.
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic", value_parser = ["random", "heuristic"])]
+    /// AUV policy), heuristic, and oracle (the best team of each slot, found by flying all
+    /// 2^N − 1 teams with the heuristic; N ≤ 12).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle"])]
     pub baselines: Vec<String>,
     /// Evaluation episodes per method.
     #[arg(long, value_name = "N", default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
@@ -186,6 +192,35 @@ pub struct TrainArgs {
     /// Start afresh even if --out already holds a run (its files are replaced).
     #[arg(long)]
     pub force: bool,
+}
+
+/// `hmappo tradeoff`.
+#[derive(Debug, Args)]
+pub struct TradeoffArgs {
+    /// Config file (TOML) whose scenario is played, e.g. configs/paper.toml.
+    #[arg(long, value_name = "FILE")]
+    pub config: PathBuf,
+    /// Covertness parameters ε, comma-separated, each in (0, 1).
+    #[arg(
+        long,
+        value_name = "LIST",
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        required = true
+    )]
+    pub epsilon: Vec<f64>,
+    /// Episodes per ε and policy (the same seeded episodes for all).
+    #[arg(long, value_name = "N", default_value_t = 50, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    pub episodes: u64,
+    /// Seed of the episodes (starts, targets, currents).
+    #[arg(long, value_name = "N", default_value_t = 12345)]
+    pub seed: u64,
+    /// Output folder for tradeoff.json and figures/ [default: runs/tradeoff-<config name>].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Print the tradeoff document on stdout and nothing else there.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `hmappo link`.

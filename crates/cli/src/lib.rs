@@ -8,4 +8,5 @@ pub mod commands;
 pub mod metrics;
 pub mod plot;
 pub mod progress;
+pub mod report;
 pub mod settings;

@@ -45,8 +45,9 @@ fn sweep_then_rerun_then_shards_and_collect() {
     let csv = std::fs::read_to_string(whole.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert!(lines[0].starts_with("epsilon,seed,algo,method,efficiency,efficiency_ci95"));
-    // 2 ε × (hmappo with random and heuristic, maddpg).
-    assert_eq!(lines.len(), 1 + 2 * 4, "{csv}");
+    // 2 ε × (hmappo with random, heuristic and oracle, maddpg).
+    assert_eq!(lines.len(), 1 + 2 * 5, "{csv}");
+    assert!(lines.iter().any(|l| l.starts_with("0.02,1,hmappo,oracle,")));
     assert!(lines.iter().any(|l| l.starts_with("0.1,1,maddpg,maddpg,")));
     assert!(lines.iter().any(|l| l.starts_with("0.02,1,hmappo,hmappo,")));
     assert!(

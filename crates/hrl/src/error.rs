@@ -11,6 +11,14 @@ pub enum HrlError {
         /// Why it is wrong.
         reason: String,
     },
+    /// An evaluation method cannot play the scenario; names the method and why.
+    #[error("{method}: {reason}")]
+    Unsupported {
+        /// The method's name.
+        method: &'static str,
+        /// Why it cannot.
+        reason: String,
+    },
     /// The environment refused a call.
     #[error("environment: {0}")]
     Env(#[from] uwsim::UwsimError),

@@ -18,7 +18,7 @@ use crate::stats::{EpisodeAccumulator, EpisodeStats};
 /// selected AUVs act each slice. Learned methods act deterministically.
 pub trait Method {
     /// The team for the slot `env` is about to begin.
-    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Vec<bool>;
+    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>>;
     /// Every AUV's action for the next slice (AUVs outside the team are ignored by `env`).
     fn actions(&mut self, env: &Env, out: &mut [AuvAction]);
 }
@@ -41,9 +41,9 @@ impl<'a> HmappoMethod<'a> {
 }
 
 impl Method for HmappoMethod<'_> {
-    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Vec<bool> {
+    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
         let picks = self.agent.select(env.high_observation(), 1, rng, true);
-        picks.into_iter().next().map(|p| p.0).unwrap_or_default()
+        Ok(picks.into_iter().next().map(|p| p.0).unwrap_or_default())
     }
 
     fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
@@ -63,10 +63,10 @@ impl Method for HmappoMethod<'_> {
 pub struct MaddpgMethod<'a>(pub &'a Maddpg);
 
 impl Method for MaddpgMethod<'_> {
-    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Vec<bool> {
+    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
         let views = self.0.slot_views(env.high_observation());
         let teams = self.0.teams(&views, 1, None);
-        teams.into_iter().next().map(|t| t.0).unwrap_or_default()
+        Ok(teams.into_iter().next().map(|t| t.0).unwrap_or_default())
     }
 
     fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
@@ -84,8 +84,8 @@ impl Method for MaddpgMethod<'_> {
 pub struct RandomTeams<M>(pub M);
 
 impl<M: Method> Method for RandomTeams<M> {
-    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Vec<bool> {
-        baseline::random_selection(env.num_auvs(), rng)
+    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+        Ok(baseline::random_selection(env.num_auvs(), rng))
     }
 
     fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
@@ -97,8 +97,58 @@ impl<M: Method> Method for RandomTeams<M> {
 pub struct Heuristic;
 
 impl Method for Heuristic {
-    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Vec<bool> {
-        baseline::heuristic_selection(env)
+    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+        Ok(baseline::heuristic_selection(env))
+    }
+
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
+        baseline::heuristic_actions(env, out)
+    }
+}
+
+/// The heuristic with a fixed team size k: the k nearest AUVs that can afford the trip
+/// ([`baseline::team_of_size`]), flown by the heuristic's rule.
+pub struct FixedTeam(pub usize);
+
+impl Method for FixedTeam {
+    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+        Ok(baseline::team_of_size(env, self.0))
+    }
+
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
+        baseline::heuristic_actions(env, out)
+    }
+}
+
+/// The myopic oracle ([`baseline::oracle_selection`]): the best team of each slot, flown by the
+/// heuristic's rule. It counts how often the best team is not the whole fleet.
+#[derive(Debug, Default)]
+pub struct Oracle {
+    slots: usize,
+    not_everyone: usize,
+}
+
+impl Oracle {
+    /// An oracle for `num_auvs` AUVs; refused above [`baseline::ORACLE_MAX_AUVS`].
+    pub fn new(num_auvs: usize) -> Result<Self> {
+        if num_auvs > baseline::ORACLE_MAX_AUVS {
+            return Err(baseline::too_many_for_oracle(num_auvs));
+        }
+        Ok(Self::default())
+    }
+
+    /// Share of the slots played so far whose best team was not all N AUVs (NaN before any).
+    pub fn not_everyone_share(&self) -> f64 {
+        self.not_everyone as f64 / self.slots as f64
+    }
+}
+
+impl Method for Oracle {
+    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+        let team = baseline::oracle_selection(env)?;
+        self.slots += 1;
+        self.not_everyone += usize::from(!team.iter().all(|&g| g));
+        Ok(team)
     }
 
     fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
@@ -139,7 +189,7 @@ pub fn evaluate(
         let mut rng = ChaCha8Rng::seed_from_u64(derive(seed, Stream::EvalSampling, e as u64));
         let mut acc = EpisodeAccumulator::default();
         while !env.episode_done() {
-            let team = method.team(&env, &mut rng);
+            let team = method.team(&env, &mut rng)?;
             env.begin_slot(&team)?;
             let mut slot = (e == 0).then(|| start_trace(&env));
             while env.in_slot() {

@@ -12,19 +12,19 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::acoustics::{path_loss_with_alpha, thorp_absorption_db_per_km};
+use crate::auv::{AuvState, Derived, SliceContext};
 use crate::covert::{is_covert, kl_divergence, kl_limit, max_covert_snr};
 use crate::current::OceanCurrent;
-use crate::energy::{self, Battery};
+use crate::energy::Battery;
 use crate::error::{Result, UwsimError};
-use crate::kinematics::{advance, limit_speed};
 use crate::link::{shannon_rate_bps, snr};
 use crate::observation::{
     DISTANCE_SCALE_M, HIGH_OBS_PER_AUV, LOW_OBS_DIM, LowFeatures, PositionScale, high_obs_dim,
     write_low,
 };
-use crate::reward::{self, SliceEvents};
+use crate::reward;
 use crate::scenario::Scenario;
-use crate::task::{self, TargetArea};
+use crate::task::{self, TargetArea, TaskPhase};
 
 /// One AUV's action for one slice, in physical units.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -46,6 +46,8 @@ pub struct SliceInfo {
     pub covert: bool,
     /// AUVs that reached their sub-target this slice.
     pub arrivals: usize,
+    /// AUVs that finished their upload this slice.
+    pub deliveries: usize,
     /// Slice index within the slot after this step (1-based: 1 after the first slice).
     pub slice: usize,
 }
@@ -57,13 +59,16 @@ pub struct AuvSlotRecord {
     pub selected: bool,
     /// Whether it reached its sub-target area.
     pub arrived: bool,
+    /// Whether all its data reached the central AUV within the slot.
+    pub delivered: bool,
     /// Dispatch delay T^d, s.
     pub dispatch_s: f64,
-    /// Move delay T^m, s.
+    /// Move delay T^m, s: Δτ per slice until arrival (Δτ·T if it never arrived).
     pub move_s: f64,
-    /// Exploration delay T^e, s (0 if it never arrived).
+    /// Time spent scanning, s: Δτ per scan slice (⌈T^e/Δτ⌉ slices for a whole scan).
     pub scan_s: f64,
-    /// Upload delay T^up, s (0 if it never arrived).
+    /// Upload delay T^up, s: the seconds spent transmitting data (the last slice counts only
+    /// its fraction) plus, once delivered, the last bit's propagation to the central AUV.
     pub upload_s: f64,
     /// Energy spent in the slot, J.
     pub energy_j: f64,
@@ -72,7 +77,8 @@ pub struct AuvSlotRecord {
 }
 
 impl AuvSlotRecord {
-    /// T^d + T^m + T^e + T^up, s.
+    /// T_n = T^d + T^m + T^e + T^up, s. For an AUV that did not deliver, the phases fill the
+    /// whole slot, so this is T^d + Δτ·T.
     pub fn total_s(&self) -> f64 {
         self.dispatch_s + self.move_s + self.scan_s + self.upload_s
     }
@@ -83,13 +89,13 @@ impl AuvSlotRecord {
 pub struct SlotOutcome {
     /// Index of the slot in the episode (0-based).
     pub slot: usize,
-    /// Coverage ς of the target area.
+    /// Coverage ς of the target area (by the AUVs that delivered).
     pub coverage: f64,
     /// T_task, s.
     pub task_time_s: f64,
     /// η = ς / T_task, 1/s.
     pub efficiency_per_s: f64,
-    /// Share of the selected AUVs that reached their sub-target.
+    /// Share of the selected AUVs that delivered their data.
     pub completion_ratio: f64,
     /// Energy spent by the team in the slot, J.
     pub energy_j: f64,
@@ -112,7 +118,7 @@ pub struct SlotOutcome {
 /// The result of one [`Env::step`].
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct StepResult {
-    /// Whether the slot ended because every selected AUV arrived (terminal for the low level).
+    /// Whether the slot ended because every selected AUV delivered (terminal for the low level).
     pub terminated: bool,
     /// Whether the slot ended at its T-slice time limit (bootstrap from the last observation).
     pub truncated: bool,
@@ -130,34 +136,6 @@ enum Phase {
     Finished,
 }
 
-#[derive(Debug, Clone)]
-struct AuvState {
-    position_m: Vector3<f64>,
-    /// The current at `position_m` (the field is steady, so it is computed once per move).
-    current_mps: Vector3<f64>,
-    thrust_mps: Vector3<f64>,
-    battery: Battery,
-    radius_m: f64,
-    subtarget_m: Vector3<f64>,
-    distance_to_sub_m: f64,
-    arrival_slice: Option<usize>,
-    record: AuvSlotRecord,
-}
-
-/// Constants derived once from the scenario.
-#[derive(Debug, Clone)]
-struct Derived {
-    alpha_db_per_km: f64,
-    noise_power_w: f64,
-    max_snr: f64,
-    kl_limit: f64,
-    scan_s: f64,
-    central_m: Vector3<f64>,
-    eve_m: Vector3<f64>,
-    energy_scale_j: f64,
-    pos_scale: PositionScale,
-}
-
 /// The dual-timescale environment. See the module documentation.
 #[derive(Debug, Clone)]
 pub struct Env {
@@ -167,6 +145,8 @@ pub struct Env {
     current: OceanCurrent,
     auvs: Vec<AuvState>,
     selected: Vec<bool>,
+    /// Which AUVs transmitted in the last slice.
+    active: Vec<bool>,
     area: TargetArea,
     phase: Phase,
     slot: usize,
@@ -191,29 +171,23 @@ impl Env {
             noise_power_w: a.receiver_noise_power_w(),
             max_snr: max_covert_snr(scenario.covert.epsilon),
             kl_limit: kl_limit(scenario.covert.epsilon),
-            scan_s: task::scan_delay_s(scenario.task.scan_rate_rad_per_s),
+            scan_slices: task::scan_slices(
+                task::scan_delay_s(scenario.task.scan_rate_rad_per_s),
+                scenario.episode.slice_s,
+            ),
             central_m: Vector3::from(scenario.geometry.central_m),
             eve_m: Vector3::from(scenario.geometry.eavesdropper_m),
             energy_scale_j: scenario.fleet.initial_energy_max_units * scenario.fleet.energy_unit_j,
             pos_scale: PositionScale::new(scenario.geometry.box_min_m, scenario.geometry.box_max_m),
         };
-        let idle = AuvState {
-            position_m: Vector3::zeros(),
-            current_mps: Vector3::zeros(),
-            thrust_mps: Vector3::zeros(),
-            battery: Battery::new(0.0),
-            radius_m: scenario.task.base_radius_m,
-            subtarget_m: Vector3::zeros(),
-            distance_to_sub_m: 0.0,
-            arrival_slice: None,
-            record: AuvSlotRecord::default(),
-        };
+        let idle = AuvState::idle(scenario.task.base_radius_m);
         Ok(Self {
             derived,
             rng: ChaCha8Rng::seed_from_u64(0),
             current: OceanCurrent::default(),
             auvs: vec![idle; n],
             selected: vec![false; n],
+            active: vec![false; n],
             area: TargetArea {
                 centre_m: Vector3::zeros(),
                 length_m: scenario.task.area_length_m,
@@ -273,7 +247,7 @@ impl Env {
             auv.thrust_mps = Vector3::zeros();
             auv.battery = Battery::new(units * s.fleet.energy_unit_j);
             auv.radius_m = task::exploration_radius_m(capability, &s.task, s.fleet.capability_ref);
-            auv.arrival_slice = None;
+            auv.phase = TaskPhase::Moving;
             auv.record = AuvSlotRecord::default();
         }
         self.slot = 0;
@@ -308,25 +282,21 @@ impl Env {
         let team = self.selected.iter().filter(|&&g| g).count();
         let bandwidth = self.link_bandwidth_hz(team);
         for (auv, &sel) in self.auvs.iter_mut().zip(&self.selected) {
-            auv.arrival_slice = None;
-            auv.thrust_mps = Vector3::zeros();
-            auv.record = AuvSlotRecord {
-                selected: sel,
-                ..AuvSlotRecord::default()
-            };
-            if sel {
+            let dispatch_s = if sel {
                 let dist = (auv.position_m - d.central_m).norm();
                 let loss = path_loss_with_alpha(dist, d.alpha_db_per_km, a.spreading_k);
                 let rate =
                     shannon_rate_bps(bandwidth, snr(a.central_power_w, loss, d.noise_power_w));
-                auv.record.dispatch_s = task::dispatch_delay_s(
+                task::dispatch_delay_s(
                     dist,
                     a.sound_speed_mps,
                     self.scenario.task.command_bits,
                     rate,
-                );
-                auv.distance_to_sub_m = (auv.subtarget_m - auv.position_m).norm();
-            }
+                )
+            } else {
+                0.0
+            };
+            auv.begin_slot(sel, dispatch_s, self.scenario.task.data_density_bit_per_m2);
         }
         self.slice = 0;
         self.slot_covert_slices = 0;
@@ -352,113 +322,63 @@ impl Env {
         let s = &self.scenario;
         let d = &self.derived;
         let team = self.selected.iter().filter(|&&g| g).count();
-        let bandwidth = self.link_bandwidth_hz(team);
+        let ctx = SliceContext {
+            scenario: s,
+            derived: d,
+            current: &self.current,
+            bandwidth_hz: self.link_bandwidth_hz(team),
+            slice: self.slice,
+        };
         let mut team_snr = 0.0;
-        let mut arrivals = 0;
+        let (mut arrivals, mut deliveries) = (0, 0);
         for (n, auv) in self.auvs.iter_mut().enumerate() {
+            self.active[n] = false;
             if !self.selected[n] {
                 continue;
             }
-            let act = &actions[n];
-            let power_w = act.power_w.clamp(s.fleet.p_min_w, s.fleet.p_max_w);
-            let thrust = if auv.battery.is_empty() {
-                Vector3::zeros()
-            } else {
-                limit_speed(Vector3::from(act.thrust_mps), s.fleet.v_max_mps)
-            };
-            let current = self.current.velocity_mps(&auv.position_m);
-            auv.position_m = advance(
-                auv.position_m,
-                thrust,
-                current,
-                s.episode.slice_s,
-                &s.geometry,
-            );
-            auv.thrust_mps = thrust;
-            let mut spent = energy::mobility_energy_j(&thrust, s.episode.slice_s, &s.energy);
-            if s.energy.count_slice_transmit_energy {
-                spent += energy::transmit_energy_j(power_w, s.episode.slice_s, &s.energy);
-            }
-            let dist_sub = (auv.subtarget_m - auv.position_m).norm();
-            let progress_m = auv.distance_to_sub_m - dist_sub;
-            auv.distance_to_sub_m = dist_sub;
-            let mut events = SliceEvents {
-                progress_m,
-                ..SliceEvents::default()
-            };
-            if auv.arrival_slice.is_none() && dist_sub <= auv.radius_m {
-                auv.arrival_slice = Some(self.slice);
-                arrivals += 1;
-                let dist_c = (auv.position_m - d.central_m).norm();
-                let loss_c =
-                    path_loss_with_alpha(dist_c, d.alpha_db_per_km, s.acoustics.spreading_k);
-                let rate = shannon_rate_bps(bandwidth, snr(power_w, loss_c, d.noise_power_w));
-                let bits = task::collected_bits(auv.radius_m, s.task.data_density_bit_per_m2);
-                let upload_s =
-                    task::upload_delay_s(bits, rate, dist_c, s.acoustics.sound_speed_mps);
-                auv.record.arrived = true;
-                auv.record.move_s = task::move_delay_s(
-                    Some(self.slice),
-                    s.episode.slice_s,
-                    s.episode.slices_per_slot,
-                );
-                auv.record.scan_s = d.scan_s;
-                auv.record.upload_s = upload_s;
-                spent += energy::exploration_energy_j(auv.radius_m, &s.energy)
-                    + energy::transmit_energy_j(power_w, upload_s, &s.energy);
-                events.first_arrival = true;
-                events.upload_delay_s = upload_s;
-            }
-            auv.battery.draw(spent);
-            auv.record.energy_j += spent;
-            events.deficit_j = auv.battery.deficit_j();
-            let dist_e = (auv.position_m - d.eve_m).norm();
-            team_snr += snr(
-                power_w,
-                path_loss_with_alpha(dist_e, d.alpha_db_per_km, s.acoustics.spreading_k),
-                d.noise_power_w,
-            );
+            let out = auv.step(&actions[n], &ctx);
+            team_snr += out.eve_snr;
+            arrivals += usize::from(out.events.first_arrival);
+            deliveries += usize::from(out.active && auv.phase == TaskPhase::Delivered);
+            self.active[n] = out.active;
             // The shared covertness term is added once the team's SNR is known, below.
-            self.rewards[n] = reward::individual(&events, &s.reward);
+            self.rewards[n] = reward::individual(&out.events, &s.reward);
         }
         if s.acoustics.include_central_in_eve_snr && self.slice == 1 {
-            let dist = (d.central_m - d.eve_m).norm();
-            team_snr += snr(
-                s.acoustics.central_power_w,
-                path_loss_with_alpha(dist, d.alpha_db_per_km, s.acoustics.spreading_k),
-                d.noise_power_w,
-            );
+            let loss = d.path_loss(&d.central_m, &d.eve_m, s.acoustics.spreading_k);
+            team_snr += snr(s.acoustics.central_power_w, loss, d.noise_power_w);
         }
         let kl = kl_divergence(team_snr);
         let covert = kl <= d.kl_limit;
         let covert_term = reward::covertness(covert, &s.reward);
         for (n, auv) in self.auvs.iter_mut().enumerate() {
-            if self.selected[n] {
+            if self.active[n] {
                 self.rewards[n] += covert_term;
-                auv.record.reward_sum += self.rewards[n];
             }
+            auv.record.reward_sum += self.rewards[n];
         }
         self.slot_covert_slices += usize::from(covert);
         self.slot_kl_sum += kl;
-        let all_arrived = self
+        let all_delivered = self
             .auvs
             .iter()
             .zip(&self.selected)
-            .all(|(a, &sel)| !sel || a.arrival_slice.is_some());
+            .all(|(a, &sel)| !sel || a.phase == TaskPhase::Delivered);
         let time_up = self.slice >= s.episode.slices_per_slot;
         self.step_result = StepResult {
-            terminated: all_arrived,
-            truncated: time_up && !all_arrived,
+            terminated: all_delivered,
+            truncated: time_up && !all_delivered,
             info: SliceInfo {
                 team_snr,
                 kl_divergence: kl,
                 covert,
                 arrivals,
+                deliveries,
                 slice: self.slice,
             },
         };
         self.write_low_observations();
-        if all_arrived || time_up {
+        if all_delivered || time_up {
             self.finish_slot();
         }
         Ok(&self.step_result)
@@ -528,7 +448,22 @@ impl Env {
 
     /// Whether AUV `n` has reached its sub-target in the current slot.
     pub fn arrived(&self, n: usize) -> bool {
-        self.auvs[n].arrival_slice.is_some()
+        self.auvs[n].arrived()
+    }
+
+    /// The phase of AUV `n` in the current slot (meaningful for selected AUVs).
+    pub fn task_phase(&self, n: usize) -> TaskPhase {
+        self.auvs[n].phase
+    }
+
+    /// Bits AUV `n` still has to deliver in the current slot.
+    pub fn data_left_bits(&self, n: usize) -> f64 {
+        self.auvs[n].data_left_bits
+    }
+
+    /// Whether AUV `n` transmitted in the last slice (selected and not yet delivered before it).
+    pub fn transmitted(&self, n: usize) -> bool {
+        self.active[n]
     }
 
     /// Remaining energy of AUV `n`, J.
@@ -543,11 +478,8 @@ impl Env {
 
     /// The path loss between `a` and `b` (m), linear, as the environment computes it.
     pub fn path_loss_between(&self, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-        path_loss_with_alpha(
-            (a - b).norm(),
-            self.derived.alpha_db_per_km,
-            self.scenario.acoustics.spreading_k,
-        )
+        self.derived
+            .path_loss(a, b, self.scenario.acoustics.spreading_k)
     }
 
     /// The receiver noise power σ², W-equivalent.
@@ -621,7 +553,7 @@ impl Env {
             if !sel {
                 continue;
             }
-            if auv.arrival_slice.is_none() {
+            if !auv.arrived() {
                 auv.record.move_s =
                     task::move_delay_s(None, s.episode.slice_s, s.episode.slices_per_slot);
             }
@@ -631,18 +563,18 @@ impl Env {
         let chosen = || self.auvs.iter().filter(|a| a.record.selected);
         let team = chosen().count();
         let coverage = task::coverage(
-            chosen().filter(|a| a.record.arrived).map(|a| a.radius_m),
+            chosen().filter(|a| a.record.delivered).map(|a| a.radius_m),
             &self.area,
         );
         let task_time_s = task::task_time_s(chosen().map(|a| a.record.total_s()));
-        let arrived = chosen().filter(|a| a.record.arrived).count();
+        let delivered = chosen().filter(|a| a.record.delivered).count();
         let mean_low_reward = reward_total / agent_slices.max(1) as f64;
         let outcome = SlotOutcome {
             slot: self.slot,
             coverage,
             task_time_s,
             efficiency_per_s: task::efficiency_per_s(coverage, task_time_s),
-            completion_ratio: arrived as f64 / team.max(1) as f64,
+            completion_ratio: delivered as f64 / team.max(1) as f64,
             energy_j: chosen().map(|a| a.record.energy_j).sum(),
             covert_fraction: self.slot_covert_slices as f64 / self.slice.max(1) as f64,
             slices: self.slice,
@@ -673,6 +605,13 @@ impl Env {
         let s = &self.scenario;
         let d = &self.derived;
         let team = self.selected.iter().filter(|&&g| g).count();
+        let transmitting = self
+            .auvs
+            .iter()
+            .zip(&self.selected)
+            .filter(|(a, sel)| **sel && a.phase != TaskPhase::Delivered)
+            .count();
+        let fleet = self.auvs.len() as f64;
         for (n, auv) in self.auvs.iter().enumerate() {
             let out = &mut self.low_obs[n * LOW_OBS_DIM..(n + 1) * LOW_OBS_DIM];
             if !self.selected[n] {
@@ -687,9 +626,15 @@ impl Env {
                 thrust_mps: auv.thrust_mps,
                 current_mps: auv.current_mps,
                 energy_fraction: auv.battery.remaining_j() / d.energy_scale_j,
-                arrived: auv.arrival_slice.is_some(),
+                phase: auv.phase,
+                data_left_fraction: if auv.data_bits > 0.0 {
+                    auv.data_left_bits / auv.data_bits
+                } else {
+                    0.0
+                },
                 slice_fraction: self.slice as f64 / s.episode.slices_per_slot as f64,
-                team_fraction: team as f64 / self.auvs.len() as f64,
+                team_fraction: team as f64 / fleet,
+                transmitting_fraction: transmitting as f64 / fleet,
             };
             write_low(&features, &d.pos_scale, s.fleet.v_max_mps, out);
         }

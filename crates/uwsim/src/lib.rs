@@ -8,11 +8,12 @@
 //!
 //! One topic per module: [`acoustics`] (Thorp absorption, path loss), [`budget`] (one link's budget), [`noise`] (ambient noise),
 //! [`link`] (SNR, rates), [`covert`] (KL divergence and the covert bounds), [`current`]
-//! (Lamb–Oseen vortices), [`kinematics`], [`energy`], [`task`] (sub-targets, coverage, delays),
+//! (Lamb–Oseen vortices), [`kinematics`], [`energy`], [`task`] (sub-targets, coverage, delays, the phases of a slot and the upload),
 //! [`reward`], [`observation`], [`env`] (the dual-timescale environment) and [`scenario`]
 //! (every parameter, validated).
 
 pub mod acoustics;
+mod auv;
 pub mod budget;
 pub mod covert;
 pub mod current;
@@ -32,3 +33,4 @@ pub use env::{AuvAction, AuvSlotRecord, Env, SliceInfo, SlotOutcome, StepResult}
 pub use error::{FieldIssue, Result, UwsimError};
 pub use observation::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, high_obs_dim};
 pub use scenario::Scenario;
+pub use task::TaskPhase;

@@ -14,14 +14,17 @@
 //! | 12–14 | vector to the sub-target | / 100 m |
 //! | 15–17 | vector to the eavesdropper | / 100 m |
 //! | 18 | distance to the eavesdropper d_{n,e} | / 100 m |
-//! | 19 | arrived at the sub-target this slot | 0 or 1 |
-//! | 20 | slice index τ / T | [0, 1] |
-//! | 21 | team size \|G(t)\| / N | (0, 1] |
+//! | 19–22 | task phase: moving, scanning, uploading, delivered | one-hot |
+//! | 23 | share of the collected data D′_n still to deliver | [0, 1] |
+//! | 24 | slice index τ / T | [0, 1] |
+//! | 25 | team size \|G(t)\| / N | (0, 1] |
+//! | 26 | AUVs of the team still transmitting / N | [0, 1] |
 //!
 //! The paper's observation is {d_{n,c}, d_{n,sub}, p_n, V_n, E_n}; its text adds the current.
-//! The vectors to the sub-target and to Eve, the arrival flag, the slice clock and the team size
-//! are additions: a distance alone cannot steer in 3-D, and covertness depends on where Eve is
-//! and how many teammates transmit. AUVs not selected in a slot observe all zeros.
+//! The vectors to the sub-target and to Eve, the phase, the data left, the slice clock and the
+//! team counts are additions: a distance alone cannot steer in 3-D, and covertness depends on
+//! where Eve is and how many teammates transmit at once. AUVs not selected in a slot observe all
+//! zeros.
 //!
 //! High level ([`high_obs_dim`] = 6 N + 6 features): per AUV its position (scaled as above),
 //! energy (as above), distance to the target area's centre and to Eve (/ 100 m); then the target
@@ -30,8 +33,10 @@
 
 use nalgebra::Vector3;
 
+use crate::task::TaskPhase;
+
 /// Features per AUV at the low level.
-pub const LOW_OBS_DIM: usize = 22;
+pub const LOW_OBS_DIM: usize = 27;
 
 /// Features per AUV at the high level.
 pub const HIGH_OBS_PER_AUV: usize = 6;
@@ -100,12 +105,16 @@ pub struct LowFeatures {
     pub current_mps: Vector3<f64>,
     /// Remaining energy over the energy scale.
     pub energy_fraction: f64,
-    /// Whether the AUV has arrived this slot.
-    pub arrived: bool,
+    /// Where the AUV stands in its slot.
+    pub phase: TaskPhase,
+    /// Bits still to deliver over D′_n.
+    pub data_left_fraction: f64,
     /// τ/T.
     pub slice_fraction: f64,
     /// |G|/N.
     pub team_fraction: f64,
+    /// Team members not yet delivered, over N.
+    pub transmitting_fraction: f64,
 }
 
 /// Writes one low-level observation into `out` (length [`LOW_OBS_DIM`]).
@@ -121,7 +130,10 @@ pub fn write_low(f: &LowFeatures, pos_scale: &PositionScale, v_max_mps: f64, out
     write_scaled(&to_sub, DISTANCE_SCALE_M, &mut out[12..15]);
     write_scaled(&to_eve, DISTANCE_SCALE_M, &mut out[15..18]);
     out[18] = (to_eve.norm() / DISTANCE_SCALE_M) as f32;
-    out[19] = if f.arrived { 1.0 } else { 0.0 };
-    out[20] = f.slice_fraction as f32;
-    out[21] = f.team_fraction as f32;
+    out[19..23].fill(0.0);
+    out[19 + f.phase.index()] = 1.0;
+    out[23] = f.data_left_fraction as f32;
+    out[24] = f.slice_fraction as f32;
+    out[25] = f.team_fraction as f32;
+    out[26] = f.transmitting_fraction as f32;
 }

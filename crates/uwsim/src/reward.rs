@@ -12,18 +12,19 @@ pub struct SliceEvents {
     pub progress_m: f64,
     /// Whether the AUV reached its sub-target area for the first time this slice.
     pub first_arrival: bool,
-    /// Upload delay fixed at that arrival, s (0 otherwise).
-    pub upload_delay_s: f64,
+    /// Share of its collected data D′_n that the AUV delivered this slice, in [0, 1].
+    pub delivered_share: f64,
     /// Battery deficit ReLU(−E) after the slice, J.
     pub deficit_j: f64,
 }
 
 /// Low-level reward R_n(t,τ) = w_c 1[D ≤ 2ε²] − w_breach 1[D > 2ε²] + w_p Δd + w_b 1[arrival]
-/// − w_u T^up/100 s − w_e ReLU(−E)/1 kJ.
+/// + w_u ΔD′/D′ − w_e ReLU(−E)/1 kJ.
 ///
 /// The paper's reward has the covertness, progress, arrival and energy terms. The breach penalty
-/// spells out its "rewards or penalties"; the upload term is an addition (the only way the power
-/// chosen at arrival reaches the low level).
+/// spells out its "rewards or penalties"; the upload term w_u (the share of the data delivered in
+/// the slice) is an addition: without it the upload, where covertness binds, would reach no
+/// low-level reward.
 pub fn low_level(events: &SliceEvents, w: &RewardConfig) -> f64 {
     covertness(events.team_covert, w) + individual(events, w)
 }
@@ -37,14 +38,15 @@ pub fn covertness(team_covert: bool, w: &RewardConfig) -> f64 {
     }
 }
 
-/// The AUV's own terms: progress, arrival (with its upload penalty) and energy deficit.
+/// The AUV's own terms: progress, arrival, upload progress and energy deficit.
 pub fn individual(events: &SliceEvents, w: &RewardConfig) -> f64 {
     let arrival = if events.first_arrival {
-        w.arrival_bonus - w.upload_per_100s * events.upload_delay_s / 100.0
+        w.arrival_bonus
     } else {
         0.0
     };
-    w.progress_per_m * events.progress_m + arrival - w.deficit_per_kj * events.deficit_j / 1000.0
+    w.progress_per_m * events.progress_m + arrival + w.upload_bonus * events.delivered_share
+        - w.deficit_per_kj * events.deficit_j / 1000.0
 }
 
 /// High-level reward R_global = Δ1 ς + Δ2 T_task/scale + Δ3 avg(R), with avg(R) the mean
@@ -66,11 +68,11 @@ mod tests {
             team_covert: true,
             progress_m: 4.0,
             first_arrival: true,
-            upload_delay_s: 50.0,
+            delivered_share: 0.25,
             deficit_j: 0.0,
         };
-        // 0.05 + 0.2·4 + 5 − 1·0.5 = 5.35
-        assert!((low_level(&e, &w) - 5.35).abs() < 1e-12);
+        // 0.05 + 0.2·4 + 5 + 5·0.25 = 7.1
+        assert!((low_level(&e, &w) - 7.1).abs() < 1e-12);
         let breach = SliceEvents {
             team_covert: false,
             deficit_j: 2000.0,

@@ -207,7 +207,8 @@ pub struct Task {
     pub radius_growth_m: f64,
     /// Sonar rotation rate ϖ, rad/s; the scan takes 2π/ϖ (not in the paper; 0.2π → 10 s).
     pub scan_rate_rad_per_s: f64,
-    /// Data density φ collected per scanned area, bit/m² (not in the paper; 5e4).
+    /// Data density φ collected per scanned area, bit/m² (not in the paper; 2e5, the calibration
+    /// of `docs/MODEL.md`).
     pub data_density_bit_per_m2: f64,
     /// Size of one dispatch command d, bit (not in the paper; 8000).
     pub command_bits: f64,
@@ -223,7 +224,7 @@ impl Default for Task {
             base_radius_m: 5.0,
             radius_growth_m: 5.0,
             scan_rate_rad_per_s: 0.2 * std::f64::consts::PI,
-            data_density_bit_per_m2: 5.0e4,
+            data_density_bit_per_m2: 2.0e5,
             command_bits: 8000.0,
             depth_margin_m: 10.0,
         }
@@ -333,9 +334,9 @@ pub struct Reward {
     pub progress_per_m: f64,
     /// w_b: one-off reward when the AUV first reaches its sub-target area.
     pub arrival_bonus: f64,
-    /// Penalty per 100 s of upload delay, charged at arrival (an addition: it is the only term
-    /// through which the power chosen at arrival reaches the low level).
-    pub upload_per_100s: f64,
+    /// w_u: reward for delivering the whole of D′_n, paid slice by slice in proportion to the
+    /// bits delivered (an addition: the upload is where covertness binds).
+    pub upload_bonus: f64,
     /// w_e: penalty per kJ of energy below zero, ReLU(−E).
     pub deficit_per_kj: f64,
     /// Δ1: weight of the coverage ς in the high-level reward.
@@ -355,7 +356,7 @@ impl Default for Reward {
             breach_penalty: 0.5,
             progress_per_m: 0.2,
             arrival_bonus: 5.0,
-            upload_per_100s: 1.0,
+            upload_bonus: 5.0,
             deficit_per_kj: 1.0,
             coverage_weight: 10.0,
             task_time_weight: -1.0,
@@ -666,7 +667,7 @@ impl Scenario {
             ("reward.breach_penalty", r.breach_penalty),
             ("reward.progress_per_m", r.progress_per_m),
             ("reward.arrival_bonus", r.arrival_bonus),
-            ("reward.upload_per_100s", r.upload_per_100s),
+            ("reward.upload_bonus", r.upload_bonus),
             ("reward.deficit_per_kj", r.deficit_per_kj),
             ("reward.coverage_weight", r.coverage_weight),
             ("reward.task_time_weight", r.task_time_weight),

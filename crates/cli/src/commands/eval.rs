@@ -7,28 +7,15 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use hrl::checkpoint::{self, Agent};
 use hrl::evaluate::{
-    Heuristic, HmappoMethod, MaddpgMethod, Method, RandomTeams, SlotTrace, evaluate,
+    Heuristic, HmappoMethod, MaddpgMethod, Method, Oracle, RandomTeams, SlotTrace, evaluate,
 };
-use hrl::stats::EpisodeStats;
-use hrl::stats::mean_ci95;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use uwsim::Scenario;
 
 use crate::args::EvalArgs;
 use crate::plot::{self, RadarMethod, World};
+use crate::report::{METRICS, MethodMetrics, summarize};
 use crate::settings::{InputError, Settings, create_out};
-
-/// A mean with the half-width of its 95 % confidence interval.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Estimate {
-    /// Mean over episodes.
-    pub mean: f64,
-    /// Half-width of the 95 % interval.
-    pub ci95: f64,
-}
-
-/// The metrics of one method.
-pub type MethodMetrics = BTreeMap<&'static str, Estimate>;
 
 /// `eval.json`.
 #[derive(Debug, Serialize)]
@@ -41,32 +28,6 @@ pub struct EvalDoc {
     pub epsilon: f64,
     /// Metrics per method.
     pub methods: BTreeMap<String, MethodMetrics>,
-}
-
-/// A metric's name in `eval.json` and how to read it off an episode.
-pub type Metric = (&'static str, fn(&EpisodeStats) -> f64);
-
-/// The metrics of `eval.json` (and the columns of `sweep.csv`), in order.
-pub const METRICS: [Metric; 8] = [
-    ("efficiency", |s| s.efficiency),
-    ("completion_ratio", |s| s.completion_ratio),
-    ("covertness", |s| s.covertness),
-    ("task_efficiency", |s| s.task_efficiency),
-    ("coverage", |s| s.coverage),
-    ("task_time_s", |s| s.task_time_s),
-    ("energy_j", |s| s.energy_j),
-    ("selected_mean", |s| s.selected_mean),
-];
-
-fn summarize(stats: &[EpisodeStats]) -> MethodMetrics {
-    METRICS
-        .iter()
-        .map(|(name, f)| {
-            let xs: Vec<f64> = stats.iter().map(f).collect();
-            let (mean, ci95) = mean_ci95(&xs);
-            (*name, Estimate { mean, ci95 })
-        })
-        .collect()
 }
 
 /// The four metrics of the paper's radar figure, with their axis labels.
@@ -135,8 +96,9 @@ pub fn evaluate_all(
         methods.insert(run.name.clone(), summarize(&stats));
     }
     for b in baselines {
-        let mut method = match b.as_str() {
+        let mut method: Box<dyn Method> = match b.as_str() {
             "random" => random_teams(runs),
+            "oracle" => Box::new(Oracle::new(scenario.fleet.num_auvs)?),
             _ => Box::new(Heuristic),
         };
         let stats = evaluate(scenario, method.as_mut(), episodes, seed, None)?;

@@ -4,6 +4,7 @@ mod bench;
 mod eval;
 mod link;
 mod sweep;
+mod tradeoff;
 mod train;
 
 use anyhow::Result;
@@ -16,6 +17,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Train(a) => train::run(&a),
         Command::Eval(a) => eval::run(&a),
         Command::Sweep(a) => sweep::run(&a),
+        Command::Tradeoff(a) => tradeoff::run(&a),
         Command::Link(a) => link::run(&a),
         Command::Bench(a) => bench::run(&a),
     }

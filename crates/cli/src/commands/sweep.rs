@@ -4,17 +4,18 @@
 //! interrupted one; `--shard I/N` runs a subset and `--collect DIR` merges afterwards.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Context, Result};
 use hrl::config::Algo;
 use hrl::stats::mean_ci95_t;
 use serde::{Deserialize, Serialize};
 
-use super::eval::{Estimate, METRICS, MethodMetrics, Run, evaluate_all, load_run};
+use super::eval::{Run, evaluate_all, load_run};
 use super::train::{Outcome, train_in};
 use crate::args::SweepArgs;
 use crate::plot::{self, SweepSeries};
+use crate::report::{Estimate, METRICS, MethodMetrics, check_epsilons, default_out_for};
 use crate::settings::{InputError, Settings, create_out};
 
 /// One point of the sweep and its evaluation (`point.json`).
@@ -64,13 +65,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .ok_or_else(|| InputError("--config: required".into()))?;
     let base = Settings::load(Some(config))?;
     let points = points(args, &base)?;
-    let out = args.out.clone().unwrap_or_else(|| {
-        let stem = config
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .unwrap_or("sweep");
-        PathBuf::from("runs").join(format!("sweep-{stem}"))
-    });
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out_for(config, "sweep"));
     if out.exists() && !out.is_dir() {
         return Err(InputError(format!(
             "--out {}: exists and is not a folder",
@@ -114,13 +112,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
 
 /// Every point of the sweep, ε outermost, then the seed, then the learner.
 fn points(args: &SweepArgs, base: &Settings) -> Result<Vec<Point>> {
-    if let Some(e) = args
-        .epsilon
-        .iter()
-        .find(|e| !(e.is_finite() && **e > 0.0 && **e < 1.0))
-    {
-        return Err(InputError(format!("--epsilon: {e} is not in (0, 1)")).into());
-    }
+    check_epsilons(&args.epsilon)?;
     let seeds = if args.seeds.is_empty() {
         vec![base.train.seed]
     } else {

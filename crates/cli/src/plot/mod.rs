@@ -6,12 +6,14 @@ use std::path::Path;
 mod convergence;
 mod radar;
 mod sweep;
+mod tradeoff;
 mod trajectories;
 
 pub use convergence::convergence;
 pub use radar::{RadarMethod, radar};
 use std::sync::Once;
 pub use sweep::{SweepSeries, sweep};
+pub use tradeoff::{TradeoffAt, TradeoffSeries, tradeoff};
 pub use trajectories::{World, trajectories};
 
 use anyhow::{Result, anyhow};
@@ -39,6 +41,7 @@ pub fn method_colour(name: &str) -> RGBColor {
         "maddpg" => RGBColor(213, 94, 0),
         "random" => RGBColor(128, 128, 128),
         "heuristic" => RGBColor(0, 158, 115),
+        "oracle" => RGBColor(230, 159, 0),
         _ => RGBColor(204, 121, 167),
     }
 }

@@ -1,0 +1,225 @@
+//! `hmappo tradeoff`: the covertness trade-off of the model itself, before any learning. At each
+//! ε, on the same seeded episodes, it plays the heuristic with every fixed team size k = 1..N,
+//! the plain heuristic and the myopic oracle, then prints a table and writes `tradeoff.json` and
+//! `figures/tradeoff.{png,svg}`.
+
+use std::path::Path;
+
+use anyhow::{Context, Result};
+use hrl::evaluate::{FixedTeam, Heuristic, Method, Oracle, evaluate};
+use serde::Serialize;
+use uwsim::Scenario;
+
+use crate::args::TradeoffArgs;
+use crate::plot::{self, TradeoffSeries};
+use crate::report::{Estimate, check_epsilons, default_out_for, summarize};
+use crate::settings::{InputError, Settings, create_out};
+
+/// One (ε, policy) point of `tradeoff.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TradeoffPoint {
+    /// ε of the point.
+    pub epsilon: f64,
+    /// `team-1` … `team-N`, `heuristic` or `oracle`.
+    pub policy: String,
+    /// Cooperation efficiency η, 1/s.
+    pub efficiency: Estimate,
+    /// Share of covert slices.
+    pub covertness: Estimate,
+    /// Share of selected AUVs that delivered.
+    pub completion_ratio: Estimate,
+    /// T_task, s.
+    pub task_time_s: Estimate,
+    /// AUVs selected per slot.
+    pub selected_mean: Estimate,
+    /// The oracle's share of slots whose best team is not all N AUVs.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub not_everyone_share: Option<f64>,
+}
+
+/// `tradeoff.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TradeoffDoc {
+    /// Episodes per point.
+    pub episodes: u64,
+    /// Seed of the episodes.
+    pub seed: u64,
+    /// Every point, ε in the order given, then team-1 … team-N, heuristic, oracle.
+    pub points: Vec<TradeoffPoint>,
+}
+
+/// Runs `hmappo tradeoff`.
+pub fn run(args: &TradeoffArgs) -> Result<()> {
+    check_epsilons(&args.epsilon)?;
+    let settings = Settings::load(Some(&args.config))?;
+    let n = settings.scenario.fleet.num_auvs;
+    if n > hrl::baseline::ORACLE_MAX_AUVS {
+        return Err(InputError(format!(
+            "{}: scenario.fleet.num_auvs: {}",
+            args.config.display(),
+            hrl::baseline::too_many_for_oracle(n)
+        ))
+        .into());
+    }
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out_for(&args.config, "tradeoff"));
+    create_out(&out)?;
+    let mut points = Vec::new();
+    for &epsilon in &args.epsilon {
+        let mut scenario = settings.scenario.clone();
+        scenario.covert.epsilon = epsilon;
+        points.extend(points_at(&scenario, args)?);
+        if !args.json {
+            eprintln!("epsilon {epsilon}: done");
+        }
+    }
+    let doc = TradeoffDoc {
+        episodes: args.episodes,
+        seed: args.seed,
+        points,
+    };
+    let path = out.join("tradeoff.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&doc)?)
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    draw(&out, &doc, n)?;
+    if args.json {
+        println!("{}", serde_json::to_string(&doc)?);
+    } else {
+        print!("{}", table(&doc));
+        eprintln!(
+            "wrote {} and {}",
+            path.display(),
+            out.join("figures").display()
+        );
+    }
+    Ok(())
+}
+
+/// Every policy at one ε.
+fn points_at(scenario: &Scenario, args: &TradeoffArgs) -> Result<Vec<TradeoffPoint>> {
+    let n = scenario.fleet.num_auvs;
+    let mut policies: Vec<(String, Box<dyn Method>)> = (1..=n)
+        .map(|k| {
+            (
+                format!("team-{k}"),
+                Box::new(FixedTeam(k)) as Box<dyn Method>,
+            )
+        })
+        .collect();
+    policies.push(("heuristic".into(), Box::new(Heuristic)));
+    let mut points = Vec::new();
+    for (name, mut method) in policies {
+        let stats = evaluate(
+            scenario,
+            method.as_mut(),
+            args.episodes as usize,
+            args.seed,
+            None,
+        )?;
+        points.push(point(scenario.covert.epsilon, name, &stats, None));
+    }
+    let mut oracle = Oracle::new(n)?;
+    let stats = evaluate(
+        scenario,
+        &mut oracle,
+        args.episodes as usize,
+        args.seed,
+        None,
+    )?;
+    let share = Some(oracle.not_everyone_share());
+    points.push(point(
+        scenario.covert.epsilon,
+        "oracle".into(),
+        &stats,
+        share,
+    ));
+    Ok(points)
+}
+
+fn point(
+    epsilon: f64,
+    policy: String,
+    stats: &[hrl::stats::EpisodeStats],
+    not_everyone_share: Option<f64>,
+) -> TradeoffPoint {
+    let m = summarize(stats);
+    TradeoffPoint {
+        epsilon,
+        policy,
+        efficiency: m["efficiency"],
+        covertness: m["covertness"],
+        completion_ratio: m["completion_ratio"],
+        task_time_s: m["task_time_s"],
+        selected_mean: m["selected_mean"],
+        not_everyone_share,
+    }
+}
+
+/// `figures/tradeoff`: η and covertness against the team size, one line per ε, with the
+/// heuristic and the oracle placed at their mean team size.
+fn draw(out: &Path, doc: &TradeoffDoc, num_auvs: usize) -> Result<()> {
+    let mut series: Vec<TradeoffSeries> = Vec::new();
+    for p in &doc.points {
+        let i = match series.iter().position(|s| s.epsilon == p.epsilon) {
+            Some(i) => i,
+            None => {
+                series.push(TradeoffSeries {
+                    epsilon: p.epsilon,
+                    ..TradeoffSeries::default()
+                });
+                series.len() - 1
+            }
+        };
+        let s = &mut series[i];
+        let at = (
+            p.selected_mean.mean,
+            p.efficiency.mean,
+            p.efficiency.ci95,
+            p.covertness.mean,
+        );
+        match p.policy.as_str() {
+            "oracle" => s.oracle = Some(at),
+            "heuristic" => s.heuristic = Some(at),
+            _ => s.teams.push(at),
+        }
+    }
+    let title = format!(
+        "{} episodes per point, seed {}, N = {num_auvs}",
+        doc.episodes, doc.seed
+    );
+    plot::tradeoff(&out.join("figures").join("tradeoff"), &title, &series)
+}
+
+fn table(doc: &TradeoffDoc) -> String {
+    let mut s = format!(
+        "{} episodes per point, seed {} (mean ± 95% CI)\n{:<8}{:<11}{:>22}{:>18}{:>18}{:>18}{:>10}{:>14}\n",
+        doc.episodes,
+        doc.seed,
+        "epsilon",
+        "policy",
+        "efficiency (1/s)",
+        "covertness",
+        "completion",
+        "task time (s)",
+        "team",
+        "not everyone"
+    );
+    for p in &doc.points {
+        let e = |x: &Estimate, prec: usize| format!("{:.prec$} ± {:.prec$}", x.mean, x.ci95);
+        s += &format!(
+            "{:<8}{:<11}{:>22}{:>18}{:>18}{:>18}{:>10.2}{:>14}\n",
+            p.epsilon,
+            p.policy,
+            format!("{:.3e} ± {:.1e}", p.efficiency.mean, p.efficiency.ci95),
+            e(&p.covertness, 4),
+            e(&p.completion_ratio, 3),
+            e(&p.task_time_s, 1),
+            p.selected_mean.mean,
+            p.not_everyone_share
+                .map_or(String::new(), |x| format!("{x:.3}")),
+        );
+    }
+    s
+}

@@ -1,0 +1,70 @@
+//! What several commands report alike: a mean with its 95 % interval, the metrics read off
+//! evaluation episodes, and the checks of flags they share.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use hrl::stats::{EpisodeStats, mean_ci95};
+use serde::{Deserialize, Serialize};
+
+use crate::settings::InputError;
+
+/// A mean with the half-width of its 95 % confidence interval.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Estimate {
+    /// Mean over episodes.
+    pub mean: f64,
+    /// Half-width of the 95 % interval.
+    pub ci95: f64,
+}
+
+/// The metrics of one method.
+pub type MethodMetrics = BTreeMap<&'static str, Estimate>;
+
+/// A metric's name in `eval.json` and how to read it off an episode.
+pub type Metric = (&'static str, fn(&EpisodeStats) -> f64);
+
+/// The metrics of `eval.json` (and the columns of `sweep.csv`), in order.
+pub const METRICS: [Metric; 8] = [
+    ("efficiency", |s| s.efficiency),
+    ("completion_ratio", |s| s.completion_ratio),
+    ("covertness", |s| s.covertness),
+    ("task_efficiency", |s| s.task_efficiency),
+    ("coverage", |s| s.coverage),
+    ("task_time_s", |s| s.task_time_s),
+    ("energy_j", |s| s.energy_j),
+    ("selected_mean", |s| s.selected_mean),
+];
+
+/// Every metric of [`METRICS`] over `stats`: mean and 95 % half-width over episodes.
+pub fn summarize(stats: &[EpisodeStats]) -> MethodMetrics {
+    METRICS
+        .iter()
+        .map(|(name, f)| {
+            let xs: Vec<f64> = stats.iter().map(f).collect();
+            let (mean, ci95) = mean_ci95(&xs);
+            (*name, Estimate { mean, ci95 })
+        })
+        .collect()
+}
+
+/// Refuses any ε of `list` outside (0, 1), naming the flag.
+pub fn check_epsilons(list: &[f64]) -> Result<()> {
+    match list
+        .iter()
+        .find(|e| !(e.is_finite() && **e > 0.0 && **e < 1.0))
+    {
+        Some(e) => Err(InputError(format!("--epsilon: {e} is not in (0, 1)")).into()),
+        None => Ok(()),
+    }
+}
+
+/// `runs/<prefix>-<config file name>`, the default output folder of `sweep` and `tradeoff`.
+pub fn default_out_for(config: &Path, prefix: &str) -> PathBuf {
+    let stem = config
+        .file_stem()
+        .and_then(|s| s.to_str())
+        .unwrap_or("config");
+    PathBuf::from("runs").join(format!("{prefix}-{stem}"))
+}
