@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
+use anyhow::{Context, Result};
 use hrl::stats::{EpisodeStats, mean_ci95};
 use serde::{Deserialize, Serialize};
 
@@ -67,4 +67,28 @@ pub fn default_out_for(config: &Path, prefix: &str) -> PathBuf {
         .and_then(|s| s.to_str())
         .unwrap_or("config");
     PathBuf::from("runs").join(format!("{prefix}-{stem}"))
+}
+
+/// Writes `doc` as pretty JSON to `path`.
+pub fn write_json<T: Serialize>(path: &Path, doc: &T) -> Result<()> {
+    std::fs::write(path, serde_json::to_string_pretty(doc)?)
+        .with_context(|| format!("cannot write {}", path.display()))
+}
+
+/// Reports a finished command: with `json`, `doc` on one line of stdout and nothing else there;
+/// otherwise `table` on stdout and, on stderr, where `path` and the `figures` folder went.
+pub fn announce<T: Serialize>(
+    doc: &T,
+    json: bool,
+    table: &str,
+    path: &Path,
+    figures: &Path,
+) -> Result<()> {
+    if json {
+        println!("{}", serde_json::to_string(doc)?);
+    } else {
+        print!("{table}");
+        eprintln!("wrote {} and {}", path.display(), figures.display());
+    }
+    Ok(())
 }

@@ -14,7 +14,7 @@ use uwsim::Scenario;
 
 use crate::args::EvalArgs;
 use crate::plot::{self, RadarMethod, World};
-use crate::report::{METRICS, MethodMetrics, summarize};
+use crate::report::{METRICS, MethodMetrics, announce, summarize, write_json};
 use crate::settings::{InputError, Settings, create_out};
 
 /// `eval.json`.
@@ -171,21 +171,10 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         epsilon: scenario.covert.epsilon,
         methods,
     };
-    let text = serde_json::to_string_pretty(&doc)?;
-    std::fs::write(out.join("eval.json"), &text)
-        .with_context(|| format!("cannot write {}", out.join("eval.json").display()))?;
+    let path = out.join("eval.json");
+    write_json(&path, &doc)?;
     draw_figures(&out, &doc, &scenario, &trace)?;
-    if args.json {
-        println!("{}", serde_json::to_string(&doc)?);
-    } else {
-        print!("{}", table(&doc));
-        eprintln!(
-            "wrote {} and {}",
-            out.join("eval.json").display(),
-            out.join("figures").display()
-        );
-    }
-    Ok(())
+    announce(&doc, args.json, &table(&doc), &path, &out.join("figures"))
 }
 
 /// `figures/radar` (the four metrics of every method) and `figures/trajectories` (the first

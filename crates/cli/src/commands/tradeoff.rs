@@ -5,14 +5,14 @@
 
 use std::path::Path;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use hrl::evaluate::{FixedTeam, Heuristic, Method, Oracle, evaluate};
 use serde::Serialize;
 use uwsim::Scenario;
 
 use crate::args::TradeoffArgs;
 use crate::plot::{self, TradeoffSeries};
-use crate::report::{Estimate, check_epsilons, default_out_for, summarize};
+use crate::report::{Estimate, announce, check_epsilons, default_out_for, summarize, write_json};
 use crate::settings::{InputError, Settings, create_out};
 
 /// One (ε, policy) point of `tradeoff.json`.
@@ -81,20 +81,9 @@ pub fn run(args: &TradeoffArgs) -> Result<()> {
         points,
     };
     let path = out.join("tradeoff.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&doc)?)
-        .with_context(|| format!("cannot write {}", path.display()))?;
+    write_json(&path, &doc)?;
     draw(&out, &doc, n)?;
-    if args.json {
-        println!("{}", serde_json::to_string(&doc)?);
-    } else {
-        print!("{}", table(&doc));
-        eprintln!(
-            "wrote {} and {}",
-            path.display(),
-            out.join("figures").display()
-        );
-    }
-    Ok(())
+    announce(&doc, args.json, &table(&doc), &path, &out.join("figures"))
 }
 
 /// Every policy at one ε.
