@@ -6,6 +6,16 @@ use uwsim::{AuvAction, Scenario};
 /// Width of a raw low-level action: power, then the three thrust components.
 pub const ACTION_DIM: usize = 4;
 
+/// The initial log σ of each raw action dimension: power first, then the three thrust components.
+pub fn log_std_init(cfg: &crate::config::TrainConfig) -> Vec<f64> {
+    vec![
+        cfg.power_log_std_init,
+        cfg.log_std_init,
+        cfg.log_std_init,
+        cfg.log_std_init,
+    ]
+}
+
 /// Maps raw actions into the scenario's bounds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActionMap {

@@ -65,8 +65,10 @@ pub struct TrainConfig {
     pub actor_hidden: Vec<usize>,
     /// Hidden widths of every critic.
     pub critic_hidden: Vec<usize>,
-    /// Initial log σ of the AUVs' Gaussian policy.
+    /// Initial log σ of the AUVs' Gaussian policy on the three thrust components.
     pub log_std_init: f64,
+    /// Initial log σ of the AUVs' Gaussian policy on the (raw, log-scale) transmit power.
+    pub power_log_std_init: f64,
     /// Write a checkpoint every this many episodes (and at the end).
     pub checkpoint_every: usize,
     /// Train the central AUV every this many collected slots (Table II's batch size (c) read
@@ -94,6 +96,7 @@ impl Default for TrainConfig {
             actor_hidden: vec![64, 64],
             critic_hidden: vec![64, 64],
             log_std_init: -2.5,
+            power_log_std_init: -1.0,
             checkpoint_every: 100,
             high_update_slots: 0,
             high: PpoConfig {
@@ -185,11 +188,13 @@ impl TrainConfig {
                 ));
             }
         }
-        if !(self.log_std_init.is_finite() && (-10.0..=2.0).contains(&self.log_std_init)) {
-            return Err(bad(
-                "log_std_init",
-                format!("must be in [-10, 2], got {}", self.log_std_init),
-            ));
+        for (name, v) in [
+            ("log_std_init", self.log_std_init),
+            ("power_log_std_init", self.power_log_std_init),
+        ] {
+            if !(v.is_finite() && (-10.0..=2.0).contains(&v)) {
+                return Err(bad(name, format!("must be in [-10, 2], got {v}")));
+            }
         }
         if self.checkpoint_every == 0 {
             return Err(bad("checkpoint_every", "must be >= 1".into()));

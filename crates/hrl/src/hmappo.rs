@@ -51,7 +51,7 @@ impl Hmappo {
             action_dim: ACTION_DIM,
             actor_hidden: cfg.actor_hidden.clone(),
             critic_hidden: cfg.critic_hidden.clone(),
-            log_std_init: cfg.log_std_init,
+            log_std_init: crate::action::log_std_init(cfg),
         };
         let low = Mappo::new(shape, &cfg.low, &mut rng, device, "low");
         Self {

@@ -23,8 +23,8 @@ pub struct MappoShape {
     pub actor_hidden: Vec<usize>,
     /// Hidden widths of the critic.
     pub critic_hidden: Vec<usize>,
-    /// Initial log σ of the actor.
-    pub log_std_init: f64,
+    /// Initial log σ of the actor, one per action dimension (`action_dim` of them).
+    pub log_std_init: Vec<f64>,
 }
 
 /// What one batched policy call returns, one entry per row (env-major, then agent).
@@ -59,11 +59,11 @@ impl Mappo {
     ) -> Self {
         let actor_dim = shape.obs_dim + shape.agents;
         let critic_dim = shape.agents * shape.obs_dim + shape.agents;
+        debug_assert_eq!(shape.log_std_init.len(), shape.action_dim);
         let actor = GaussianActor::new(
             actor_dim,
             &shape.actor_hidden,
-            shape.action_dim,
-            shape.log_std_init,
+            &shape.log_std_init,
             rng,
             &device,
         );

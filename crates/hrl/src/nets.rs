@@ -118,18 +118,22 @@ pub struct GaussianActor {
 }
 
 impl GaussianActor {
-    /// A new actor; `log_std_init` is the initial log σ of every dimension.
+    /// A new actor; `log_std_init` holds the initial log σ of each action dimension.
     pub fn new(
         obs_dim: usize,
         hidden: &[usize],
-        action_dim: usize,
-        log_std_init: f64,
+        log_std_init: &[f64],
         rng: &mut impl Rng,
         device: &Device,
     ) -> Self {
+        let action_dim = log_std_init.len();
+        let init: Vec<f32> = log_std_init.iter().map(|&x| x as f32).collect();
         Self {
             mlp: Mlp::new(obs_dim, hidden, action_dim, POLICY_HEAD_GAIN, rng, device),
-            log_std: Param::from_tensor(Tensor::full([action_dim], log_std_init, device)),
+            log_std: Param::from_tensor(Tensor::from_data(
+                TensorData::new(init, [action_dim]),
+                device,
+            )),
         }
     }
 
@@ -214,7 +218,7 @@ mod tests {
     fn shapes() {
         let device = Device::flex();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
-        let actor = GaussianActor::new(5, &[8, 8], 3, -0.5, &mut rng, &device);
+        let actor = GaussianActor::new(5, &[8, 8], &[-0.5; 3], &mut rng, &device);
         let x = Tensor::<2>::zeros([7, 5], &device);
         assert_eq!(actor.mean(x.clone()).dims(), [7, 3]);
         let critic = Critic::new(5, &[8], &mut rng, &device);

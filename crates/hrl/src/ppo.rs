@@ -644,7 +644,7 @@ mod tests {
     fn learner() -> ActorCritic<GaussianActor> {
         let device = Backend::Flex.device();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
-        let actor = GaussianActor::new(3, &[8], 2, 0.0, &mut rng, &device);
+        let actor = GaussianActor::new(3, &[8], &[0.0; 2], &mut rng, &device);
         let critic = Critic::new(3, &[8], &mut rng, &device);
         ActorCritic::new(actor, critic, &PpoConfig::default(), device, "test")
     }

@@ -43,7 +43,7 @@ impl LearnerWorkload {
             action_dim: ACTION_DIM,
             actor_hidden: vec![64, 64],
             critic_hidden: vec![64, 64],
-            log_std_init: -0.5,
+            log_std_init: vec![-0.5; ACTION_DIM],
         };
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let cfg = PpoConfig::default();

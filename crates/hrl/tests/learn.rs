@@ -59,7 +59,7 @@ fn train_reach(advantages: Advantages) -> (f64, f64) {
     let device = Backend::Flex.device();
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let cfg = test_cfg(256, 4);
-    let actor = GaussianActor::new(2, &[32, 32], 2, -0.7, &mut rng, &device);
+    let actor = GaussianActor::new(2, &[32, 32], &[-0.7; 2], &mut rng, &device);
     let critic = Critic::new(2, &[32, 32], &mut rng, &device);
     let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test");
     let before = reach_eval(&ac);
@@ -244,7 +244,7 @@ fn train_meet(advantages: Advantages) -> (f64, f64) {
         action_dim: 1,
         actor_hidden: vec![32, 32],
         critic_hidden: vec![32, 32],
-        log_std_init: -0.7,
+        log_std_init: vec![-0.7],
     };
     let mut m = Mappo::new(shape, &cfg, &mut rng, device, "test");
     let before = meet_eval(&mut m);

@@ -155,6 +155,7 @@ impl AuvState {
         self.battery.draw(spent);
         self.record.energy_j += spent;
         events.deficit_j = self.battery.deficit_j();
+        events.spent_j = spent;
         let d = ctx.derived;
         let loss_e = d.path_loss(&self.position_m, &d.eve_m, s.acoustics.spreading_k);
         SliceOutput {

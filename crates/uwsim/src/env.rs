@@ -635,6 +635,11 @@ impl Env {
                 slice_fraction: self.slice as f64 / s.episode.slices_per_slot as f64,
                 team_fraction: team as f64 / fleet,
                 transmitting_fraction: transmitting as f64 / fleet,
+                covert_load: if self.slice == 0 {
+                    0.0
+                } else {
+                    self.step_result.info.team_snr / d.max_snr
+                },
             };
             write_low(&features, &d.pos_scale, s.fleet.v_max_mps, out);
         }

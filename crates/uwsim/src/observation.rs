@@ -19,10 +19,11 @@
 //! | 24 | slice index τ / T | [0, 1] |
 //! | 25 | team size \|G(t)\| / N | (0, 1] |
 //! | 26 | AUVs of the team still transmitting / N | [0, 1] |
+//! | 27 | the team's SNR at Eve in the last slice / γ*(ε) (0 before the first) | [0, 4], clipped |
 //!
 //! The paper's observation is {d_{n,c}, d_{n,sub}, p_n, V_n, E_n}; its text adds the current.
 //! The vectors to the sub-target and to Eve, the phase, the data left, the slice clock and the
-//! team counts are additions: a distance alone cannot steer in 3-D, and covertness depends on
+//! team counts and the covert load are additions: a distance alone cannot steer in 3-D, and covertness depends on
 //! where Eve is and how many teammates transmit at once. AUVs not selected in a slot observe all
 //! zeros.
 //!
@@ -36,7 +37,7 @@ use nalgebra::Vector3;
 use crate::task::TaskPhase;
 
 /// Features per AUV at the low level.
-pub const LOW_OBS_DIM: usize = 27;
+pub const LOW_OBS_DIM: usize = 28;
 
 /// Features per AUV at the high level.
 pub const HIGH_OBS_PER_AUV: usize = 6;
@@ -115,6 +116,8 @@ pub struct LowFeatures {
     pub team_fraction: f64,
     /// Team members not yet delivered, over N.
     pub transmitting_fraction: f64,
+    /// The team's SNR at Eve in the last slice over the covert bound γ*.
+    pub covert_load: f64,
 }
 
 /// Writes one low-level observation into `out` (length [`LOW_OBS_DIM`]).
@@ -136,4 +139,5 @@ pub fn write_low(f: &LowFeatures, pos_scale: &PositionScale, v_max_mps: f64, out
     out[24] = f.slice_fraction as f32;
     out[25] = f.team_fraction as f32;
     out[26] = f.transmitting_fraction as f32;
+    out[27] = f.covert_load.clamp(0.0, 4.0) as f32;
 }

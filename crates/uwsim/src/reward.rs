@@ -16,15 +16,19 @@ pub struct SliceEvents {
     pub delivered_share: f64,
     /// Battery deficit ReLU(−E) after the slice, J.
     pub deficit_j: f64,
+    /// Energy the AUV spent in the slice, J.
+    pub spent_j: f64,
 }
 
 /// Low-level reward R_n(t,τ) = w_c 1[D ≤ 2ε²] − w_breach 1[D > 2ε²] + w_p Δd + w_b 1[arrival]
-/// + w_u ΔD′/D′ − w_e ReLU(−E)/1 kJ.
+/// + w_u ΔD′/D′ − w_e ReLU(−E)/1 kJ − w_s E_spent/1 kJ.
 ///
 /// The paper's reward has the covertness, progress, arrival and energy terms. The breach penalty
 /// spells out its "rewards or penalties"; the upload term w_u (the share of the data delivered in
 /// the slice) is an addition: without it the upload, where covertness binds, would reach no
-/// low-level reward.
+/// low-level reward. So is the energy price w_s (0 by default): the battery lasts the episode while
+/// the low level's horizon ends with the slot, and without a price nothing charges for energy
+/// until the battery is empty.
 pub fn low_level(events: &SliceEvents, w: &RewardConfig) -> f64 {
     covertness(events.team_covert, w) + individual(events, w)
 }
@@ -47,6 +51,7 @@ pub fn individual(events: &SliceEvents, w: &RewardConfig) -> f64 {
     };
     w.progress_per_m * events.progress_m + arrival + w.upload_bonus * events.delivered_share
         - w.deficit_per_kj * events.deficit_j / 1000.0
+        - w.energy_price_per_kj * events.spent_j / 1000.0
 }
 
 /// High-level reward R_global = Δ1 ς + Δ2 T_task/scale + Δ3 avg(R), with avg(R) the mean
@@ -70,9 +75,17 @@ mod tests {
             first_arrival: true,
             delivered_share: 0.25,
             deficit_j: 0.0,
+            spent_j: 3000.0,
+        };
+        // 0 + 0.2·4 + 5 + 5·0.25 − 0.3·3 = 6.15
+        assert!((low_level(&e, &w) - 6.15).abs() < 1e-12);
+        let with_bonus = RewardConfig {
+            covert_bonus: 0.05,
+            energy_price_per_kj: 0.0,
+            ..RewardConfig::default()
         };
         // 0.05 + 0.2·4 + 5 + 5·0.25 = 7.1
-        assert!((low_level(&e, &w) - 7.1).abs() < 1e-12);
+        assert!((low_level(&e, &with_bonus) - 7.1).abs() < 1e-12);
         let breach = SliceEvents {
             team_covert: false,
             deficit_j: 2000.0,

@@ -339,6 +339,9 @@ pub struct Reward {
     pub upload_bonus: f64,
     /// w_e: penalty per kJ of energy below zero, ReLU(−E).
     pub deficit_per_kj: f64,
+    /// w_s: price per kJ spent, charged every slice (an addition; 0.3; 0 leaves energy unpriced
+    /// until the battery is empty).
+    pub energy_price_per_kj: f64,
     /// Δ1: weight of the coverage ς in the high-level reward.
     pub coverage_weight: f64,
     /// Δ2: weight of T_task in the high-level reward, per `task_time_scale_s` (negative).
@@ -352,12 +355,13 @@ pub struct Reward {
 impl Default for Reward {
     fn default() -> Self {
         Self {
-            covert_bonus: 0.05,
+            covert_bonus: 0.0,
             breach_penalty: 0.5,
             progress_per_m: 0.2,
             arrival_bonus: 5.0,
             upload_bonus: 5.0,
             deficit_per_kj: 1.0,
+            energy_price_per_kj: 0.3,
             coverage_weight: 10.0,
             task_time_weight: -1.0,
             task_time_scale_s: 100.0,
@@ -669,6 +673,7 @@ impl Scenario {
             ("reward.arrival_bonus", r.arrival_bonus),
             ("reward.upload_bonus", r.upload_bonus),
             ("reward.deficit_per_kj", r.deficit_per_kj),
+            ("reward.energy_price_per_kj", r.energy_price_per_kj),
             ("reward.coverage_weight", r.coverage_weight),
             ("reward.task_time_weight", r.task_time_weight),
             ("reward.low_reward_weight", r.low_reward_weight),

@@ -125,7 +125,7 @@ fn upload_runs_over_slices_with_a_partial_last_one() {
 }
 
 /// Eve hears every AUV that has not delivered, summed (Eq. 5): uploads at the same time share
-/// the budget, and an AUV that has delivered falls silent.
+/// the budget, an AUV that has delivered falls silent, and the team observes how loud it was.
 #[test]
 fn concurrent_transmissions_are_summed_at_eve() {
     let mut env = Env::new(still_water()).unwrap();
@@ -148,6 +148,13 @@ fn concurrent_transmissions_are_summed_at_eve() {
             })
             .sum();
         assert!((info.team_snr - expected).abs() <= 1e-12 * expected.max(1.0));
+        // Every team member observes the covert load: the summed SNR over γ*, clipped at 4.
+        if env.in_slot() {
+            let load = (info.team_snr / env.max_covert_snr()).min(4.0) as f32;
+            for n in 0..5 {
+                assert_eq!(env.low_observations()[n * LOW_OBS_DIM + 27], load);
+            }
+        }
         saw_two_uploads |= uploading >= 2;
         saw_silence |= (0..5).any(|n| !env.transmitted(n));
     }
