@@ -138,8 +138,8 @@ impl std::str::FromStr for Shard {
 /// `hmappo eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// A checkpoint folder (a run's `checkpoint/`); repeat to compare several. The run's
-    /// `config.toml` beside it gives the scenario.
+    /// A run folder or its `checkpoint/` folder; repeat to compare several. The run's
+    /// `config.toml` gives the scenario.
     #[arg(long, value_name = "DIR", required = true)]
     pub checkpoint: Vec<PathBuf>,
     /// Baselines to run too, comma-separated: random (random teams, the first checkpoint's

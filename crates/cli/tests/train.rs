@@ -61,7 +61,17 @@ fn smoke_train_then_eval() {
     ]);
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(doc["episodes"], 3);
-    for m in ["hmappo", "random", "heuristic"] {
+    // The run folder, as a user types it, names the same checkpoint.
+    let by_run = ok(&[
+        "eval",
+        "--checkpoint",
+        run.to_str().unwrap(),
+        "--episodes",
+        "3",
+        "--json",
+    ]);
+    assert_eq!(by_run.stdout, out.stdout);
+    for m in ["hmappo", "random", "heuristic", "oracle"] {
         for k in [
             "efficiency",
             "completion_ratio",

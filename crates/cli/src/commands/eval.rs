@@ -48,15 +48,27 @@ pub struct Run {
     pub agent: Agent,
 }
 
-/// Loads a checkpoint with the settings of the run it belongs to (`config.toml` beside it).
-pub fn load_run(ckpt: &Path) -> Result<(Settings, Agent)> {
-    let run = ckpt.parent().unwrap_or(Path::new("."));
+/// Loads a checkpoint with the settings of the run it belongs to (`config.toml` beside it);
+/// `dir` is the run folder or its `checkpoint/`.
+pub fn load_run(dir: &Path) -> Result<(Settings, Agent)> {
+    let (run, ckpt) = run_and_checkpoint(dir);
     let cfg = run.join("config.toml");
     let settings = Settings::load(Some(&cfg))
-        .with_context(|| format!("--checkpoint {}: the run's config", ckpt.display()))?;
-    let (agent, _) = checkpoint::load_agent(ckpt, &settings.scenario, &settings.train)
-        .map_err(|e| InputError(format!("--checkpoint {}: {e}", ckpt.display())))?;
+        .with_context(|| format!("--checkpoint {}: the run's config", dir.display()))?;
+    let (agent, _) = checkpoint::load_agent(&ckpt, &settings.scenario, &settings.train)
+        .map_err(|e| InputError(format!("--checkpoint {}: {e}", dir.display())))?;
     Ok((settings, agent))
+}
+
+/// The run folder and the checkpoint folder that `--checkpoint DIR` names: DIR may be a run
+/// folder (holding `config.toml` and `checkpoint/`) or that run's `checkpoint/`.
+pub fn run_and_checkpoint(dir: &Path) -> (PathBuf, PathBuf) {
+    if dir.join("checkpoint").is_dir() && dir.join("config.toml").is_file() {
+        (dir.to_path_buf(), dir.join("checkpoint"))
+    } else {
+        let run = dir.parent().unwrap_or(Path::new("."));
+        (run.to_path_buf(), dir.to_path_buf())
+    }
 }
 
 /// The evaluation method of a trained agent.
@@ -149,12 +161,10 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         ))
         .into());
     }
-    let out = args.out.clone().unwrap_or_else(|| {
-        args.checkpoint[0]
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_else(|| PathBuf::from("."))
-    });
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| run_and_checkpoint(&args.checkpoint[0]).0);
     create_out(&out)?;
     let mut trace = Vec::new();
     let methods = evaluate_all(
