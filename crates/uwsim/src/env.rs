@@ -303,6 +303,7 @@ impl Env {
         self.slot_kl_sum = 0.0;
         self.outcome = None;
         self.rewards.iter_mut().for_each(|r| *r = 0.0);
+        self.active.fill(false);
         self.phase = Phase::InSlot;
         self.write_low_observations();
         Ok(&self.low_obs)

@@ -110,7 +110,10 @@ pub fn evaluate_all(
     for b in baselines {
         let mut method: Box<dyn Method> = match b.as_str() {
             "random" => random_teams(runs),
-            "oracle" => Box::new(Oracle::new(scenario.fleet.num_auvs)?),
+            "oracle" => Box::new(
+                Oracle::new(scenario.fleet.num_auvs)
+                    .map_err(|e| InputError(format!("--baselines oracle: {e}")))?,
+            ),
             _ => Box::new(Heuristic),
         };
         let stats = evaluate(scenario, method.as_mut(), episodes, seed, None)?;
