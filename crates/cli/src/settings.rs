@@ -75,7 +75,7 @@ impl Settings {
     pub fn validate(&self, origin: &str) -> Result<()> {
         self.scenario
             .validate()
-            .map_err(|e| prefix_fields(e, "scenario."))
+            .map_err(|e| e.with_field_prefix("scenario."))
             .map_err(|e| InputError(format!("{origin}: {e}")))
             .context("invalid config")?;
         self.train
@@ -91,18 +91,6 @@ impl Settings {
             })
             .context("invalid config")?;
         Ok(())
-    }
-}
-
-/// Prefixes every field path of a scenario error with `prefix` (its TOML table).
-fn prefix_fields(e: uwsim::UwsimError, prefix: &str) -> String {
-    match e {
-        uwsim::UwsimError::InvalidScenario(issues) => issues
-            .iter()
-            .map(|i| format!("{prefix}{}: {}", i.field, i.reason))
-            .collect::<Vec<_>>()
-            .join("; "),
-        other => other.to_string(),
     }
 }
 

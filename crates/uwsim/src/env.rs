@@ -309,6 +309,31 @@ impl Env {
         Ok(&self.low_obs)
     }
 
+    /// Lets slot t pass with nobody dispatched (the empty selection that [`Env::begin_slot`]
+    /// refuses, for callers such as the Python binding whose central AUV may choose it): no AUV
+    /// moves or transmits, and the slot's outcome has ς = 0, T_task = 0, η = 0, completion 0,
+    /// covert fraction 1 (nobody transmitted), 0 slices and R_global(0, 0, 0) = 0. The next
+    /// slot's area is drawn as after any slot; [`Env::slot_outcome`] holds the outcome.
+    pub fn pass_slot(&mut self) -> Result<()> {
+        if self.phase != Phase::AwaitSlot {
+            return Err(UwsimError::WrongPhase(
+                "pass_slot: the previous slot is still running or the episode is over (reset first)",
+            ));
+        }
+        self.selected.fill(false);
+        for auv in &mut self.auvs {
+            auv.begin_slot(false, 0.0, self.scenario.task.data_density_bit_per_m2);
+        }
+        self.slice = 0;
+        self.slot_covert_slices = 0;
+        self.slot_kl_sum = 0.0;
+        self.rewards.fill(0.0);
+        self.active.fill(false);
+        self.write_low_observations();
+        self.finish_slot();
+        Ok(())
+    }
+
     /// Advances one slice. `actions` has one entry per AUV (entries of AUVs not selected are
     /// ignored). A NaN or infinite component of a selected AUV's action is refused with an
     /// error before anything changes; finite values of any size are clamped.
@@ -577,7 +602,11 @@ impl Env {
             efficiency_per_s: task::efficiency_per_s(coverage, task_time_s),
             completion_ratio: delivered as f64 / team.max(1) as f64,
             energy_j: chosen().map(|a| a.record.energy_j).sum(),
-            covert_fraction: self.slot_covert_slices as f64 / self.slice.max(1) as f64,
+            covert_fraction: if self.slice == 0 {
+                1.0 // a passed slot: nobody transmitted
+            } else {
+                self.slot_covert_slices as f64 / self.slice as f64
+            },
             slices: self.slice,
             selected: team,
             mean_low_reward,

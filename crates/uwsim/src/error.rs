@@ -59,5 +59,20 @@ fn join_issues(issues: &[FieldIssue]) -> String {
         .join("; ")
 }
 
+impl UwsimError {
+    /// The message with every field path of a scenario error prefixed by `prefix` (the TOML
+    /// table the scenario sits in, such as `scenario.`); other errors as they display.
+    pub fn with_field_prefix(&self, prefix: &str) -> String {
+        match self {
+            UwsimError::InvalidScenario(issues) => issues
+                .iter()
+                .map(|i| format!("{prefix}{i}"))
+                .collect::<Vec<_>>()
+                .join("; "),
+            other => other.to_string(),
+        }
+    }
+}
+
 /// Result alias for the simulator.
 pub type Result<T> = std::result::Result<T, UwsimError>;

@@ -6,13 +6,14 @@
 //! MARDL Approach*, with the paper's typos corrected and its missing constants calibrated (see
 //! `docs/MODEL.md`).
 //!
-//! One topic per module: [`acoustics`] (Thorp absorption, path loss), [`budget`] (one link's budget), [`noise`] (ambient noise),
+//! One topic per module: [`action`] (raw policy actions to physical ones), [`acoustics`] (Thorp absorption, path loss), [`budget`] (one link's budget), [`noise`] (ambient noise),
 //! [`link`] (SNR, rates), [`covert`] (KL divergence and the covert bounds), [`current`]
 //! (Lamb–Oseen vortices), [`kinematics`], [`energy`], [`task`] (sub-targets, coverage, delays, the phases of a slot and the upload),
-//! [`reward`], [`observation`], [`env`] (the dual-timescale environment) and [`scenario`]
+//! [`reward`], [`observation`], [`env`](mod@env) (the dual-timescale environment) and [`scenario`]
 //! (every parameter, validated).
 
 pub mod acoustics;
+pub mod action;
 mod auv;
 pub mod budget;
 pub mod covert;

@@ -20,7 +20,7 @@ pub struct SliceEvents {
     pub spent_j: f64,
 }
 
-/// Low-level reward R_n(t,τ) = w_c 1[D ≤ 2ε²] − w_breach 1[D > 2ε²] + w_p Δd + w_b 1[arrival]
+/// Low-level reward R_n(t,τ) = w_c 1\[D ≤ 2ε²\] − w_breach 1\[D > 2ε²\] + w_p Δd + w_b 1\[arrival\]
 /// + w_u ΔD′/D′ − w_e ReLU(−E)/1 kJ − w_s E_spent/1 kJ.
 ///
 /// The paper's reward has the covertness, progress, arrival and energy terms. The breach penalty

@@ -247,6 +247,32 @@ fn episode_runs_all_slots_then_stops() {
     ));
 }
 
+#[test]
+fn a_passed_slot_moves_nobody_and_scores_nothing() {
+    let mut e = env();
+    e.reset(4);
+    let before: Vec<_> = (0..5).map(|n| (e.position_m(n), e.energy_j(n))).collect();
+    assert!(matches!(
+        e.step(&[AuvAction::default(); 5]),
+        Err(UwsimError::WrongPhase(_))
+    ));
+    e.pass_slot().unwrap();
+    let o = e.slot_outcome().unwrap().clone();
+    assert_eq!((o.slot, o.selected, o.slices), (0, 0, 0));
+    assert_eq!(
+        (o.coverage, o.task_time_s, o.efficiency_per_s),
+        (0.0, 0.0, 0.0)
+    );
+    assert_eq!((o.covert_fraction, o.high_reward), (1.0, 0.0));
+    assert_eq!(e.slot(), 1);
+    for (n, (p, j)) in before.iter().enumerate() {
+        assert_eq!((e.position_m(n), e.energy_j(n)), (*p, *j));
+    }
+    // The next slot runs as usual; passing while it runs is refused.
+    e.begin_slot(&[true; 5]).unwrap();
+    assert!(matches!(e.pass_slot(), Err(UwsimError::WrongPhase(_))));
+}
+
 fn arb_action() -> impl Strategy<Value = AuvAction> {
     let big = prop_oneof![
         -1e300f64..1e300,
