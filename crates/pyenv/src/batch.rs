@@ -1,0 +1,441 @@
+//! K environments stepped together on one timeline of steps, the two timescales laid out on it.
+//!
+//! Each environment alternates between two kinds of step:
+//!
+//! - a **selection step**, at a slot's start: only the central AUV acts; its N flags are the team
+//!   G(t) ([`uwsim::Env::begin_slot`]; an empty team lets the slot pass, [`uwsim::Env::pass_slot`]).
+//!   Every reward is 0, except after a passed slot, whose outcome it reports;
+//! - a **slice step**, T of them at most per slot: only the selected AUVs act (raw actions in
+//!   [−1, 1]⁴, mapped by [`ActionMap`] exactly as the Rust learners map theirs); the AUVs get
+//!   their low-level rewards, and at the slot's last slice the central AUV gets R_global.
+//!
+//! After any step, `active` says whose action the next step reads. The environments of a batch
+//! may be at different kinds of step; each reads only its own active agents' actions. An episode
+//! that ends is reset at once when `autoreset` is on (its next seed is its last plus K), so the
+//! observations returned with `done` are those of the next episode's start.
+
+use uwsim::action::{ACTION_DIM, ActionMap};
+use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario, SlotOutcome, high_obs_dim};
+
+/// Columns of a slot-outcome row, in order (see [`SlotRow`]).
+pub const SLOT_FIELDS: [&str; 8] = [
+    "coverage",
+    "task_time_s",
+    "efficiency_per_s",
+    "completion_ratio",
+    "covert_fraction",
+    "selected",
+    "energy_j",
+    "high_reward",
+];
+
+/// How the slot of a step ended (`slot_end` codes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(i8)]
+pub enum SlotEnd {
+    /// No slot ended in this step.
+    None = 0,
+    /// Every selected AUV delivered (terminal for the low level).
+    Delivered = 1,
+    /// The slot reached its T slices (the low level bootstraps).
+    TimeLimit = 2,
+    /// The central AUV selected nobody; the slot passed.
+    Passed = 3,
+}
+
+/// A slot outcome as the [`SLOT_FIELDS`] columns.
+pub type SlotRow = [f64; SLOT_FIELDS.len()];
+
+fn slot_row(o: &SlotOutcome) -> SlotRow {
+    [
+        o.coverage,
+        o.task_time_s,
+        o.efficiency_per_s,
+        o.completion_ratio,
+        o.covert_fraction,
+        o.selected as f64,
+        o.energy_j,
+        o.high_reward,
+    ]
+}
+
+/// Where one step writes its results for all K environments (row-major, environment first):
+/// slices of caller-owned arrays (numpy's, in the Python module), so nothing is copied twice.
+#[derive(Debug)]
+pub struct Out<'a> {
+    /// Central AUV observations, K × (6N + 6).
+    pub high_obs: &'a mut [f32],
+    /// AUV observations, K × N × [`LOW_OBS_DIM`].
+    pub low_obs: &'a mut [f32],
+    /// Rewards, K × (1 + N): the central AUV's, then each AUV's.
+    pub rewards: &'a mut [f64],
+    /// Whether the environment's episode ended in this step, K.
+    pub done: &'a mut [bool],
+    /// Whose action the next step reads, K × (1 + N).
+    pub active: &'a mut [bool],
+    /// How a slot ended in this step ([`SlotEnd`] codes), K.
+    pub slot_end: &'a mut [i8],
+    /// The ended slot's outcome (NaN when none ended), K × [`SLOT_FIELDS`].
+    pub slot: &'a mut [f64],
+}
+
+/// Owned arrays of the sizes an [`Out`] needs, for callers without arrays of their own.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Outputs {
+    /// See [`Out::high_obs`].
+    pub high_obs: Vec<f32>,
+    /// See [`Out::low_obs`].
+    pub low_obs: Vec<f32>,
+    /// See [`Out::rewards`].
+    pub rewards: Vec<f64>,
+    /// See [`Out::done`].
+    pub done: Vec<bool>,
+    /// See [`Out::active`].
+    pub active: Vec<bool>,
+    /// See [`Out::slot_end`].
+    pub slot_end: Vec<i8>,
+    /// See [`Out::slot`].
+    pub slot: Vec<f64>,
+}
+
+impl Outputs {
+    /// Arrays for `num_envs` environments of `num_auvs` AUVs.
+    pub fn new(num_envs: usize, num_auvs: usize) -> Self {
+        let (k, n) = (num_envs, num_auvs);
+        Self {
+            high_obs: vec![0.0; k * high_obs_dim(n)],
+            low_obs: vec![0.0; k * n * LOW_OBS_DIM],
+            rewards: vec![0.0; k * (n + 1)],
+            done: vec![false; k],
+            active: vec![false; k * (n + 1)],
+            slot_end: vec![0; k],
+            slot: vec![f64::NAN; k * SLOT_FIELDS.len()],
+        }
+    }
+
+    /// The arrays as an [`Out`].
+    pub fn out(&mut self) -> Out<'_> {
+        Out {
+            high_obs: &mut self.high_obs,
+            low_obs: &mut self.low_obs,
+            rewards: &mut self.rewards,
+            done: &mut self.done,
+            active: &mut self.active,
+            slot_end: &mut self.slot_end,
+            slot: &mut self.slot,
+        }
+    }
+}
+
+/// K environments, their seeds and the kind of step each waits for.
+#[derive(Debug, Clone)]
+pub struct Batch {
+    envs: Vec<Env>,
+    map: ActionMap,
+    seeds: Vec<u64>,
+    autoreset: bool,
+    started: bool,
+    actions: Vec<AuvAction>,
+}
+
+impl Batch {
+    /// `num_envs` environments of `scenario` (already validated).
+    pub fn new(scenario: Scenario, num_envs: usize, autoreset: bool) -> Result<Self, String> {
+        if num_envs == 0 {
+            return Err("num_envs: must be at least 1".to_owned());
+        }
+        let env = Env::new(scenario.clone()).map_err(|e| e.to_string())?;
+        let n = env.num_auvs();
+        Ok(Self {
+            envs: vec![env; num_envs],
+            map: ActionMap::new(&scenario),
+            seeds: vec![0; num_envs],
+            autoreset,
+            started: false,
+            actions: vec![AuvAction::default(); n],
+        })
+    }
+
+    /// Environments K.
+    pub fn num_envs(&self) -> usize {
+        self.envs.len()
+    }
+
+    /// AUVs N per environment.
+    pub fn num_auvs(&self) -> usize {
+        self.actions.len()
+    }
+
+    /// The environments (for inspection).
+    pub fn envs(&self) -> &[Env] {
+        &self.envs
+    }
+
+    /// The seeds of the episodes running now, one per environment.
+    pub fn seeds(&self) -> &[u64] {
+        &self.seeds
+    }
+
+    /// Starts an episode in every environment, environment k from `seeds[k]`.
+    pub fn reset(&mut self, seeds: &[u64], out: &mut Out<'_>) -> Result<(), String> {
+        if seeds.len() != self.num_envs() {
+            return Err(format!(
+                "seeds: expected {} (one per environment), got {}",
+                self.num_envs(),
+                seeds.len()
+            ));
+        }
+        self.check_out(out)?;
+        let n = self.num_auvs();
+        self.seeds.copy_from_slice(seeds);
+        for (k, &seed) in seeds.iter().enumerate() {
+            self.envs[k].reset(seed);
+            clear_step(k, n, out);
+            self.write_observations(k, out);
+        }
+        self.started = true;
+        Ok(())
+    }
+
+    /// One step of every environment: `selection` (K × N flags) is read where the central AUV is
+    /// active, `raw_actions` (K × N × 4, in [−1, 1]) where AUVs are.
+    pub fn step(
+        &mut self,
+        selection: &[bool],
+        raw_actions: &[f32],
+        out: &mut Out<'_>,
+    ) -> Result<(), String> {
+        let (k_envs, n) = (self.num_envs(), self.num_auvs());
+        if !self.started {
+            return Err("step: reset first".to_owned());
+        }
+        self.check_out(out)?;
+        check_len("selection", selection.len(), k_envs * n)?;
+        check_len("actions", raw_actions.len(), k_envs * n * ACTION_DIM)?;
+        if let Some(k) = (0..k_envs).find(|&k| self.envs[k].episode_done()) {
+            return Err(format!(
+                "step: the episode of environment {k} is over (reset first)"
+            ));
+        }
+        if let Some(i) = raw_actions.iter().position(|x| !x.is_finite()) {
+            return Err(format!(
+                "actions: environment {}, AUV {} has a non-finite value",
+                i / (n * ACTION_DIM),
+                (i / ACTION_DIM) % n
+            ));
+        }
+        for k in 0..k_envs {
+            clear_step(k, n, out);
+            if self.envs[k].in_slot() {
+                self.fly(
+                    k,
+                    out,
+                    &raw_actions[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM],
+                )?;
+            } else {
+                self.select(k, out, &selection[k * n..(k + 1) * n])?;
+            }
+            if self.envs[k].episode_done() {
+                out.done[k] = true;
+                if self.autoreset {
+                    self.seeds[k] = self.seeds[k].wrapping_add(k_envs as u64);
+                    self.envs[k].reset(self.seeds[k]);
+                }
+            }
+            self.write_observations(k, out);
+        }
+        Ok(())
+    }
+
+    /// Refuses output arrays of the wrong sizes.
+    fn check_out(&self, out: &Out<'_>) -> Result<(), String> {
+        let (k, n) = (self.num_envs(), self.num_auvs());
+        check_len("out.high_obs", out.high_obs.len(), k * high_obs_dim(n))?;
+        check_len("out.low_obs", out.low_obs.len(), k * n * LOW_OBS_DIM)?;
+        check_len("out.rewards", out.rewards.len(), k * (n + 1))?;
+        check_len("out.done", out.done.len(), k)?;
+        check_len("out.active", out.active.len(), k * (n + 1))?;
+        check_len("out.slot_end", out.slot_end.len(), k)?;
+        check_len("out.slot", out.slot.len(), k * SLOT_FIELDS.len())
+    }
+
+    /// A selection step of environment k.
+    fn select(&mut self, k: usize, out: &mut Out<'_>, team: &[bool]) -> Result<(), String> {
+        let env = &mut self.envs[k];
+        if team.iter().any(|&g| g) {
+            env.begin_slot(team).map_err(|e| e.to_string())?;
+            return Ok(());
+        }
+        env.pass_slot().map_err(|e| e.to_string())?;
+        self.record_slot(k, out, SlotEnd::Passed);
+        Ok(())
+    }
+
+    /// A slice step of environment k.
+    fn fly(&mut self, k: usize, out: &mut Out<'_>, raw: &[f32]) -> Result<(), String> {
+        let n = self.num_auvs();
+        for (a, r) in self.actions.iter_mut().zip(raw.chunks_exact(ACTION_DIM)) {
+            *a = self.map.apply(r);
+        }
+        let env = &mut self.envs[k];
+        let result = env.step(&self.actions).map_err(|e| e.to_string())?;
+        let end = if result.terminated {
+            SlotEnd::Delivered
+        } else if result.truncated {
+            SlotEnd::TimeLimit
+        } else {
+            SlotEnd::None
+        };
+        let row = &mut out.rewards[k * (n + 1)..(k + 1) * (n + 1)];
+        for (r, &low) in row[1..].iter_mut().zip(env.rewards()) {
+            *r = low;
+        }
+        if end != SlotEnd::None {
+            self.record_slot(k, out, end);
+        }
+        Ok(())
+    }
+
+    /// Reports the slot that environment k just finished: its outcome and R_global.
+    fn record_slot(&self, k: usize, out: &mut Out<'_>, end: SlotEnd) {
+        let n = self.num_auvs();
+        let w = SLOT_FIELDS.len();
+        if let Some(o) = self.envs[k].slot_outcome() {
+            out.slot[k * w..(k + 1) * w].copy_from_slice(&slot_row(o));
+            out.rewards[k * (n + 1)] = o.high_reward;
+        }
+        out.slot_end[k] = end as i8;
+    }
+
+    /// Copies environment k's observations and its active flags into the outputs.
+    fn write_observations(&self, k: usize, out: &mut Out<'_>) {
+        let env = &self.envs[k];
+        let n = self.num_auvs();
+        let (hd, ld) = (high_obs_dim(n), n * LOW_OBS_DIM);
+        out.high_obs[k * hd..(k + 1) * hd].copy_from_slice(env.high_observation());
+        out.low_obs[k * ld..(k + 1) * ld].copy_from_slice(env.low_observations());
+        let active = &mut out.active[k * (n + 1)..(k + 1) * (n + 1)];
+        let flying = env.in_slot();
+        active[0] = !flying && !env.episode_done();
+        for (a, &sel) in active[1..].iter_mut().zip(env.selection()) {
+            *a = flying && sel;
+        }
+    }
+}
+
+/// Clears environment k's per-step outputs (N AUVs).
+fn clear_step(k: usize, n: usize, out: &mut Out<'_>) {
+    let w = SLOT_FIELDS.len();
+    out.rewards[k * (n + 1)..(k + 1) * (n + 1)].fill(0.0);
+    out.done[k] = false;
+    out.slot_end[k] = SlotEnd::None as i8;
+    out.slot[k * w..(k + 1) * w].fill(f64::NAN);
+}
+
+fn check_len(what: &str, got: usize, expected: usize) -> Result<(), String> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(format!("{what}: expected {expected} values, got {got}"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A batch of `k` paper environments and arrays for its outputs.
+    struct Rig {
+        b: Batch,
+        o: Outputs,
+    }
+
+    impl Rig {
+        fn new(k: usize, autoreset: bool) -> Self {
+            let b = Batch::new(Scenario::default(), k, autoreset).unwrap();
+            let o = Outputs::new(k, b.num_auvs());
+            Self { b, o }
+        }
+
+        fn reset(&mut self, seeds: &[u64]) -> &Outputs {
+            self.b.reset(seeds, &mut self.o.out()).unwrap();
+            &self.o
+        }
+
+        fn step(&mut self, team: &[bool], raw: &[f32]) -> Result<&Outputs, String> {
+            self.b.step(team, raw, &mut self.o.out())?;
+            Ok(&self.o)
+        }
+    }
+
+    #[test]
+    fn a_slot_is_one_selection_step_then_slices() {
+        let mut r = Rig::new(1, false);
+        assert_eq!(
+            r.reset(&[3]).active,
+            [true, false, false, false, false, false]
+        );
+        let team = [true, false, true, false, false];
+        let out = r.step(&team, &[0.0; 20]).unwrap();
+        assert_eq!(out.active, [false, true, false, true, false, false]);
+        assert!(out.rewards.iter().all(|&x| x == 0.0));
+        let mut slices = 0;
+        loop {
+            let out = r.step(&[false; 5], &[0.0; 20]).unwrap();
+            slices += 1;
+            if out.slot_end[0] != SlotEnd::None as i8 {
+                assert_eq!(out.slot_end[0], SlotEnd::TimeLimit as i8);
+                assert_eq!(out.slot[5], 2.0, "two AUVs selected");
+                assert_eq!(out.rewards[0], out.slot[7]);
+                assert!(out.active[0]);
+                break;
+            }
+            assert!(out.slot[0].is_nan());
+        }
+        assert_eq!(slices, Scenario::default().episode.slices_per_slot);
+    }
+
+    #[test]
+    fn an_empty_team_passes_the_slot() {
+        let mut r = Rig::new(1, false);
+        r.reset(&[3]);
+        let out = r.step(&[false; 5], &[0.0; 20]).unwrap();
+        assert_eq!(out.slot_end[0], SlotEnd::Passed as i8);
+        assert!(out.active[0], "the next slot's selection");
+        assert_eq!(r.b.envs()[0].slot(), 1);
+    }
+
+    #[test]
+    fn autoreset_starts_the_next_seed() {
+        let mut r = Rig::new(2, true);
+        r.reset(&[10, 11]);
+        let mut done = 0;
+        while done == 0 {
+            let out = r.step(&[false; 10], &[0.0; 40]).unwrap();
+            done = out.done.iter().filter(|&&d| d).count();
+        }
+        assert_eq!(done, 2);
+        assert_eq!(r.b.seeds(), [12, 13]);
+        let mut fresh = Env::new(Scenario::default()).unwrap();
+        assert_eq!(r.o.high_obs[..36], *fresh.reset(12));
+    }
+
+    #[test]
+    fn bad_input_is_refused() {
+        let mut r = Rig::new(1, false);
+        assert!(
+            r.step(&[true; 5], &[0.0; 20])
+                .unwrap_err()
+                .contains("reset")
+        );
+        r.reset(&[1]);
+        let e = r.step(&[true; 4], &[0.0; 20]).unwrap_err();
+        assert!(e.contains("selection"), "{e}");
+        r.step(&[true; 5], &[0.0; 20]).unwrap();
+        let mut raw = [0.0; 20];
+        raw[6] = f32::NAN;
+        assert!(r.step(&[true; 5], &raw).unwrap_err().contains("AUV 1"));
+        let mut small = Outputs::new(1, 4);
+        assert!(r.b.step(&[true; 5], &[0.0; 20], &mut small.out()).is_err());
+    }
+}
