@@ -1,4 +1,8 @@
 //! Command-line arguments. Every flag states its unit.
+//!
+//! The doc comments of the argument structs are clap's `--help` text, written for a terminal:
+//! placeholders such as `<config name>` and `[train]` are meant literally, not as HTML or links.
+#![allow(rustdoc::invalid_html_tags, rustdoc::broken_intra_doc_links)]
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -280,5 +284,16 @@ pub fn report_parse_error(e: clap::Error) -> ExitCode {
             eprintln!("{} (see --help)", message.join(" "));
             ExitCode::from(2)
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    /// clap's own consistency checks of every flag, default and conflict.
+    #[test]
+    fn the_command_line_definition_is_consistent() {
+        super::Cli::command().debug_assert();
     }
 }

@@ -9,4 +9,5 @@ pub mod metrics;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod run_lock;
 pub mod settings;

@@ -388,3 +388,33 @@ fn an_output_path_that_cannot_take_a_run_is_refused_before_any_work() {
     }
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "not a folder");
 }
+
+#[test]
+fn a_second_writer_on_a_locked_run_folder_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    let out = run.to_str().unwrap();
+    ok(&["train", "--config", SMOKE, "--out", out, "--episodes", "8"]);
+    let before = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+    // This process plays the running job: it holds the folder's lock.
+    let held = hmappo::run_lock::RunLock::acquire(&run).unwrap();
+    for extra in [&["--resume"][..], &["--force"][..], &[][..]] {
+        let mut args = vec!["train", "--config", SMOKE, "--out", out];
+        args.extend_from_slice(extra);
+        let o = hmappo(&args);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(out), "{err}");
+        assert!(
+            err.contains(&format!("pid {}", std::process::id())),
+            "{err}"
+        );
+    }
+    assert_eq!(
+        std::fs::read_to_string(run.join("metrics.csv")).unwrap(),
+        before
+    );
+    assert!(run.join("checkpoint").exists(), "--force removed nothing");
+    drop(held);
+    ok(&["train", "--config", SMOKE, "--out", out, "--resume"]);
+}

@@ -16,6 +16,7 @@ use super::train::{Outcome, train_in};
 use crate::args::SweepArgs;
 use crate::plot::{self, SweepSeries};
 use crate::report::{Estimate, METRICS, MethodMetrics, check_epsilons, default_out_for};
+use crate::run_lock::RunLock;
 use crate::settings::{InputError, Settings, create_out};
 
 /// One point of the sweep and its evaluation (`point.json`).
@@ -151,6 +152,7 @@ fn point_settings(base: &Settings, args: &SweepArgs, p: &Point) -> Result<Settin
 fn run_point(out: &Path, base: &Settings, args: &SweepArgs, p: &Point) -> Result<Outcome> {
     let settings = point_settings(base, args, p)?;
     let dir = out.join(p.folder());
+    let _lock = RunLock::acquire(&dir)?;
     let doc_path = dir.join("point.json");
     if let Some(doc) = read_point(&doc_path)? {
         let same = doc.episodes == settings.train.episodes

@@ -14,6 +14,7 @@ use crate::args::TrainArgs;
 use crate::metrics::{self, MetricsWriter};
 use crate::plot;
 use crate::progress::Progress;
+use crate::run_lock::RunLock;
 use crate::settings::{InputError, Settings, create_out};
 
 /// Runs `hmappo train`.
@@ -23,6 +24,8 @@ pub fn run(args: &TrainArgs) -> Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| default_out(&args.config, &settings));
+    refuse_non_folder(&out)?;
+    let _lock = RunLock::acquire(&out)?;
     prepare_out(&out, args)?;
     train_in(&out, &settings, args.resume).map(|_| ())
 }
@@ -36,7 +39,7 @@ pub enum Outcome {
     Interrupted,
 }
 
-/// Trains with `settings` in the run folder `out` (checked by the caller), from scratch or
+/// Trains with `settings` in the run folder `out` (checked and locked by the caller), from scratch or
 /// continuing its last checkpoint (`resume_run`).
 pub fn train_in(out: &Path, settings: &Settings, resume_run: bool) -> Result<Outcome> {
     let ckpt_dir = out.join("checkpoint");
@@ -144,8 +147,8 @@ fn default_out(config: &Path, settings: &Settings) -> PathBuf {
     PathBuf::from("runs").join(format!("{stem}{algo}-seed{}", settings.train.seed))
 }
 
-/// Refuses an output path that cannot take this run, before any work starts.
-fn prepare_out(out: &Path, args: &TrainArgs) -> Result<()> {
+/// Refuses an output path that exists and is not a folder.
+fn refuse_non_folder(out: &Path) -> Result<()> {
     if out.exists() && !out.is_dir() {
         return Err(InputError(format!(
             "--out {}: exists and is not a folder",
@@ -153,6 +156,12 @@ fn prepare_out(out: &Path, args: &TrainArgs) -> Result<()> {
         ))
         .into());
     }
+    Ok(())
+}
+
+/// Refuses a run folder (locked by the caller) that cannot take this run, before any work
+/// starts; with `--force`, clears the old run's checkpoint.
+fn prepare_out(out: &Path, args: &TrainArgs) -> Result<()> {
     let holds_run = out.join("metrics.csv").exists() || out.join("checkpoint").exists();
     if args.resume && !holds_run {
         return Err(InputError(format!(

@@ -5,7 +5,7 @@
 //! Layout of `DIR/`: `meta.json`, then per learner ([`hmappo`], [`maddpg`]) a burnpack module
 //! record per network (`NAME.bpk`) and its Adam state (`NAME.adam.bpk`). A save writes a sibling `DIR.tmp`, syncs it, moves the old `DIR`
 //! aside to `DIR.old`, renames `DIR.tmp` to `DIR` and removes `DIR.old`. A process killed at any
-//! moment leaves either `DIR` or `DIR.old` complete; [`load`] falls back to `DIR.old`.
+//! moment leaves either `DIR` or `DIR.old` complete; `load` falls back to `DIR.old`.
 
 use std::fs;
 use std::path::{Path, PathBuf};
