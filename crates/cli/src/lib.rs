@@ -10,4 +10,6 @@ pub mod plot;
 pub mod progress;
 pub mod report;
 pub mod run_lock;
+pub mod runs;
 pub mod settings;
+pub mod training;

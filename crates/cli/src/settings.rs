@@ -71,26 +71,19 @@ impl Settings {
         }
     }
 
-    /// Validates every section, naming fields by their TOML path.
+    /// Validates every section and reports every bad field at once, each by its TOML path.
     pub fn validate(&self, origin: &str) -> Result<()> {
-        self.scenario
-            .validate()
-            .map_err(|e| e.with_field_prefix("scenario."))
-            .map_err(|e| InputError(format!("{origin}: {e}")))
-            .context("invalid config")?;
-        self.train
-            .validate()
-            .map_err(|e| {
-                InputError(format!(
-                    "{origin}: {}",
-                    e.to_string().replace(
-                        "invalid training config: ",
-                        "invalid training config: train."
-                    )
-                ))
-            })
-            .context("invalid config")?;
-        Ok(())
+        let mut problems = Vec::new();
+        if let Err(e) = self.scenario.validate() {
+            problems.push(e.with_field_prefix("scenario."));
+        }
+        if let Err(e) = self.train.validate() {
+            problems.push(e.with_field_prefix("train."));
+        }
+        if problems.is_empty() {
+            return Ok(());
+        }
+        Err(InputError(format!("{origin}: {}", problems.join("; ")))).context("invalid config")
     }
 }
 
@@ -131,6 +124,21 @@ mod tests {
         assert!(format!("{e:#}").contains("bogus"), "{e:#}");
         let e = Settings::from_toml("", "t").unwrap_err();
         assert!(format!("{e:#}").contains("empty"), "{e:#}");
+    }
+
+    #[test]
+    fn every_bad_field_of_both_tables_is_reported_at_once() {
+        let text = "[scenario.covert]\nepsilon = 0.0\n[scenario.fleet]\nnum_auvs = 0\n\
+                    [train]\nepisodes = 0\n[train.maddpg]\ntau = 2.0\n";
+        let e = format!("{:#}", Settings::from_toml(text, "t").unwrap_err());
+        for field in [
+            "scenario.covert.epsilon",
+            "scenario.fleet.num_auvs",
+            "train.episodes",
+            "train.maddpg.tau",
+        ] {
+            assert!(e.contains(field), "{field} missing from: {e}");
+        }
     }
 
     /// One config per way a config can be wrong, and what its error must name.

@@ -4,6 +4,8 @@
 use serde::{Deserialize, Serialize};
 
 use crate::backend::Backend;
+use uwsim::validate::Checker;
+
 use crate::error::{HrlError, Result};
 use crate::maddpg::config::MaddpgConfig;
 use crate::ppo::PpoConfig;
@@ -116,14 +118,8 @@ impl Default for TrainConfig {
     }
 }
 
-fn bad(field: &str, reason: String) -> HrlError {
-    HrlError::InvalidConfig {
-        field: field.to_string(),
-        reason,
-    }
-}
-
-fn check_ppo(prefix: &str, p: &PpoConfig) -> Result<()> {
+/// Checks one PPO table (`prefix` is `high` or `low`).
+fn check_ppo(c: &mut Checker, prefix: &str, p: &PpoConfig) {
     let f = |name: &str| format!("{prefix}.{name}");
     for (name, v) in [
         ("lr_actor", p.lr_actor),
@@ -133,75 +129,50 @@ fn check_ppo(prefix: &str, p: &PpoConfig) -> Result<()> {
         ("max_grad_norm", p.max_grad_norm),
         ("adam_eps", p.adam_eps),
     ] {
-        if !(v.is_finite() && v > 0.0) {
-            return Err(bad(
-                &f(name),
-                format!("must be a finite number > 0, got {v}"),
-            ));
-        }
+        c.positive(&f(name), v);
     }
-    for (name, v) in [
-        ("entropy_coef", p.entropy_coef),
-        ("value_coef", p.value_coef),
-    ] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(bad(
-                &f(name),
-                format!("must be a finite number >= 0, got {v}"),
-            ));
-        }
-    }
-    if p.epochs == 0 {
-        return Err(bad(&f("epochs"), "must be >= 1".into()));
-    }
-    if p.minibatch == 0 {
-        return Err(bad(&f("minibatch"), "must be >= 1".into()));
-    }
-    Ok(())
+    c.non_negative(&f("entropy_coef"), p.entropy_coef);
+    c.non_negative(&f("value_coef"), p.value_coef);
+    c.count_at_least(&f("epochs"), p.epochs, 1);
+    c.count_at_least(&f("minibatch"), p.minibatch, 1);
 }
 
 impl TrainConfig {
-    /// Checks every field; the error names the first bad one (relative to the `train` table).
+    /// Checks every field and reports every bad one at once, by its path inside the `train`
+    /// table.
     pub fn validate(&self) -> Result<()> {
-        if self.episodes == 0 {
-            return Err(bad("episodes", "must be >= 1".into()));
+        let mut c = Checker::default();
+        self.check(&mut c);
+        self.maddpg.check(&mut c);
+        let issues = c.into_issues();
+        if issues.is_empty() {
+            Ok(())
+        } else {
+            Err(HrlError::InvalidConfig(issues))
         }
-        if self.num_envs == 0 || self.num_envs > 1024 {
-            return Err(bad(
-                "num_envs",
-                format!("must be in [1, 1024], got {}", self.num_envs),
-            ));
-        }
-        for (name, v) in [("gamma", self.gamma), ("gae_lambda", self.gae_lambda)] {
-            if !(0.0..=1.0).contains(&v) {
-                return Err(bad(name, format!("must be in [0, 1], got {v}")));
-            }
-        }
+    }
+
+    fn check(&self, c: &mut Checker) {
+        c.count_at_least("episodes", self.episodes, 1);
+        c.count_within("num_envs", self.num_envs, 1, 1024);
+        c.within("gamma", self.gamma, 0.0, 1.0);
+        c.within("gae_lambda", self.gae_lambda, 0.0, 1.0);
         for (name, h) in [
             ("actor_hidden", &self.actor_hidden),
             ("critic_hidden", &self.critic_hidden),
         ] {
             if h.is_empty() || h.iter().any(|&w| w == 0 || w > 4096) {
-                return Err(bad(
+                c.fail(
                     name,
                     format!("must list 1 or more widths in [1, 4096], got {h:?}"),
-                ));
+                );
             }
         }
-        for (name, v) in [
-            ("log_std_init", self.log_std_init),
-            ("power_log_std_init", self.power_log_std_init),
-        ] {
-            if !(v.is_finite() && (-10.0..=2.0).contains(&v)) {
-                return Err(bad(name, format!("must be in [-10, 2], got {v}")));
-            }
-        }
-        if self.checkpoint_every == 0 {
-            return Err(bad("checkpoint_every", "must be >= 1".into()));
-        }
-        check_ppo("high", &self.high)?;
-        check_ppo("low", &self.low)?;
-        self.maddpg.validate()
+        c.within("log_std_init", self.log_std_init, -10.0, 2.0);
+        c.within("power_log_std_init", self.power_log_std_init, -10.0, 2.0);
+        c.count_at_least("checkpoint_every", self.checkpoint_every, 1);
+        check_ppo(c, "high", &self.high);
+        check_ppo(c, "low", &self.low);
     }
 }
 
@@ -236,8 +207,13 @@ mod tests {
         );
         let c = TrainConfig {
             num_envs: 0,
+            episodes: 0,
             ..TrainConfig::default()
         };
-        assert!(c.validate().unwrap_err().to_string().contains("num_envs"));
+        let e = c.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("num_envs") && e.contains("episodes"),
+            "all at once: {e}"
+        );
     }
 }

@@ -3,14 +3,10 @@
 /// Errors returned by the learners. Nothing reachable from user input panics.
 #[derive(Debug, thiserror::Error)]
 pub enum HrlError {
-    /// A training setting is out of range; names the field.
-    #[error("invalid training config: {field}: {reason}")]
-    InvalidConfig {
-        /// Dotted path of the field inside the `train` table.
-        field: String,
-        /// Why it is wrong.
-        reason: String,
-    },
+    /// Training settings out of range: every bad field, by its dotted path inside the `train`
+    /// table, with the reason.
+    #[error("invalid training config: {}", uwsim::validate::describe(.0, ""))]
+    InvalidConfig(Vec<uwsim::FieldIssue>),
     /// An evaluation method cannot play the scenario; names the method and why.
     #[error("{method}: {reason}")]
     Unsupported {
@@ -42,6 +38,17 @@ pub enum HrlError {
         /// What is wrong.
         reason: String,
     },
+}
+
+impl HrlError {
+    /// The message with every field path of a config error prefixed by `prefix` (the TOML
+    /// table the settings sit in, such as `train.`); other errors as they display.
+    pub fn with_field_prefix(&self, prefix: &str) -> String {
+        match self {
+            HrlError::InvalidConfig(issues) => uwsim::validate::describe(issues, prefix),
+            other => other.to_string(),
+        }
+    }
 }
 
 /// Result alias for the learners.

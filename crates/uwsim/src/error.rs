@@ -21,7 +21,7 @@ impl fmt::Display for FieldIssue {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum UwsimError {
     /// The scenario failed validation; every issue names its field.
-    #[error("invalid scenario: {}", join_issues(.0))]
+    #[error("invalid scenario: {}", crate::validate::describe(.0, ""))]
     InvalidScenario(Vec<FieldIssue>),
     /// An action carried a NaN or infinite component.
     #[error("action of AUV {auv}: {what} is not finite ({value})")]
@@ -51,24 +51,12 @@ pub enum UwsimError {
     WrongPhase(&'static str),
 }
 
-fn join_issues(issues: &[FieldIssue]) -> String {
-    issues
-        .iter()
-        .map(ToString::to_string)
-        .collect::<Vec<_>>()
-        .join("; ")
-}
-
 impl UwsimError {
     /// The message with every field path of a scenario error prefixed by `prefix` (the TOML
     /// table the scenario sits in, such as `scenario.`); other errors as they display.
     pub fn with_field_prefix(&self, prefix: &str) -> String {
         match self {
-            UwsimError::InvalidScenario(issues) => issues
-                .iter()
-                .map(|i| format!("{prefix}{i}"))
-                .collect::<Vec<_>>()
-                .join("; "),
+            UwsimError::InvalidScenario(issues) => crate::validate::describe(issues, prefix),
             other => other.to_string(),
         }
     }

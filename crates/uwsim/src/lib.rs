@@ -9,8 +9,8 @@
 //! One topic per module: [`action`] (raw policy actions to physical ones), [`acoustics`] (Thorp absorption, path loss), [`budget`] (one link's budget), [`noise`] (ambient noise),
 //! [`link`] (SNR, rates), [`covert`] (KL divergence and the covert bounds), [`current`]
 //! (Lamb–Oseen vortices), [`kinematics`], [`energy`], [`task`] (sub-targets, coverage, delays, the phases of a slot and the upload),
-//! [`reward`], [`observation`], [`env`](mod@env) (the dual-timescale environment) and [`scenario`]
-//! (every parameter, validated).
+//! [`reward`], [`observation`], [`env`](mod@env) (the dual-timescale environment), [`scenario`]
+//! (every parameter) and [`validate`] (every bad field reported at once).
 
 pub mod acoustics;
 pub mod action;
@@ -28,6 +28,7 @@ pub mod observation;
 pub mod reward;
 pub mod scenario;
 pub mod task;
+pub mod validate;
 pub mod workload;
 
 pub use env::{AuvAction, AuvSlotRecord, Env, SliceInfo, SlotOutcome, StepResult};

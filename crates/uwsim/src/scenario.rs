@@ -5,8 +5,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{FieldIssue, Result, UwsimError};
+use crate::error::Result;
 use crate::noise;
+use crate::validate::Checker;
 
 /// A point or vector in metres, `[x, y, z]`, z up (the surface is z = 0).
 pub type Vec3 = [f64; 3];
@@ -370,109 +371,6 @@ impl Default for Reward {
     }
 }
 
-/// Collects `field: reason` issues during validation.
-#[derive(Default)]
-pub(crate) struct Checker {
-    issues: Vec<FieldIssue>,
-}
-
-impl Checker {
-    pub(crate) fn fail(&mut self, field: &str, reason: impl Into<String>) {
-        self.issues.push(FieldIssue {
-            field: field.to_string(),
-            reason: reason.into(),
-        });
-    }
-
-    /// Finite and strictly positive. Returns whether it passed.
-    pub(crate) fn positive(&mut self, field: &str, value: f64) -> bool {
-        if !self.finite(field, value) {
-            return false;
-        }
-        if value <= 0.0 {
-            self.fail(field, format!("must be > 0, got {value}"));
-            return false;
-        }
-        true
-    }
-
-    /// Finite and ≥ 0.
-    pub(crate) fn non_negative(&mut self, field: &str, value: f64) -> bool {
-        if !self.finite(field, value) {
-            return false;
-        }
-        if value < 0.0 {
-            self.fail(field, format!("must be >= 0, got {value}"));
-            return false;
-        }
-        true
-    }
-
-    /// Finite (not NaN, not infinite).
-    pub(crate) fn finite(&mut self, field: &str, value: f64) -> bool {
-        if !value.is_finite() {
-            self.fail(field, format!("must be a finite number, got {value}"));
-            return false;
-        }
-        true
-    }
-
-    /// Finite and inside the closed range `[lo, hi]`.
-    pub(crate) fn within(&mut self, field: &str, value: f64, lo: f64, hi: f64) -> bool {
-        if !self.finite(field, value) {
-            return false;
-        }
-        if value < lo || value > hi {
-            self.fail(field, format!("must be in [{lo}, {hi}], got {value}"));
-            return false;
-        }
-        true
-    }
-
-    /// `lo_value < hi_value` (or `<=` when `allow_equal`), both assumed already checked finite.
-    pub(crate) fn ordered(&mut self, lo: (&str, f64), hi: (&str, f64), allow_equal: bool) -> bool {
-        let ok = if allow_equal {
-            lo.1 <= hi.1
-        } else {
-            lo.1 < hi.1
-        };
-        if !ok {
-            let rel = if allow_equal { "<=" } else { "<" };
-            self.fail(
-                lo.0,
-                format!("must be {rel} {} ({}), got {}", hi.0, hi.1, lo.1),
-            );
-        }
-        ok
-    }
-
-    /// A whole number at least `min`.
-    pub(crate) fn count_at_least(&mut self, field: &str, value: usize, min: usize) -> bool {
-        if value < min {
-            self.fail(field, format!("must be >= {min}, got {value}"));
-            return false;
-        }
-        true
-    }
-
-    /// Every component finite.
-    pub(crate) fn finite_vec(&mut self, field: &str, v: Vec3) -> bool {
-        let mut ok = true;
-        for (i, c) in v.iter().enumerate() {
-            ok &= self.finite(&format!("{field}[{i}]"), *c);
-        }
-        ok
-    }
-
-    pub(crate) fn finish(self) -> Result<()> {
-        if self.issues.is_empty() {
-            Ok(())
-        } else {
-            Err(UwsimError::InvalidScenario(self.issues))
-        }
-    }
-}
-
 impl Geometry {
     /// Whether `p` lies inside the closed box.
     pub fn contains(&self, p: Vec3) -> bool {
@@ -687,6 +585,7 @@ impl Scenario {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::error::UwsimError;
 
     #[test]
     fn default_is_valid() {

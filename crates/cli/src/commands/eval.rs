@@ -2,19 +2,18 @@
 //! table, and the radar and trajectories figures.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-use anyhow::{Context, Result};
-use hrl::checkpoint::{self, Agent};
-use hrl::evaluate::{
-    Heuristic, HmappoMethod, MaddpgMethod, Method, Oracle, RandomTeams, SlotTrace, evaluate,
-};
+use anyhow::Result;
+use hrl::checkpoint::Agent;
+use hrl::evaluate::SlotTrace;
 use serde::Serialize;
 use uwsim::Scenario;
 
 use crate::args::EvalArgs;
 use crate::plot::{self, RadarMethod, World};
-use crate::report::{METRICS, MethodMetrics, announce, summarize, write_json};
+use crate::report::{METRICS, MethodMetrics, announce, write_json};
+use crate::runs::{Run, evaluate_all, load_run, run_and_checkpoint};
 use crate::settings::{InputError, Settings, create_out};
 
 /// `eval.json`.
@@ -37,90 +36,6 @@ const RADAR_AXES: [(&str, &str); 4] = [
     ("covertness", "covertness"),
     ("task_efficiency", "task efficiency (ς/kJ)"),
 ];
-
-/// A trained learner with the settings of its run and its name in the tables.
-pub struct Run {
-    /// `hmappo`, `maddpg`, or with a suffix when several of one kind are compared.
-    pub name: String,
-    /// The run's settings (its `config.toml`).
-    pub settings: Settings,
-    /// The networks.
-    pub agent: Agent,
-}
-
-/// Loads a checkpoint with the settings of the run it belongs to (`config.toml` beside it);
-/// `dir` is the run folder or its `checkpoint/`.
-pub fn load_run(dir: &Path) -> Result<(Settings, Agent)> {
-    let (run, ckpt) = run_and_checkpoint(dir);
-    let cfg = run.join("config.toml");
-    let settings = Settings::load(Some(&cfg))
-        .with_context(|| format!("--checkpoint {}: the run's config", dir.display()))?;
-    let (agent, _) = checkpoint::load_agent(&ckpt, &settings.scenario, &settings.train)
-        .map_err(|e| InputError(format!("--checkpoint {}: {e}", dir.display())))?;
-    Ok((settings, agent))
-}
-
-/// The run folder and the checkpoint folder that `--checkpoint DIR` names: DIR may be a run
-/// folder (holding `config.toml` and `checkpoint/`) or that run's `checkpoint/`.
-pub fn run_and_checkpoint(dir: &Path) -> (PathBuf, PathBuf) {
-    if dir.join("checkpoint").is_dir() && dir.join("config.toml").is_file() {
-        (dir.to_path_buf(), dir.join("checkpoint"))
-    } else {
-        let run = dir.parent().unwrap_or(Path::new("."));
-        (run.to_path_buf(), dir.to_path_buf())
-    }
-}
-
-/// The evaluation method of a trained agent.
-fn learned(agent: &Agent) -> Box<dyn Method + '_> {
-    match agent {
-        Agent::Hmappo(a) => Box::new(HmappoMethod::new(a)),
-        Agent::Maddpg(a) => Box::new(MaddpgMethod(a)),
-    }
-}
-
-/// Random teams acting with the first H-MAPPO run's AUV policy (the first run's, if none).
-fn random_teams(runs: &[Run]) -> Box<dyn Method + '_> {
-    let run = runs
-        .iter()
-        .find(|r| matches!(r.agent, Agent::Hmappo(_)))
-        .unwrap_or(&runs[0]);
-    match &run.agent {
-        Agent::Hmappo(a) => Box::new(RandomTeams(HmappoMethod::new(a))),
-        Agent::Maddpg(a) => Box::new(RandomTeams(MaddpgMethod(a))),
-    }
-}
-
-/// Every run and baseline on the same `episodes` seeded from `seed`; the first run's first
-/// episode is recorded into `trace`.
-pub fn evaluate_all(
-    scenario: &Scenario,
-    runs: &[Run],
-    baselines: &[String],
-    episodes: usize,
-    seed: u64,
-    mut trace: Option<&mut Vec<SlotTrace>>,
-) -> Result<BTreeMap<String, MethodMetrics>> {
-    let mut methods = BTreeMap::new();
-    for (i, run) in runs.iter().enumerate() {
-        let t = if i == 0 { trace.as_deref_mut() } else { None };
-        let stats = evaluate(scenario, learned(&run.agent).as_mut(), episodes, seed, t)?;
-        methods.insert(run.name.clone(), summarize(&stats));
-    }
-    for b in baselines {
-        let mut method: Box<dyn Method> = match b.as_str() {
-            "random" => random_teams(runs),
-            "oracle" => Box::new(
-                Oracle::new(scenario.fleet.num_auvs)
-                    .map_err(|e| InputError(format!("--baselines oracle: {e}")))?,
-            ),
-            _ => Box::new(Heuristic),
-        };
-        let stats = evaluate(scenario, method.as_mut(), episodes, seed, None)?;
-        methods.insert(b.clone(), summarize(&stats));
-    }
-    Ok(methods)
-}
 
 /// Names runs by their learner, numbered when one learner appears more than once.
 fn name_runs(loaded: Vec<(Settings, Agent)>) -> Vec<Run> {

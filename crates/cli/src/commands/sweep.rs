@@ -11,13 +11,13 @@ use hrl::config::Algo;
 use hrl::stats::mean_ci95_t;
 use serde::{Deserialize, Serialize};
 
-use super::eval::{Run, evaluate_all, load_run};
-use super::train::{Outcome, train_in};
 use crate::args::SweepArgs;
 use crate::plot::{self, SweepSeries};
 use crate::report::{Estimate, METRICS, MethodMetrics, check_epsilons, default_out_for};
 use crate::run_lock::RunLock;
+use crate::runs::{Run, evaluate_all, load_run};
 use crate::settings::{InputError, Settings, create_out};
+use crate::training::{Outcome, train_in};
 
 /// One point of the sweep and its evaluation (`point.json`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::{HrlError, Result};
+use uwsim::validate::Checker;
 
 /// MADDPG's hyperparameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,58 +80,48 @@ impl MaddpgConfig {
         self.noise_start + (self.noise_end - self.noise_start) * progress
     }
 
-    /// Checks every field; the error names the first bad one (`maddpg.<field>`).
-    pub fn validate(&self) -> Result<()> {
-        let bad = |name: &str, reason: String| HrlError::InvalidConfig {
-            field: format!("maddpg.{name}"),
-            reason,
-        };
+    /// Adds every bad field of the `maddpg` table to `c`, by its path inside `train`.
+    pub fn check(&self, c: &mut Checker) {
+        let f = |name: &str| format!("maddpg.{name}");
         for (name, v) in [
             ("lr_actor", self.lr_actor),
             ("lr_critic", self.lr_critic),
             ("max_grad_norm", self.max_grad_norm),
         ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(bad(name, format!("must be a finite number > 0, got {v}")));
-            }
+            c.positive(&f(name), v);
         }
-        for (name, v) in [("gamma", self.gamma), ("tau", self.tau)] {
-            if !(0.0..=1.0).contains(&v) {
-                return Err(bad(name, format!("must be in [0, 1], got {v}")));
-            }
-        }
+        c.within(&f("gamma"), self.gamma, 0.0, 1.0);
+        c.within(&f("tau"), self.tau, 0.0, 1.0);
         for (name, v) in [
             ("noise_start", self.noise_start),
             ("noise_end", self.noise_end),
             ("action_reg", self.action_reg),
         ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(bad(name, format!("must be a finite number >= 0, got {v}")));
-            }
+            c.non_negative(&f(name), v);
         }
-        for (name, v) in [
+        let sizes = [
             ("batch", self.batch),
             ("slot_batch", self.slot_batch),
             ("buffer_slices", self.buffer_slices),
             ("buffer_slots", self.buffer_slots),
-        ] {
-            if v == 0 || v > 10_000_000 {
-                return Err(bad(name, format!("must be in [1, 10000000], got {v}")));
-            }
+        ];
+        for (name, v) in sizes {
+            c.count_within(&f(name), v, 1, 10_000_000);
         }
         if self.batch > self.buffer_slices {
-            return Err(bad(
-                "batch",
-                format!("must not exceed buffer_slices ({})", self.buffer_slices),
-            ));
+            let limit = self.buffer_slices;
+            c.fail(
+                &f("batch"),
+                format!("must not exceed buffer_slices ({limit})"),
+            );
         }
         if self.slot_batch > self.buffer_slots {
-            return Err(bad(
-                "slot_batch",
-                format!("must not exceed buffer_slots ({})", self.buffer_slots),
-            ));
+            let limit = self.buffer_slots;
+            c.fail(
+                &f("slot_batch"),
+                format!("must not exceed buffer_slots ({limit})"),
+            );
         }
-        Ok(())
     }
 }
 
@@ -147,22 +137,24 @@ mod tests {
         assert!((c.noise_std(5000) - 0.05).abs() < 1e-12);
     }
 
+    fn issues(c: &MaddpgConfig) -> String {
+        let mut k = Checker::default();
+        c.check(&mut k);
+        uwsim::validate::describe(&k.into_issues(), "")
+    }
+
     #[test]
     fn bad_fields_are_named() {
+        assert_eq!(issues(&MaddpgConfig::default()), "");
         let c = MaddpgConfig {
             tau: 1.5,
-            ..MaddpgConfig::default()
-        };
-        assert!(c.validate().unwrap_err().to_string().contains("maddpg.tau"));
-        let c = MaddpgConfig {
             batch: 100_000,
             ..MaddpgConfig::default()
         };
+        let e = issues(&c);
         assert!(
-            c.validate()
-                .unwrap_err()
-                .to_string()
-                .contains("maddpg.batch")
+            e.contains("maddpg.tau") && e.contains("maddpg.batch"),
+            "{e}"
         );
     }
 }

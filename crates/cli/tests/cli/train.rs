@@ -3,24 +3,7 @@
 use std::path::Path;
 use std::process::Command;
 
-const SMOKE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/smoke.toml");
-
-fn hmappo(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hmappo"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn ok(args: &[&str]) -> std::process::Output {
-    let out = hmappo(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+use crate::util::{SMOKE, hmappo, ok};
 
 /// metrics.csv without its last column (wall_s).
 fn metrics_without_wall(run: &Path) -> Vec<String> {
@@ -397,7 +380,7 @@ fn a_second_writer_on_a_locked_run_folder_is_refused() {
     ok(&["train", "--config", SMOKE, "--out", out, "--episodes", "8"]);
     let before = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
     // This process plays the running job: it holds the folder's lock.
-    let held = hmappo::run_lock::RunLock::acquire(&run).unwrap();
+    let held = ::hmappo::run_lock::RunLock::acquire(&run).unwrap();
     for extra in [&["--resume"][..], &["--force"][..], &[][..]] {
         let mut args = vec!["train", "--config", SMOKE, "--out", out];
         args.extend_from_slice(extra);

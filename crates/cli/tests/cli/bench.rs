@@ -1,19 +1,11 @@
 //! `hmappo bench --json` prints one object with the documented keys (values are not asserted:
 //! timing belongs in benchmarks, not in tests).
 
-use std::process::Command;
+use crate::util::ok;
 
 #[test]
 fn bench_json_has_the_documented_keys() {
-    let out = Command::new(env!("CARGO_BIN_EXE_hmappo"))
-        .args(["bench", "--json", "--repetitions", "1", "--threads", "2"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = ok(&["bench", "--json", "--repetitions", "1", "--threads", "2"]);
     let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     for key in [
         "env_agent_slices_per_s",

@@ -1,22 +1,7 @@
 //! `hmappo sweep` end to end: every point trained and evaluated, reruns skip finished points,
 //! and sharded runs merged with `--collect` give the same `sweep.csv` as one unsharded sweep.
 
-use std::process::Command;
-
-const SMOKE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/smoke.toml");
-
-fn hmappo(args: &[&str]) -> std::process::Output {
-    let out = Command::new(env!("CARGO_BIN_EXE_hmappo"))
-        .args(args)
-        .output()
-        .expect("the binary runs");
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out
-}
+use crate::util::{SMOKE, hmappo as run, ok as hmappo};
 
 fn sweep(out: &std::path::Path, extra: &[&str]) -> std::process::Output {
     let base = [
@@ -100,10 +85,7 @@ fn bad_sweep_flags_are_named() {
         ),
         (vec!["sweep", "--collect", "/nonexistent/dir"], "--collect"),
     ] {
-        let out = Command::new(env!("CARGO_BIN_EXE_hmappo"))
-            .args(&args)
-            .output()
-            .unwrap();
+        let out = run(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");

@@ -1,13 +1,6 @@
 //! `hmappo link` end to end: the reference budget, the table, and refused input.
 
-use std::process::Command;
-
-fn hmappo(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hmappo"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
+use crate::util::hmappo;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = hmappo(args);

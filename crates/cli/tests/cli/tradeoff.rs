@@ -1,14 +1,6 @@
 //! `hmappo tradeoff` end to end: the JSON document, the files, and refused input.
 
-use std::process::Command;
-
-fn hmappo(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_hmappo"))
-        .args(args)
-        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
-        .output()
-        .expect("the binary runs")
-}
+use crate::util::hmappo_at_root as hmappo;
 
 #[test]
 fn tradeoff_writes_its_document_and_figure() {

@@ -1,0 +1,9 @@
+//! The `hmappo` binary end to end, one test binary for all commands (each test binary links burn
+//! and plotters anew, so one binary saves most of a fresh build's link time).
+
+mod bench;
+mod link;
+mod sweep;
+mod tradeoff;
+mod train;
+mod util;
