@@ -13,7 +13,7 @@ fn bench_learner(c: &mut Criterion) {
             b.iter(|| w.ppo_update().expect("finite update"))
         });
         c.bench_function(&format!("policy_step_16x5/{}", backend.name()), |b| {
-            b.iter(|| std::hint::black_box(w.policy_step()))
+            b.iter(|| std::hint::black_box(w.policy_step().unwrap()))
         });
     }
 }

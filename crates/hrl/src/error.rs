@@ -30,6 +30,14 @@ pub enum HrlError {
         /// The episode being trained.
         episode: usize,
     },
+    /// A tensor's values could not be read back from the backend.
+    #[error("cannot read the {what} tensor: {reason}")]
+    TensorRead {
+        /// Which tensor.
+        what: &'static str,
+        /// The backend's reason.
+        reason: String,
+    },
     /// A checkpoint could not be written or read, or does not fit the run.
     #[error("checkpoint {path}: {reason}")]
     Checkpoint {

@@ -7,7 +7,7 @@ use uwsim::{AuvAction, Env, Scenario};
 
 use crate::action::ACTION_DIM;
 use crate::baseline;
-use crate::error::Result;
+use crate::error::{HrlError, Result};
 use crate::hmappo::Hmappo;
 use crate::maddpg::Maddpg;
 use crate::mappo::Mappo;
@@ -20,7 +20,7 @@ pub trait Method {
     /// The team for the slot `env` is about to begin.
     fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>>;
     /// Every AUV's action for the next slice (AUVs outside the team are ignored by `env`).
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]);
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()>;
 }
 
 /// H-MAPPO: the trained selector, greedy (each AUV joins when its probability exceeds ½), and
@@ -42,12 +42,12 @@ impl<'a> HmappoMethod<'a> {
 
 impl Method for HmappoMethod<'_> {
     fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
-        let picks = self.agent.select(env.high_observation(), 1, rng, true);
-        Ok(picks.into_iter().next().map(|p| p.0).unwrap_or_default())
+        let picks = self.agent.select(env.high_observation(), 1, rng, true)?;
+        first_team(picks.into_iter().map(|p| p.0))
     }
 
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
-        let mean = self.low.act_mean(env.low_observations(), 1);
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
+        let mean = self.low.act_mean(env.low_observations(), 1)?;
         debug_assert_eq!(mean.len(), env.num_auvs() * ACTION_DIM);
         for (n, act) in out.iter_mut().enumerate() {
             *act = self
@@ -55,7 +55,15 @@ impl Method for HmappoMethod<'_> {
                 .map
                 .apply(&mean[n * ACTION_DIM..(n + 1) * ACTION_DIM]);
         }
+        Ok(())
     }
+}
+
+/// The team of the first (the only) environment of a one-environment call.
+fn first_team(mut teams: impl Iterator<Item = Vec<bool>>) -> Result<Vec<bool>> {
+    teams
+        .next()
+        .ok_or(HrlError::Env(uwsim::UwsimError::EmptySelection))
 }
 
 /// MADDPG without exploration noise: each AUV joins when its participation output is
@@ -65,17 +73,18 @@ pub struct MaddpgMethod<'a>(pub &'a Maddpg);
 impl Method for MaddpgMethod<'_> {
     fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
         let views = self.0.slot_views(env.high_observation());
-        let teams = self.0.teams(&views, 1, None);
-        Ok(teams.into_iter().next().map(|t| t.0).unwrap_or_default())
+        let teams = self.0.teams(&views, 1, None)?;
+        first_team(teams.into_iter().map(|t| t.0))
     }
 
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
         let raw = self
             .0
-            .motions(env.low_observations(), env.selection(), 1, None);
+            .motions(env.low_observations(), env.selection(), 1, None)?;
         for (n, act) in out.iter_mut().enumerate() {
             *act = self.0.physical(&raw[n * ACTION_DIM..(n + 1) * ACTION_DIM]);
         }
+        Ok(())
     }
 }
 
@@ -88,7 +97,7 @@ impl<M: Method> Method for RandomTeams<M> {
         Ok(baseline::random_selection(env.num_auvs(), rng))
     }
 
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
         self.0.actions(env, out)
     }
 }
@@ -101,8 +110,9 @@ impl Method for Heuristic {
         Ok(baseline::heuristic_selection(env))
     }
 
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
-        baseline::heuristic_actions(env, out)
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
+        baseline::heuristic_actions(env, out);
+        Ok(())
     }
 }
 
@@ -115,8 +125,9 @@ impl Method for FixedTeam {
         Ok(baseline::team_of_size(env, self.0))
     }
 
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
-        baseline::heuristic_actions(env, out)
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
+        baseline::heuristic_actions(env, out);
+        Ok(())
     }
 }
 
@@ -151,8 +162,9 @@ impl Method for Oracle {
         Ok(team)
     }
 
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) {
-        baseline::heuristic_actions(env, out)
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
+        baseline::heuristic_actions(env, out);
+        Ok(())
     }
 }
 
@@ -193,7 +205,7 @@ pub fn evaluate(
             env.begin_slot(&team)?;
             let mut slot = (e == 0).then(|| start_trace(&env));
             while env.in_slot() {
-                method.actions(&env, &mut actions);
+                method.actions(&env, &mut actions)?;
                 let covert = env.step(&actions)?.info.covert;
                 if let Some(s) = slot.as_mut() {
                     s.positions

@@ -76,10 +76,10 @@ impl Hmappo {
         envs: usize,
         rng: &mut ChaCha8Rng,
         greedy: bool,
-    ) -> Vec<(Vec<bool>, f64)> {
+    ) -> Result<Vec<(Vec<bool>, f64)>> {
         let n = self.num_auvs;
-        let logits = self.high.logits(high_obs, envs);
-        (0..envs)
+        let logits = self.high.logits(high_obs, envs)?;
+        Ok((0..envs)
             .map(|k| {
                 let l = &logits[k * n..(k + 1) * n];
                 let mut bits = vec![false; n];
@@ -95,7 +95,7 @@ impl Hmappo {
                 let lp = dist::bernoulli_log_prob_cpu(l, &bits);
                 (bits, lp)
             })
-            .collect()
+            .collect())
     }
 }
 
@@ -193,7 +193,7 @@ impl Trainer {
             vec![0.0; k_envs]
         } else {
             let obs = self.high_observations(k_envs);
-            self.agent.high.values(&obs, k_envs)
+            self.agent.high.values(&obs, k_envs)?
         };
         for (k, v) in next.into_iter().enumerate() {
             buf.finish(
@@ -231,8 +231,8 @@ impl Trainer {
     ) -> Result<()> {
         let obs = self.high_observations(k_envs);
         let hd = obs.len() / k_envs;
-        let values = self.agent.high.values(&obs, k_envs);
-        let picks = self.agent.select(&obs, k_envs, rng, false);
+        let values = self.agent.high.values(&obs, k_envs)?;
+        let picks = self.agent.select(&obs, k_envs, rng, false)?;
         for (k, (bits, lp)) in picks.iter().enumerate() {
             let action: Vec<f32> = bits.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
             let o = &obs[k * hd..(k + 1) * hd];
@@ -271,7 +271,7 @@ impl Trainer {
             for (k, env) in self.run.envs.iter().take(k_envs).enumerate() {
                 obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
             }
-            self.agent.low.act(&obs, k_envs, rng, &mut out);
+            self.agent.low.act(&obs, k_envs, rng, &mut out)?;
             for k in 0..k_envs {
                 if ended[k].is_some() {
                     continue;
@@ -297,7 +297,7 @@ impl Trainer {
                 }
             }
         }
-        let bootstrap = self.agent.low.values(&final_obs, k_envs);
+        let bootstrap = self.agent.low.values(&final_obs, k_envs)?;
         for (k, end) in ended.iter().enumerate() {
             let terminated = end.unwrap_or(true);
             for a in 0..n {

@@ -24,6 +24,7 @@ pub mod nets;
 pub mod ppo;
 pub mod seed;
 pub mod stats;
+pub mod tensor_io;
 pub mod valuenorm;
 pub mod workload;
 

@@ -7,6 +7,7 @@ use burn::tensor::Device;
 use rand::Rng;
 
 use crate::buffer::{Row, TrajectoryBuffer};
+use crate::error::Result;
 use crate::nets::{Critic, GaussianActor};
 use crate::ppo::{ActorCritic, PpoConfig};
 
@@ -119,7 +120,13 @@ impl Mappo {
 
     /// One batched call for every row of `obs` (`envs × agents × obs_dim`): actions sampled from
     /// `rng`, their log-probabilities and the centralized values.
-    pub fn act(&mut self, obs: &[f32], envs: usize, rng: &mut impl Rng, out: &mut ActOutput) {
+    pub fn act(
+        &mut self,
+        obs: &[f32],
+        envs: usize,
+        rng: &mut impl Rng,
+        out: &mut ActOutput,
+    ) -> Result<()> {
         self.build_inputs(obs, envs);
         let rows = envs * self.shape.agents;
         self.ac.sample(
@@ -128,20 +135,22 @@ impl Mappo {
             rng,
             &mut out.actions,
             &mut out.log_probs,
-        );
-        out.values = self.ac.values(&self.critic_in, rows);
+        )?;
+        out.values = self.ac.values(&self.critic_in, rows)?;
+        Ok(())
     }
 
     /// The policy's mean actions for every row (deterministic evaluation).
-    pub fn act_mean(&mut self, obs: &[f32], envs: usize) -> Vec<f32> {
+    pub fn act_mean(&mut self, obs: &[f32], envs: usize) -> Result<Vec<f32>> {
         self.build_inputs(obs, envs);
-        self.ac
-            .mean_action(&self.actor_in, envs * self.shape.agents)
-            .0
+        Ok(self
+            .ac
+            .mean_action(&self.actor_in, envs * self.shape.agents)?
+            .0)
     }
 
     /// Centralized values of every row of `obs` (for bootstrapping a cut trajectory).
-    pub fn values(&mut self, obs: &[f32], envs: usize) -> Vec<f64> {
+    pub fn values(&mut self, obs: &[f32], envs: usize) -> Result<Vec<f64>> {
         self.build_inputs(obs, envs);
         self.ac.values(&self.critic_in, envs * self.shape.agents)
     }

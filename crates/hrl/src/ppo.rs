@@ -17,6 +17,7 @@ use crate::dist;
 use crate::error::{HrlError, Result};
 use crate::nets::{BernoulliActor, Critic, GaussianActor};
 use crate::stats::explained_variance;
+use crate::tensor_io::read_f32;
 use crate::valuenorm::ValueNorm;
 
 /// PPO hyperparameters of one level.
@@ -221,19 +222,14 @@ impl<P: PolicyNet> ActorCritic<P> {
     }
 
     /// Values of critic inputs `states` (`rows × dim`), de-normalized.
-    pub fn values(&self, states: &[f32], rows: usize) -> Vec<f64> {
+    pub fn values(&self, states: &[f32], rows: usize) -> Result<Vec<f64>> {
         let dim = states.len() / rows.max(1);
         let device = self.device.clone().inner();
         let x = Tensor::<2>::from_data(TensorData::new(states.to_vec(), [rows, dim]), &device);
-        let v = self
-            .infer_critic
-            .value(x)
-            .into_data()
-            .try_to_vec::<f32>()
-            .unwrap_or_default();
-        v.into_iter()
+        let v = read_f32(self.infer_critic.value(x), "critic value")?;
+        Ok(v.into_iter()
             .map(|x| self.value_norm.denormalize(x as f64))
-            .collect()
+            .collect())
     }
 
     /// The non-autodiff device for inference inputs.
@@ -304,7 +300,7 @@ impl<P: PolicyNet> ActorCritic<P> {
             ],
             0,
         );
-        let d: Vec<f32> = diag.into_data().try_to_vec::<f32>().unwrap_or_default();
+        let d = read_f32(diag, "update diagnostics")?;
         let [actor_loss_v, critic_loss_v, entropy_v, kl_sum, clipped_sum] =
             [0, 1, 2, 3, 4].map(|i| d.get(i).copied().unwrap_or(f32::NAN) as f64);
         if !(actor_loss_v.is_finite() && critic_loss_v.is_finite()) {
@@ -564,8 +560,8 @@ impl ActorCritic<GaussianActor> {
         rng: &mut impl Rng,
         actions: &mut Vec<f32>,
         log_probs: &mut Vec<f64>,
-    ) {
-        let (mean, log_std) = self.mean_action(obs, rows);
+    ) -> Result<()> {
+        let (mean, log_std) = self.mean_action(obs, rows)?;
         let dim = log_std.len();
         actions.resize(rows * dim, 0.0);
         log_probs.clear();
@@ -578,45 +574,31 @@ impl ActorCritic<GaussianActor> {
                 out,
             ));
         }
+        Ok(())
     }
 
     /// The policy's mean action per row and its log-std (for deterministic evaluation).
-    pub fn mean_action(&self, obs: &[f32], rows: usize) -> (Vec<f32>, Vec<f32>) {
+    pub fn mean_action(&self, obs: &[f32], rows: usize) -> Result<(Vec<f32>, Vec<f32>)> {
         let dim = obs.len() / rows.max(1);
         let x = Tensor::<2>::from_data(
             TensorData::new(obs.to_vec(), [rows, dim]),
             &self.inference_device(),
         );
-        let mean = self
-            .infer_actor
-            .mean(x)
-            .into_data()
-            .try_to_vec::<f32>()
-            .unwrap_or_default();
-        let log_std = self
-            .infer_actor
-            .log_std
-            .val()
-            .into_data()
-            .try_to_vec::<f32>()
-            .unwrap_or_default();
-        (mean, log_std)
+        let mean = read_f32(self.infer_actor.mean(x), "actor mean")?;
+        let log_std = read_f32(self.infer_actor.log_std.val(), "actor log-std")?;
+        Ok((mean, log_std))
     }
 }
 
 impl ActorCritic<BernoulliActor> {
     /// Logits per row of `obs` (`rows × obs_dim`), `rows × choices`.
-    pub fn logits(&self, obs: &[f32], rows: usize) -> Vec<f32> {
+    pub fn logits(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>> {
         let dim = obs.len() / rows.max(1);
         let x = Tensor::<2>::from_data(
             TensorData::new(obs.to_vec(), [rows, dim]),
             &self.inference_device(),
         );
-        self.infer_actor
-            .logits(x)
-            .into_data()
-            .try_to_vec::<f32>()
-            .unwrap_or_default()
+        read_f32(self.infer_actor.logits(x), "selector logits")
     }
 }
 
@@ -654,7 +636,7 @@ mod tests {
     fn one_row(ac: &ActorCritic<GaussianActor>, log_ratio: f64, advantage: f32) -> Minibatch {
         let obs = vec![0.3, -0.2, 0.5];
         let action = vec![0.4, -0.1];
-        let (mean, log_std) = ac.mean_action(&obs, 1);
+        let (mean, log_std) = ac.mean_action(&obs, 1).unwrap();
         let lp = dist::gaussian_log_prob_cpu(&mean, &log_std, &action);
         Minibatch {
             rows: 1,

@@ -9,6 +9,7 @@ use uwsim::LOW_OBS_DIM;
 
 use crate::action::ACTION_DIM;
 use crate::backend::Backend;
+use crate::error::Result;
 use crate::mappo::{ActOutput, Mappo, MappoShape};
 use crate::ppo::{Minibatch, PpoConfig};
 
@@ -74,14 +75,14 @@ impl LearnerWorkload {
 
     /// One batched policy call: actor, sampling and critic for `ENVS × AGENTS` rows. Returns a
     /// value so that the work cannot be optimized away.
-    pub fn policy_step(&mut self) -> f64 {
+    pub fn policy_step(&mut self) -> Result<f64> {
         self.mappo
-            .act(&self.obs, ENVS, &mut self.rng, &mut self.out);
-        self.out.values[0]
+            .act(&self.obs, ENVS, &mut self.rng, &mut self.out)?;
+        Ok(self.out.values[0])
     }
 
     /// One PPO minibatch update of actor and critic (`MINIBATCH` rows).
-    pub fn ppo_update(&mut self) -> crate::Result<f64> {
+    pub fn ppo_update(&mut self) -> Result<f64> {
         let s = self
             .mappo
             .ac

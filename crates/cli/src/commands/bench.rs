@@ -124,7 +124,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let mut w = LearnerWorkload::new(args.backend);
     say("the batched policy call");
     let policy = seconds_per_call(reps, || {
-        std::hint::black_box(w.policy_step());
+        std::hint::black_box(w.policy_step()?);
         Ok(())
     })?;
     say("the PPO minibatch update");

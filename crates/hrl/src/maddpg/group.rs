@@ -16,6 +16,7 @@ use rand::Rng;
 use crate::error::{HrlError, Result};
 use crate::nets::{Mlp, POLICY_HEAD_GAIN, VALUE_HEAD_GAIN};
 use crate::ppo::{UpdateStats, all_finite, clip_global_norm};
+use crate::tensor_io::read_f32;
 
 use super::config::MaddpgConfig;
 use super::replay::{Batch, TransitionShape};
@@ -110,15 +111,10 @@ impl AgentGroup {
 
     /// Agent `agent`'s deterministic outputs for `rows` observations (`rows × obs_dim`): tanh
     /// values in (−1, 1), before any thresholding.
-    pub fn act(&self, agent: usize, obs: &[f32], rows: usize) -> Vec<f32> {
+    pub fn act(&self, agent: usize, obs: &[f32], rows: usize) -> Result<Vec<f32>> {
         let od = self.shape.transition.obs_dim;
         let x = Tensor::<2>::from_data(TensorData::new(obs.to_vec(), [rows, od]), &self.inner());
-        self.infer_actors[agent]
-            .forward(x)
-            .tanh()
-            .into_data()
-            .try_to_vec::<f32>()
-            .unwrap_or_default()
+        read_f32(self.infer_actors[agent].forward(x).tanh(), "MADDPG action")
     }
 
     /// A policy's action from its pre-tanh output `z`: tanh, or for hard groups its sign with
@@ -135,7 +131,7 @@ impl AgentGroup {
 
     /// The TD targets `y_i = r_i + γ · not_done · Q'_i(s', μ'(o'))` of every agent for `b`,
     /// `rows × N`, with the target actors' next actions zeroed for agents masked out.
-    pub fn targets(&self, b: &Batch, gamma: f64) -> Vec<f32> {
+    pub fn targets(&self, b: &Batch, gamma: f64) -> Result<Vec<f32>> {
         let t = self.shape.transition;
         let (n, rows) = (t.agents, b.rows);
         let d = self.inner();
@@ -160,16 +156,13 @@ impl AgentGroup {
         let q_next = Tensor::cat(q_next, 1);
         let r = Tensor::<2>::from_data(TensorData::new(b.rewards.clone(), [rows, n]), &d);
         let not_done = Tensor::<2>::from_data(TensorData::new(b.not_done.clone(), [rows, 1]), &d);
-        (r + q_next * not_done.mul_scalar(gamma))
-            .into_data()
-            .try_to_vec::<f32>()
-            .unwrap_or_default()
+        read_f32(r + q_next * not_done.mul_scalar(gamma), "MADDPG TD targets")
     }
 
     /// One gradient step of every critic and then every actor on `b`, then the soft update of
     /// the targets. `episode` goes into error messages.
     pub fn update(&mut self, b: &Batch, cfg: &MaddpgConfig, episode: usize) -> Result<UpdateStats> {
-        let y = self.targets(b, cfg.gamma);
+        let y = self.targets(b, cfg.gamma)?;
         let t = self.shape.transition;
         let (n, rows) = (t.agents, b.rows);
         let d = self.device.clone();
@@ -436,7 +429,7 @@ mod tests {
             mask: vec![1.0, 1.0, 1.0, 0.0, 1.0, 1.0],
             not_done: vec![1.0, 1.0, 0.0],
         };
-        let y = g.targets(&b, 0.9);
+        let y = g.targets(&b, 0.9).unwrap();
         // Row 0: y1 = 1 + 0.9·(0.5 + 0.5 + 0.5) = 2.35, y2 = 1 + 0.9·0.6 = 1.54.
         // Row 1: a2' masked to 0: y1 = 1 + 0.9·(0.5 + 0.5) = 1.9; y2 = −1 + 0.54 = −0.46.
         // Row 2: terminal: y = r.

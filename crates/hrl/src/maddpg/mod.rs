@@ -17,6 +17,7 @@ use uwsim::{AuvAction, HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, Scenario};
 
 use crate::action::{ACTION_DIM, ActionMap};
 use crate::config::TrainConfig;
+use crate::error::Result;
 use crate::seed::{Stream, derive};
 use group::{AgentGroup, GroupShape};
 use replay::TransitionShape;
@@ -100,10 +101,10 @@ impl Maddpg {
         views: &[f32],
         envs: usize,
         mut noise: Option<(f64, &mut ChaCha8Rng)>,
-    ) -> Vec<(Vec<bool>, Vec<f32>)> {
+    ) -> Result<Vec<(Vec<bool>, Vec<f32>)>> {
         let n = self.num_auvs;
-        let out = batched(&self.slot, views, envs, SLOT_OBS_DIM, 1);
-        (0..envs)
+        let out = batched(&self.slot, views, envs, SLOT_OBS_DIM, 1)?;
+        Ok((0..envs)
             .map(|k| {
                 let mut a: Vec<f32> = out[k * n..(k + 1) * n].to_vec();
                 add_noise(&mut a, &mut noise);
@@ -115,7 +116,7 @@ impl Maddpg {
                 let taken = team.iter().map(|&j| if j { 1.0 } else { -1.0 }).collect();
                 (team, taken)
             })
-            .collect()
+            .collect())
     }
 
     /// Raw actions in [−1, 1] of every AUV of `envs` environments from their low-level
@@ -128,8 +129,8 @@ impl Maddpg {
         selected: &[bool],
         envs: usize,
         mut noise: Option<(f64, &mut ChaCha8Rng)>,
-    ) -> Vec<f32> {
-        let mut out = batched(&self.slice, obs, envs, LOW_OBS_DIM, ACTION_DIM);
+    ) -> Result<Vec<f32>> {
+        let mut out = batched(&self.slice, obs, envs, LOW_OBS_DIM, ACTION_DIM)?;
         for (row, &sel) in out.chunks_mut(ACTION_DIM).zip(selected) {
             if sel {
                 add_noise(row, &mut noise);
@@ -137,7 +138,7 @@ impl Maddpg {
                 row.fill(0.0);
             }
         }
-        out
+        Ok(out)
     }
 
     /// The physical action of raw action row `raw`.
@@ -154,7 +155,7 @@ fn batched(
     envs: usize,
     obs_dim: usize,
     action_dim: usize,
-) -> Vec<f32> {
+) -> Result<Vec<f32>> {
     let n = g.shape().transition.agents;
     let mut out = vec![0.0f32; envs * n * action_dim];
     let mut rows = Vec::with_capacity(envs * obs_dim);
@@ -164,13 +165,13 @@ fn batched(
             let r = (k * n + agent) * obs_dim;
             rows.extend_from_slice(&obs[r..r + obs_dim]);
         }
-        let a = g.act(agent, &rows, envs);
+        let a = g.act(agent, &rows, envs)?;
         for k in 0..envs {
             let dst = (k * n + agent) * action_dim;
             out[dst..dst + action_dim].copy_from_slice(&a[k * action_dim..(k + 1) * action_dim]);
         }
     }
-    out
+    Ok(out)
 }
 
 /// Adds N(0, std²) noise to each entry and clamps to [−1, 1] (nothing without `noise`).

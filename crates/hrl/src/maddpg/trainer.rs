@@ -79,7 +79,7 @@ impl MaddpgTrainer {
         for _ in 0..self.run.scenario.episode.slots_per_episode {
             let views = self.slot_views(k_envs);
             self.close_slots(&mut pending, &views, false);
-            let teams = self.agent.teams(&views, k_envs, Some((noise, &mut rng)));
+            let teams = self.agent.teams(&views, k_envs, Some((noise, &mut rng)))?;
             for (k, (team, _)) in teams.iter().enumerate() {
                 self.run.envs[k].begin_slot(team)?;
             }
@@ -186,7 +186,7 @@ impl MaddpgTrainer {
             }
             let raw = self
                 .agent
-                .motions(&obs, &selected, k_envs, Some((noise, &mut *rng)));
+                .motions(&obs, &selected, k_envs, Some((noise, &mut *rng)))?;
             for k in 0..k_envs {
                 if !running[k] {
                     continue;

@@ -31,7 +31,11 @@ fn observe(rng: &mut ChaCha8Rng) -> Vec<f32> {
 }
 
 fn joint_action(g: &AgentGroup, o: &[f32]) -> Vec<f32> {
-    [g.act(0, &o[0..2], 1), g.act(1, &o[2..4], 1)].concat()
+    [
+        g.act(0, &o[0..2], 1).unwrap(),
+        g.act(1, &o[2..4], 1).unwrap(),
+    ]
+    .concat()
 }
 
 /// Mean reward of the deterministic policies on fixed observations.

@@ -48,7 +48,7 @@ fn reach_eval(ac: &ActorCritic<GaussianActor>) -> f64 {
     for _ in 0..32 {
         let mut p = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
         for _ in 0..STEPS {
-            let (mean, _) = ac.mean_action(&p, 1);
+            let (mean, _) = ac.mean_action(&p, 1).unwrap();
             total += reach_step(&mut p, &mean);
         }
     }
@@ -73,8 +73,9 @@ fn train_reach(advantages: Advantages) -> (f64, f64) {
             .collect();
         for _ in 0..STEPS {
             let obs: Vec<f32> = pos.iter().flatten().copied().collect();
-            ac.sample(&obs, envs, &mut rng, &mut actions, &mut logp);
-            let values = ac.values(&obs, envs);
+            ac.sample(&obs, envs, &mut rng, &mut actions, &mut logp)
+                .unwrap();
+            let values = ac.values(&obs, envs).unwrap();
             for k in 0..envs {
                 let o = &obs[2 * k..2 * k + 2];
                 let a = &actions[2 * k..2 * k + 2];
@@ -93,7 +94,7 @@ fn train_reach(advantages: Advantages) -> (f64, f64) {
             }
         }
         let obs: Vec<f32> = pos.iter().flatten().copied().collect();
-        let last = ac.values(&obs, envs);
+        let last = ac.values(&obs, envs).unwrap();
         for (k, v) in last.into_iter().enumerate() {
             buf.finish(k, false, v, 0.95, 0.95);
         }
@@ -156,8 +157,8 @@ fn train_bandit(advantages: Advantages) -> f64 {
     let mut bits = vec![false; 5];
     for iter in 0..30 {
         buf.clear();
-        let logits = ac.logits(&obs, batch);
-        let values = ac.values(&obs, batch);
+        let logits = ac.logits(&obs, batch).unwrap();
+        let values = ac.values(&obs, batch).unwrap();
         for k in 0..batch {
             let l = &logits[5 * k..5 * k + 5];
             dist::sample_bernoulli(l, &mut rng, &mut bits);
@@ -181,7 +182,7 @@ fn train_bandit(advantages: Advantages) -> f64 {
         }
         ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
     }
-    let logits = ac.logits(&obs[..1], 1);
+    let logits = ac.logits(&obs[..1], 1).unwrap();
     logits
         .iter()
         .zip(BEST)
@@ -224,7 +225,7 @@ fn meet_eval(m: &mut Mappo) -> f64 {
         ];
         for _ in 0..MEET_STEPS {
             let obs = [x[0], x[1], x[1], x[0]];
-            let a = m.act_mean(&obs, 1);
+            let a = m.act_mean(&obs, 1).unwrap();
             for (xi, ai) in x.iter_mut().zip(&a) {
                 *xi = (*xi + 0.25 * ai.clamp(-1.0, 1.0)).clamp(-1.5, 1.5);
             }
@@ -259,7 +260,7 @@ fn train_meet(advantages: Advantages) -> (f64, f64) {
         for _ in 0..MEET_STEPS {
             // Each agent observes its own position, then its partner's.
             let obs: Vec<f32> = xs.iter().flat_map(|x| [x[0], x[1], x[1], x[0]]).collect();
-            m.act(&obs, envs, &mut rng, &mut out);
+            m.act(&obs, envs, &mut rng, &mut out).unwrap();
             for (k, x) in xs.iter_mut().enumerate() {
                 for (i, xi) in x.iter_mut().enumerate() {
                     let row = 2 * k + i;
@@ -272,7 +273,7 @@ fn train_meet(advantages: Advantages) -> (f64, f64) {
             }
         }
         let obs: Vec<f32> = xs.iter().flat_map(|x| [x[0], x[1], x[1], x[0]]).collect();
-        let last = m.values(&obs, envs);
+        let last = m.values(&obs, envs).unwrap();
         for (key, v) in last.into_iter().enumerate() {
             buf.finish(key, false, v, 0.95, 0.95);
         }
