@@ -7,8 +7,11 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use hrl::stats::EpisodeStats;
 
-/// The columns, in order.
-pub const COLUMNS: [&str; 19] = [
+use crate::settings::InputError;
+
+/// The columns, in order. A learner leaves the columns of statistics it does not compute empty
+/// (PPO's `entropy` … `explained_var` for MADDPG, MADDPG's `q_mean` and `noise_std` for H-MAPPO).
+pub const COLUMNS: [&str; 21] = [
     "episode",
     "high_reward",
     "low_reward",
@@ -27,13 +30,15 @@ pub const COLUMNS: [&str; 19] = [
     "approx_kl",
     "clip_frac",
     "explained_var",
+    "q_mean",
+    "noise_std",
     "wall_s",
 ];
 
 /// One CSV line for `s` (low-level update statistics; `wall_s` since the run started).
 pub fn row(s: &EpisodeStats, wall_s: f64) -> String {
     let u = &s.low_update;
-    let v = [
+    let measured = [
         s.high_reward,
         s.low_reward,
         s.efficiency,
@@ -47,15 +52,24 @@ pub fn row(s: &EpisodeStats, wall_s: f64) -> String {
         s.kl_mean,
         u.actor_loss,
         u.critic_loss,
+    ];
+    let learner_specific = [
         u.entropy,
         u.approx_kl,
         u.clip_frac,
         u.explained_var,
+        u.q_mean,
+        u.noise_std,
     ];
     let mut line = s.episode.to_string();
-    for x in v {
+    for x in measured {
+        line.push_str(&format!(",{x}"));
+    }
+    for x in learner_specific {
         line.push(',');
-        line.push_str(&format!("{x}"));
+        if let Some(x) = x {
+            line.push_str(&format!("{x}"));
+        }
     }
     line.push_str(&format!(",{wall_s:.3}"));
     line
@@ -67,11 +81,15 @@ pub struct MetricsWriter {
 }
 
 impl MetricsWriter {
-    /// Opens `path` for appending; writes the header if the file is new or empty.
+    /// Opens `path` for appending; writes the header if the file is new or empty, and refuses
+    /// a file whose header has other columns (a run written by another version of hmappo).
     pub fn open(path: &Path) -> Result<Self> {
         let fresh = std::fs::metadata(path)
             .map(|m| m.len() == 0)
             .unwrap_or(true);
+        if !fresh {
+            check_header(path)?;
+        }
         let mut file = OpenOptions::new()
             .create(true)
             .append(true)
@@ -91,6 +109,22 @@ impl MetricsWriter {
         self.file.flush()?;
         Ok(())
     }
+}
+
+/// Refuses a `metrics.csv` whose header is not [`COLUMNS`].
+fn check_header(path: &Path) -> Result<()> {
+    let mut header = String::new();
+    BufReader::new(File::open(path).with_context(|| format!("cannot read {}", path.display()))?)
+        .read_line(&mut header)?;
+    if header.trim_end() == COLUMNS.join(",") {
+        return Ok(());
+    }
+    Err(InputError(format!(
+        "{}: its columns are not this version's ({}); train into a new folder",
+        path.display(),
+        COLUMNS.join(",")
+    ))
+    .into())
 }
 
 /// Keeps only the header and the rows of episodes below `episodes_done` (rows written after
@@ -120,13 +154,21 @@ pub fn truncate_to(path: &Path, episodes_done: usize) -> Result<()> {
     Ok(())
 }
 
-/// Reads `metrics.csv` back as rows of numbers, in the order of [`COLUMNS`].
+/// Reads `metrics.csv` back as rows of numbers, in the order of [`COLUMNS`] (an empty cell, a
+/// statistic the learner does not compute, as NaN).
 pub fn read(path: &Path) -> Result<Vec<Vec<f64>>> {
     let text =
         std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     let mut rows = Vec::new();
     for line in text.lines().skip(1).filter(|l| !l.is_empty()) {
-        let row: Result<Vec<f64>, _> = line.split(',').map(str::parse::<f64>).collect();
+        let cell = |x: &str| {
+            if x.is_empty() {
+                Ok(f64::NAN)
+            } else {
+                x.parse::<f64>()
+            }
+        };
+        let row: Result<Vec<f64>, _> = line.split(',').map(cell).collect();
         rows.push(row.with_context(|| format!("bad row in {}: {line}", path.display()))?);
     }
     Ok(rows)

@@ -19,8 +19,9 @@ use crate::error::Result;
 use crate::lockstep::{Lockstep, Round, episode_rows};
 use crate::mappo::{ActOutput, Mappo, MappoShape};
 use crate::nets::{BernoulliActor, Critic};
-use crate::ppo::{ActorCritic, UpdateStats};
+use crate::ppo::ActorCritic;
 use crate::seed::{Stream, derive};
+use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
 /// Both levels' networks.

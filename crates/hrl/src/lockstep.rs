@@ -7,8 +7,8 @@ use uwsim::{Env, Scenario};
 
 use crate::config::TrainConfig;
 use crate::error::Result;
-use crate::ppo::UpdateStats;
 use crate::seed::{Stream, derive};
+use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
 /// One round's size and random source.

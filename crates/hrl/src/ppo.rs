@@ -16,7 +16,7 @@ use crate::buffer::Samples;
 use crate::dist;
 use crate::error::{HrlError, Result};
 use crate::nets::{BernoulliActor, Critic, GaussianActor};
-use crate::stats::explained_variance;
+use crate::stats::{UpdateStats, explained_variance};
 use crate::tensor_io::read_f32;
 use crate::valuenorm::ValueNorm;
 
@@ -129,46 +129,6 @@ pub struct Minibatch {
     pub old_values: Vec<f32>,
     /// 1 for real rows, 0 for padding.
     pub mask: Vec<f32>,
-}
-
-/// What one minibatch update measured.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct UpdateStats {
-    /// Clipped surrogate loss (to minimize).
-    pub actor_loss: f64,
-    /// Clipped value loss, normalized units.
-    pub critic_loss: f64,
-    /// Mean policy entropy.
-    pub entropy: f64,
-    /// Approximate KL(old‖new), the (r − 1) − ln r estimator.
-    pub approx_kl: f64,
-    /// Share of rows whose ratio left [1 − ε, 1 + ε].
-    pub clip_frac: f64,
-    /// Actor gradient norm before clipping.
-    pub actor_grad_norm: f64,
-    /// Critic gradient norm before clipping.
-    pub critic_grad_norm: f64,
-    /// Explained variance of the critic on the update's data (before the update).
-    pub explained_var: f64,
-}
-
-impl UpdateStats {
-    /// Mean of several updates' statistics.
-    pub fn mean(all: &[UpdateStats]) -> UpdateStats {
-        let n = all.len().max(1) as f64;
-        let mut m = UpdateStats::default();
-        for s in all {
-            m.actor_loss += s.actor_loss / n;
-            m.critic_loss += s.critic_loss / n;
-            m.entropy += s.entropy / n;
-            m.approx_kl += s.approx_kl / n;
-            m.clip_frac += s.clip_frac / n;
-            m.actor_grad_norm += s.actor_grad_norm / n;
-            m.critic_grad_norm += s.critic_grad_norm / n;
-            m.explained_var += s.explained_var / n;
-        }
-        m
-    }
 }
 
 /// An actor–critic pair with its optimizers and value normalizer.
@@ -343,13 +303,14 @@ impl<P: PolicyNet> ActorCritic<P> {
         Ok(UpdateStats {
             actor_loss: actor_loss_v,
             critic_loss: critic_loss_v,
-            entropy: entropy_v,
-            approx_kl: kl_sum / active,
-            clip_frac: clipped_sum / active,
+            entropy: Some(entropy_v),
+            approx_kl: Some(kl_sum / active),
+            clip_frac: Some(clipped_sum / active),
             actor_grad_norm: actor_norm,
             critic_grad_norm: critic_norm,
             // A property of the whole batch: `train` sets it.
-            explained_var: 0.0,
+            explained_var: None,
+            ..UpdateStats::default()
         })
     }
 
@@ -391,7 +352,7 @@ impl<P: PolicyNet> ActorCritic<P> {
             }
         }
         let mut mean = UpdateStats::mean(&stats);
-        mean.explained_var = explained_variance(&samples.value, &samples.returns);
+        mean.explained_var = Some(explained_variance(&samples.value, &samples.returns));
         let (actor_ok, critic_ok) = self.parameters_finite();
         if !(actor_ok && critic_ok) {
             let network = if actor_ok { "critic" } else { "actor" };
@@ -670,7 +631,7 @@ mod tests {
         let mb = one_row(&ac, 0.5, 1.0);
         let s = ac.update_minibatch(&mb, &cfg, 0).unwrap();
         assert_eq!(params(&ac.actor), before);
-        assert_eq!(s.clip_frac, 1.0);
+        assert_eq!(s.clip_frac, Some(1.0));
         let mb = one_row(&ac, 0.5, -1.0);
         ac.update_minibatch(&mb, &cfg, 0).unwrap();
         assert_ne!(params(&ac.actor), before);

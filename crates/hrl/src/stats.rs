@@ -2,7 +2,62 @@
 
 use uwsim::SlotOutcome;
 
-use crate::ppo::UpdateStats;
+/// What one update of a learner measured. The losses and gradient norms are every learner's;
+/// the optional fields are one learner's (PPO: entropy, KL, clip share, explained variance;
+/// MADDPG: Q values and exploration noise) and `None` for the other, so that nothing reports a
+/// statistic it does not compute.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct UpdateStats {
+    /// PPO: the clipped surrogate loss; MADDPG: −Q of the actors' own actions plus the action
+    /// regularizer (to minimize).
+    pub actor_loss: f64,
+    /// PPO: the clipped value loss, normalized units; MADDPG: the critics' mean squared TD error.
+    pub critic_loss: f64,
+    /// Actor gradient norm before clipping.
+    pub actor_grad_norm: f64,
+    /// Critic gradient norm before clipping.
+    pub critic_grad_norm: f64,
+    /// PPO: mean policy entropy.
+    pub entropy: Option<f64>,
+    /// PPO: approximate KL(old‖new), the (r − 1) − ln r estimator.
+    pub approx_kl: Option<f64>,
+    /// PPO: share of rows whose ratio left [1 − ε, 1 + ε].
+    pub clip_frac: Option<f64>,
+    /// PPO: explained variance of the critic on the update's data (before the update).
+    pub explained_var: Option<f64>,
+    /// MADDPG: the critics' mean Q of the batch's actions.
+    pub q_mean: Option<f64>,
+    /// MADDPG: the standard deviation of the exploration noise.
+    pub noise_std: Option<f64>,
+}
+
+impl UpdateStats {
+    /// Mean of several updates' statistics (an optional field: over the updates that have it).
+    pub fn mean(all: &[UpdateStats]) -> UpdateStats {
+        // Term by term, each divided first (the order the figures were always computed in).
+        let mean_of = |xs: &[f64]| {
+            let n = xs.len().max(1) as f64;
+            xs.iter().fold(0.0, |m, x| m + x / n)
+        };
+        let plain = |f: fn(&UpdateStats) -> f64| mean_of(&all.iter().map(f).collect::<Vec<_>>());
+        let optional = |f: fn(&UpdateStats) -> Option<f64>| {
+            let some: Vec<f64> = all.iter().filter_map(f).collect();
+            (!some.is_empty()).then(|| mean_of(&some))
+        };
+        UpdateStats {
+            actor_loss: plain(|s| s.actor_loss),
+            critic_loss: plain(|s| s.critic_loss),
+            actor_grad_norm: plain(|s| s.actor_grad_norm),
+            critic_grad_norm: plain(|s| s.critic_grad_norm),
+            entropy: optional(|s| s.entropy),
+            approx_kl: optional(|s| s.approx_kl),
+            clip_frac: optional(|s| s.clip_frac),
+            explained_var: optional(|s| s.explained_var),
+            q_mean: optional(|s| s.q_mean),
+            noise_std: optional(|s| s.noise_std),
+        }
+    }
+}
 
 /// What one episode measured (the columns of `metrics.csv`).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

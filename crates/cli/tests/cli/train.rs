@@ -217,6 +217,29 @@ fn maddpg_trains_and_evaluates_next_to_hmappo() {
     ]
     .concat());
     assert!(m.join("checkpoint/slice_replay.bin").exists());
+    // Each learner fills the statistics it computes and leaves the other's columns empty.
+    let ppo_only = ["entropy", "approx_kl", "clip_frac", "explained_var"];
+    let maddpg_only = ["q_mean", "noise_std"];
+    for (run, filled, empty) in [
+        (&h, &ppo_only[..], &maddpg_only[..]),
+        (&m, &maddpg_only[..], &ppo_only[..]),
+    ] {
+        let text = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+        let mut lines = text.lines();
+        let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let last: Vec<&str> = lines.last().unwrap().split(',').collect();
+        let cell = |name: &str| last[header.iter().position(|h| *h == name).unwrap()];
+        for name in filled {
+            assert!(
+                cell(name).parse::<f64>().is_ok_and(f64::is_finite),
+                "{}: {name}",
+                run.display()
+            );
+        }
+        for name in empty {
+            assert_eq!(cell(name), "", "{}: {name}", run.display());
+        }
+    }
     let meta = std::fs::read_to_string(m.join("checkpoint/meta.json")).unwrap();
     assert!(meta.contains("\"maddpg\""), "{meta}");
     let out = ok(&[

@@ -15,7 +15,8 @@ use rand::Rng;
 
 use crate::error::{HrlError, Result};
 use crate::nets::{Mlp, POLICY_HEAD_GAIN, VALUE_HEAD_GAIN};
-use crate::ppo::{UpdateStats, all_finite, clip_global_norm};
+use crate::ppo::{all_finite, clip_global_norm};
+use crate::stats::UpdateStats;
 use crate::tensor_io::read_f32;
 
 use super::config::MaddpgConfig;
@@ -180,19 +181,30 @@ impl AgentGroup {
         // Critics: masked mean squared TD error, one backward pass for all (disjoint parameters).
         let input = Tensor::cat(vec![obs.clone(), actions.clone()], 1);
         let mut critic_loss: Option<Tensor<1>> = None;
+        let mut q_sum: Option<Tensor<1>> = None;
         for i in (0..n).filter(|&i| active[i] > 0.0) {
             let q = self.critics[i].forward(input.clone());
-            let err = (q - y.clone().narrow(1, i, 1)).square() * mask.clone().narrow(1, i, 1);
+            let m_i = mask.clone().narrow(1, i, 1);
+            let q_mean = (q.clone().detach() * m_i.clone())
+                .sum()
+                .div_scalar(active[i]);
+            let err = (q - y.clone().narrow(1, i, 1)).square() * m_i;
             let loss = err.sum().div_scalar(active[i]);
             critic_loss = Some(match critic_loss {
                 Some(l) => l + loss,
                 None => loss,
+            });
+            q_sum = Some(match q_sum {
+                Some(s) => s + q_mean,
+                None => q_mean,
             });
         }
         let Some(critic_loss) = critic_loss else {
             return Ok(UpdateStats::default());
         };
         let critic_loss_v = self.read_loss(critic_loss.clone(), "critic", episode)?;
+        let agents = active.iter().filter(|&&a| a > 0.0).count() as f64;
+        let q_mean = q_sum.map(|q| q.into_scalar::<f32>() as f64 / agents);
         let mut grads = critic_loss.backward();
         let mut critic_norm = 0.0;
         for i in (0..n).filter(|&i| active[i] > 0.0) {
@@ -248,6 +260,7 @@ impl AgentGroup {
             critic_loss: critic_loss_v,
             actor_grad_norm: actor_norm,
             critic_grad_norm: critic_norm,
+            q_mean,
             ..UpdateStats::default()
         })
     }

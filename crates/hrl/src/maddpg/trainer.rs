@@ -9,7 +9,7 @@ use crate::action::ACTION_DIM;
 use crate::config::TrainConfig;
 use crate::error::Result;
 use crate::lockstep::{Lockstep, Round, episode_rows};
-use crate::ppo::UpdateStats;
+use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
 use super::replay::{Batch, ReplayBuffer, Transition};
@@ -106,6 +106,9 @@ impl MaddpgTrainer {
         let views = self.slot_views(k_envs);
         self.close_slots(&mut pending, &views, true);
         self.run.episodes_done += k_envs;
+        for s in slice_stats.iter_mut().chain(&mut slot_stats) {
+            s.noise_std = Some(noise);
+        }
         Ok(episode_rows(&acc, first, &slice_stats, &slot_stats))
     }
 
