@@ -4,7 +4,7 @@
 //! central AUV with a Bernoulli actor, the AUVs (MAPPO) with a shared Gaussian actor and a
 //! centralized critic.
 
-use burn::module::{Module, ModuleVisitor, Param};
+use burn::module::Module;
 use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
 use burn::tensor::{Device, Tensor, TensorData};
 use serde::{Deserialize, Serialize};
@@ -14,8 +14,11 @@ use rand::seq::SliceRandom;
 
 use crate::buffer::Samples;
 use crate::dist;
-use crate::error::{HrlError, Result};
+use crate::error::Result;
+use crate::grad::{Faults, all_finite, clip_global_norm};
+use crate::minibatch::{Minibatch, fill_minibatch, normalize_advantages};
 use crate::nets::{BernoulliActor, Critic, GaussianActor};
+use crate::policy::PolicyNet;
 use crate::stats::{UpdateStats, explained_variance};
 use crate::tensor_io::read_f32;
 use crate::valuenorm::ValueNorm;
@@ -63,72 +66,14 @@ impl Default for PpoConfig {
     }
 }
 
-/// A policy network PPO can train: it scores given actions.
-pub trait PolicyNet: Module + Clone {
-    /// Log-probabilities `[B]` of `actions` given `obs`, and the mean entropy over the rows
-    /// where `mask` is 1 (`[1]`); `active` is the number of such rows.
-    fn log_prob_and_entropy(
-        &self,
-        obs: Tensor<2>,
-        actions: Tensor<2>,
-        mask: Tensor<1>,
-        active: f64,
-    ) -> (Tensor<1>, Tensor<1>);
-}
-
-impl PolicyNet for GaussianActor {
-    fn log_prob_and_entropy(
-        &self,
-        obs: Tensor<2>,
-        actions: Tensor<2>,
-        _mask: Tensor<1>,
-        _active: f64,
-    ) -> (Tensor<1>, Tensor<1>) {
-        let log_std = self.log_std.val();
-        let lp = dist::gaussian_log_prob(self.mean(obs), log_std.clone(), actions);
-        (lp, dist::gaussian_entropy(log_std))
-    }
-}
-
-impl PolicyNet for BernoulliActor {
-    fn log_prob_and_entropy(
-        &self,
-        obs: Tensor<2>,
-        actions: Tensor<2>,
-        mask: Tensor<1>,
-        active: f64,
-    ) -> (Tensor<1>, Tensor<1>) {
-        let logits = self.logits(obs);
-        let lp = dist::bernoulli_log_prob(logits.clone(), actions);
-        let h = (dist::bernoulli_entropy(logits) * mask)
-            .sum()
-            .div_scalar(active);
-        (lp, h)
-    }
-}
-
-/// One minibatch in plain numbers, row-major. Rows with `mask = 0` are padding: they change
-/// nothing.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Minibatch {
-    /// Rows in the minibatch.
-    pub rows: usize,
-    /// Actor inputs, `rows × actor_dim`.
-    pub actor_obs: Vec<f32>,
-    /// Critic inputs, `rows × critic_dim`.
-    pub critic_obs: Vec<f32>,
-    /// Actions as sampled (before any mapping to physical bounds), `rows × action_dim`.
-    pub actions: Vec<f32>,
-    /// Log-probabilities under the policy that sampled them.
-    pub old_log_prob: Vec<f32>,
-    /// Advantages, normalized.
-    pub advantages: Vec<f32>,
-    /// Returns, normalized by the value normalizer.
-    pub returns: Vec<f32>,
-    /// Critic outputs (normalized) when the data was collected.
-    pub old_values: Vec<f32>,
-    /// 1 for real rows, 0 for padding.
-    pub mask: Vec<f32>,
+/// The tensors of one minibatch's losses: those to minimize and the detached diagnostics.
+struct Losses {
+    actor: Tensor<1>,
+    critic: Tensor<1>,
+    entropy: Tensor<1>,
+    kl_sum: Tensor<1>,
+    clipped_sum: Tensor<1>,
+    total: Tensor<1>,
 }
 
 /// An actor–critic pair with its optimizers and value normalizer.
@@ -210,8 +155,44 @@ impl<P: PolicyNet> ActorCritic<P> {
         cfg: &PpoConfig,
         episode: usize,
     ) -> Result<UpdateStats> {
-        let rows = mb.rows;
         let active: f64 = mb.mask.iter().map(|&m| m as f64).sum::<f64>().max(1.0);
+        let l = self.losses(mb, cfg, active);
+        // Diagnostics, detached and read back in one transfer.
+        let diag = Tensor::cat(
+            vec![
+                l.actor.clone().detach(),
+                l.critic.clone().detach(),
+                l.entropy,
+                l.kl_sum,
+                l.clipped_sum,
+            ],
+            0,
+        );
+        let d = read_f32(diag, "update diagnostics")?;
+        let [actor_loss_v, critic_loss_v, entropy_v, kl_sum, clipped_sum] =
+            [0, 1, 2, 3, 4].map(|i| d.get(i).copied().unwrap_or(f32::NAN) as f64);
+        let faults = self.faults();
+        faults.loss(actor_loss_v, "actor", episode)?;
+        faults.loss(critic_loss_v, "critic", episode)?;
+        let (actor_norm, critic_norm) = self.step(l.total, cfg, episode)?;
+        Ok(UpdateStats {
+            actor_loss: actor_loss_v,
+            critic_loss: critic_loss_v,
+            entropy: Some(entropy_v),
+            approx_kl: Some(kl_sum / active),
+            clip_frac: Some(clipped_sum / active),
+            actor_grad_norm: actor_norm,
+            critic_grad_norm: critic_norm,
+            // A property of the whole batch: `train` sets it.
+            explained_var: None,
+            ..UpdateStats::default()
+        })
+    }
+
+    /// The clipped surrogate, the clipped value loss, the entropy and the diagnostics of `mb`
+    /// (`active` real rows).
+    fn losses(&self, mb: &Minibatch, cfg: &PpoConfig, active: f64) -> Losses {
+        let rows = mb.rows;
         let d = &self.device;
         let t2 = |v: &[f32]| {
             let cols = v.len() / rows;
@@ -230,7 +211,7 @@ impl<P: PolicyNet> ActorCritic<P> {
         let ratio = log_ratio.clone().exp();
         let surr1 = ratio.clone() * adv.clone();
         let surr2 = ratio.clone().clamp(1.0 - cfg.clip, 1.0 + cfg.clip) * adv;
-        let actor_loss = (surr1.min_pair(surr2) * mask.clone())
+        let actor = (surr1.min_pair(surr2) * mask.clone())
             .sum()
             .div_scalar(-active);
         let values = self.critic.value(t2(&mb.critic_obs));
@@ -240,43 +221,28 @@ impl<P: PolicyNet> ActorCritic<P> {
             + (values.clone() - old_values).clamp(-cfg.value_clip, cfg.value_clip);
         let loss_raw = (values - returns.clone()).square();
         let loss_clip = (clipped - returns).square();
-        let critic_loss = (loss_raw.max_pair(loss_clip) * mask.clone())
+        let critic = (loss_raw.max_pair(loss_clip) * mask.clone())
             .sum()
             .div_scalar(2.0 * active);
-        let total = actor_loss.clone() - entropy.clone().mul_scalar(cfg.entropy_coef)
-            + critic_loss.clone().mul_scalar(cfg.value_coef);
-
-        // Diagnostics, detached and read back in one transfer.
+        let total = actor.clone() - entropy.clone().mul_scalar(cfg.entropy_coef)
+            + critic.clone().mul_scalar(cfg.value_coef);
         let ratio_d = ratio.detach();
         let kl = ((ratio_d.clone() - 1.0) - log_ratio.detach()) * mask.clone();
         let clipped_rows = (ratio_d.sub_scalar(1.0).abs().greater_elem(cfg.clip).float()) * mask;
-        let diag = Tensor::cat(
-            vec![
-                actor_loss.clone().detach(),
-                critic_loss.clone().detach(),
-                entropy.detach(),
-                kl.sum(),
-                clipped_rows.sum(),
-            ],
-            0,
-        );
-        let d = read_f32(diag, "update diagnostics")?;
-        let [actor_loss_v, critic_loss_v, entropy_v, kl_sum, clipped_sum] =
-            [0, 1, 2, 3, 4].map(|i| d.get(i).copied().unwrap_or(f32::NAN) as f64);
-        if !(actor_loss_v.is_finite() && critic_loss_v.is_finite()) {
-            let network = if actor_loss_v.is_finite() {
-                "critic"
-            } else {
-                "actor"
-            };
-            return Err(HrlError::NonFinite {
-                level: self.level,
-                network,
-                what: "loss",
-                episode,
-            });
+        Losses {
+            actor,
+            critic,
+            entropy: entropy.detach(),
+            kl_sum: kl.sum(),
+            clipped_sum: clipped_rows.sum(),
+            total,
         }
+    }
 
+    /// Backpropagates `total`, clips each network's gradients by their global norm and steps
+    /// both optimizers; returns the norms before clipping.
+    fn step(&mut self, total: Tensor<1>, cfg: &PpoConfig, episode: usize) -> Result<(f64, f64)> {
+        let faults = self.faults();
         let mut grads = total.backward();
         let actor_grads = GradientsParams::from_module(&mut grads, &self.actor);
         let critic_grads = GradientsParams::from_module(&mut grads, &self.critic);
@@ -284,34 +250,15 @@ impl<P: PolicyNet> ActorCritic<P> {
             clip_global_norm(actor_grads, &self.actor, cfg.max_grad_norm);
         let (critic_grads, critic_norm) =
             clip_global_norm(critic_grads, &self.critic, cfg.max_grad_norm);
-        for (norm, network) in [(actor_norm, "actor"), (critic_norm, "critic")] {
-            if !norm.is_finite() {
-                return Err(HrlError::NonFinite {
-                    level: self.level,
-                    network,
-                    what: "gradient",
-                    episode,
-                });
-            }
-        }
+        faults.gradient(actor_norm, "actor", episode)?;
+        faults.gradient(critic_norm, "critic", episode)?;
         self.actor = self
             .actor_opt
             .step(cfg.lr_actor, self.actor.clone(), actor_grads);
         self.critic = self
             .critic_opt
             .step(cfg.lr_critic, self.critic.clone(), critic_grads);
-        Ok(UpdateStats {
-            actor_loss: actor_loss_v,
-            critic_loss: critic_loss_v,
-            entropy: Some(entropy_v),
-            approx_kl: Some(kl_sum / active),
-            clip_frac: Some(clipped_sum / active),
-            actor_grad_norm: actor_norm,
-            critic_grad_norm: critic_norm,
-            // A property of the whole batch: `train` sets it.
-            explained_var: None,
-            ..UpdateStats::default()
-        })
+        Ok((actor_norm, critic_norm))
     }
 
     /// A full PPO update on `samples` (advantages and returns filled): folds the returns into
@@ -353,16 +300,9 @@ impl<P: PolicyNet> ActorCritic<P> {
         }
         let mut mean = UpdateStats::mean(&stats);
         mean.explained_var = Some(explained_variance(&samples.value, &samples.returns));
-        let (actor_ok, critic_ok) = self.parameters_finite();
-        if !(actor_ok && critic_ok) {
-            let network = if actor_ok { "critic" } else { "actor" };
-            return Err(HrlError::NonFinite {
-                level: self.level,
-                network,
-                what: "parameters",
-                episode,
-            });
-        }
+        let faults = self.faults();
+        faults.parameters(&self.actor, "actor", episode)?;
+        faults.parameters(&self.critic, "critic", episode)?;
         self.sync_inference();
         Ok(mean)
     }
@@ -371,143 +311,10 @@ impl<P: PolicyNet> ActorCritic<P> {
     pub fn parameters_finite(&self) -> (bool, bool) {
         (all_finite(&self.actor), all_finite(&self.critic))
     }
-}
 
-/// Copies the rows `idx` of `s` into `mb` (all active).
-fn fill_minibatch(
-    mb: &mut Minibatch,
-    s: &Samples,
-    idx: &[usize],
-    adv: &[f64],
-    returns: &[f32],
-    old_values: &[f32],
-) {
-    let gather = |out: &mut Vec<f32>, src: &[f32], width: usize| {
-        out.clear();
-        for &i in idx {
-            out.extend_from_slice(&src[i * width..(i + 1) * width]);
-        }
-    };
-    mb.rows = idx.len();
-    gather(&mut mb.actor_obs, &s.actor_obs, s.actor_dim);
-    gather(&mut mb.critic_obs, &s.critic_obs, s.critic_dim);
-    gather(&mut mb.actions, &s.actions, s.action_dim);
-    gather(&mut mb.old_log_prob, &s.log_prob, 1);
-    gather(&mut mb.returns, returns, 1);
-    gather(&mut mb.old_values, old_values, 1);
-    mb.advantages.clear();
-    mb.advantages.extend(idx.iter().map(|&i| adv[i] as f32));
-    mb.mask.clear();
-    mb.mask.resize(idx.len(), 1.0);
-}
-
-/// Sums the squared entries of every parameter's gradient (on the device, read once).
-struct SquaredNorms<'a> {
-    grads: &'a GradientsParams,
-    total: Option<Tensor<1>>,
-}
-
-impl SquaredNorms<'_> {
-    fn norm(self) -> f64 {
-        self.total
-            .map_or(0.0, |t| (t.into_scalar::<f32>() as f64).sqrt())
-    }
-}
-
-impl ModuleVisitor for SquaredNorms<'_> {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        if let Some(g) = self.grads.get::<D>(param.id) {
-            let sq = g.square().sum();
-            self.total = Some(match self.total.take() {
-                Some(t) => t + sq,
-                None => sq,
-            });
-        }
-    }
-}
-
-/// Scales every gradient of a module by one factor.
-struct ScaleGrads<'a> {
-    grads: &'a mut GradientsParams,
-    factor: f64,
-}
-
-impl ModuleVisitor for ScaleGrads<'_> {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        if let Some(g) = self.grads.remove::<D>(param.id) {
-            self.grads.register(param.id, g.mul_scalar(self.factor));
-        }
-    }
-}
-
-/// Clips the gradients of `module` by their **global** norm (all tensors together, as in the
-/// official MAPPO code; burn's built-in clipping works per tensor). Returns the clipped
-/// gradients and the norm before clipping.
-pub fn clip_global_norm<M: Module>(
-    mut grads: GradientsParams,
-    module: &M,
-    max_norm: f64,
-) -> (GradientsParams, f64) {
-    let mut sq = SquaredNorms {
-        grads: &grads,
-        total: None,
-    };
-    module.visit(&mut sq);
-    let norm = sq.norm();
-    if norm.is_finite() && norm > max_norm {
-        let mut scale = ScaleGrads {
-            grads: &mut grads,
-            factor: max_norm / (norm + 1e-6),
-        };
-        module.visit(&mut scale);
-    }
-    (grads, norm)
-}
-
-/// Checks every parameter of a module for NaN or infinity.
-struct FiniteCheck {
-    ok: bool,
-}
-
-impl ModuleVisitor for FiniteCheck {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        if self.ok {
-            let bad: f32 = param
-                .val()
-                .is_finite()
-                .bool_not()
-                .float()
-                .sum()
-                .into_scalar();
-            self.ok = bad == 0.0;
-        }
-    }
-}
-
-/// Whether every parameter of `module` is finite.
-pub fn all_finite<M: Module>(module: &M) -> bool {
-    let mut c = FiniteCheck { ok: true };
-    module.visit(&mut c);
-    c.ok
-}
-
-/// Normalizes advantages to zero mean and unit variance over active rows (`mask` true) only.
-pub fn normalize_advantages(adv: &mut [f64], mask: &[bool]) {
-    let active: Vec<f64> = adv
-        .iter()
-        .zip(mask)
-        .filter(|(_, m)| **m)
-        .map(|(a, _)| *a)
-        .collect();
-    if active.is_empty() {
-        return;
-    }
-    let n = active.len() as f64;
-    let mean = active.iter().sum::<f64>() / n;
-    let var = active.iter().map(|a| (a - mean).powi(2)).sum::<f64>() / n;
-    let std = var.sqrt() + 1e-8;
-    for (a, m) in adv.iter_mut().zip(mask) {
-        *a = if *m { (*a - mean) / std } else { 0.0 };
+    /// This learner's error reporter.
+    fn faults(&self) -> Faults {
+        Faults { level: self.level }
     }
 }
 
@@ -567,6 +374,7 @@ impl ActorCritic<BernoulliActor> {
 mod tests {
     use super::*;
     use crate::backend::Backend;
+    use burn::module::{ModuleVisitor, Param};
     use rand::SeedableRng;
 
     struct Flatten(Vec<f32>);
@@ -675,48 +483,6 @@ mod tests {
     }
 
     // The norm over all tensors is brought down to the limit, every tensor scaled alike.
-    #[test]
-    fn global_norm_clipping() {
-        let ac = learner();
-        let x = Tensor::<2>::from_data(
-            TensorData::new(vec![1.0f32, 2.0, -3.0, 0.5, 0.1, 0.2], [2, 3]),
-            &ac.device,
-        );
-        let loss = ac.critic.value(x).sum().mul_scalar(100.0);
-        let mut grads = loss.backward();
-        let g = GradientsParams::from_module(&mut grads, &ac.critic);
-        let mut sq = SquaredNorms {
-            grads: &g,
-            total: None,
-        };
-        ac.critic.visit(&mut sq);
-        let norm = sq.norm();
-        assert!(norm > 1.0);
-        let (clipped, reported) = clip_global_norm(g, &ac.critic, norm / 4.0);
-        assert!((reported - norm).abs() < 1e-9 * norm);
-        let mut sq = SquaredNorms {
-            grads: &clipped,
-            total: None,
-        };
-        ac.critic.visit(&mut sq);
-        assert!((sq.norm() - norm / 4.0).abs() < 1e-4 * norm);
-        // Below the limit nothing changes.
-        let (same, _) = clip_global_norm(clipped, &ac.critic, norm);
-        let mut sq = SquaredNorms {
-            grads: &same,
-            total: None,
-        };
-        ac.critic.visit(&mut sq);
-        assert!((sq.norm() - norm / 4.0).abs() < 1e-4 * norm);
-    }
-
-    #[test]
-    fn advantage_normalization_uses_active_rows_only() {
-        let mut adv = vec![1.0, 3.0, 1000.0];
-        normalize_advantages(&mut adv, &[true, true, false]);
-        assert!((adv[0] + 1.0).abs() < 1e-6 && (adv[1] - 1.0).abs() < 1e-6 && adv[2] == 0.0);
-    }
-
     #[test]
     fn non_finite_loss_is_reported_with_level_and_network() {
         let mut ac = learner();

@@ -11,7 +11,8 @@ use crate::action::ACTION_DIM;
 use crate::backend::Backend;
 use crate::error::Result;
 use crate::mappo::{ActOutput, Mappo, MappoShape};
-use crate::ppo::{Minibatch, PpoConfig};
+use crate::minibatch::Minibatch;
+use crate::ppo::PpoConfig;
 
 /// AUVs in the workload.
 pub const AGENTS: usize = 5;

@@ -46,6 +46,15 @@ pub fn method_colour(name: &str) -> RGBColor {
     }
 }
 
+/// An axis label: three decimals, or scientific notation below 0.01 (η is of order 1e-3).
+pub fn axis_number(y: &f64) -> String {
+    if y.abs() >= 0.01 || *y == 0.0 {
+        format!("{y:.3}")
+    } else {
+        format!("{y:.1e}")
+    }
+}
+
 /// The range of `ys` padded by 5 % (0..1 when empty).
 pub fn range(ys: &[f64]) -> (f64, f64) {
     let lo = ys.iter().copied().fold(f64::INFINITY, f64::min);

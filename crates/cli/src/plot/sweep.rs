@@ -8,7 +8,7 @@ use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FAMILY, both_with, legend, method_colour, range};
+use super::{FAMILY, axis_number, both_with, legend, method_colour, range};
 
 /// One method's points on one panel: (ε, mean, 95 % half-width), sorted by ε.
 #[derive(Debug, Clone)]
@@ -59,13 +59,7 @@ where
         .x_labels(4)
         .y_desc(y_desc)
         .x_label_formatter(&|x| format!("{x}"))
-        .y_label_formatter(&|y| {
-            if y.abs() >= 0.01 || *y == 0.0 {
-                format!("{y:.3}")
-            } else {
-                format!("{y:.1e}")
-            }
-        })
+        .y_label_formatter(&axis_number)
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
         .draw()

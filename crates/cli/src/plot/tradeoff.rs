@@ -6,9 +6,10 @@ use std::path::Path;
 
 use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
-use super::{FAMILY, both_with, legend, range};
+use super::{FAMILY, axis_number, both_with, legend, range};
 
 /// One policy's point: (mean team size, η mean, η 95 % half-width, covertness mean).
 pub type TradeoffAt = (f64, f64, f64, f64);
@@ -95,59 +96,81 @@ where
         .x_labels(k_max as usize + 1)
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_desc(y_desc)
-        .y_label_formatter(&|y| {
-            if y.abs() >= 0.01 || *y == 0.0 {
-                format!("{y:.3}")
-            } else {
-                format!("{y:.1e}")
-            }
-        })
+        .y_label_formatter(&axis_number)
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
         .draw()
         .map_err(err)?;
     for (i, s) in series.iter().enumerate() {
-        let colour = PALETTE[i % PALETTE.len()];
-        let line: Vec<(f64, f64)> = s
-            .teams
-            .iter()
-            .enumerate()
-            .map(|(k, a)| ((k + 1) as f64, which.value(a).0))
-            .collect();
-        chart
-            .draw_series(LineSeries::new(line, colour.stroke_width(2)))
-            .map_err(err)?
-            .label(format!("ε = {}", s.epsilon))
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
-        for (k, a) in s.teams.iter().enumerate() {
-            let (m, h) = which.value(a);
-            let x = (k + 1) as f64;
-            chart
-                .draw_series(LineSeries::new(
-                    vec![(x, m - h), (x, m + h)],
-                    colour.stroke_width(1),
-                ))
-                .map_err(err)?;
-            chart
-                .draw_series(std::iter::once(Circle::new((x, m), 3, colour.filled())))
-                .map_err(err)?;
-        }
-        if let Some(a) = s.heuristic {
-            let p = (a.0, which.value(&a).0);
-            chart
-                .draw_series(std::iter::once(Cross::new(p, 6, colour.stroke_width(2))))
-                .map_err(err)?;
-        }
-        if let Some(a) = s.oracle {
-            let p = (a.0, which.value(&a).0);
-            chart
-                .draw_series(std::iter::once(TriangleMarker::new(p, 7, colour.filled())))
-                .map_err(err)?;
-        }
+        draw_epsilon(&mut chart, which, PALETTE[i % PALETTE.len()], s)?;
     }
-    // Legend entries for the two markers, in black.
+    marker_legend(&mut chart)?;
+    let at = match which {
+        Panel::Efficiency => SeriesLabelPosition::UpperLeft,
+        Panel::Covertness => SeriesLabelPosition::LowerLeft,
+    };
+    legend(&mut chart, at)
+}
+
+/// The chart of one panel: team size against η or covertness.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// One ε's line over the team sizes (with 95 % bars), its heuristic (×) and its oracle (▲).
+fn draw_epsilon<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    which: Panel,
+    colour: RGBColor,
+    s: &TradeoffSeries,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing ε = {}: {e:?}", s.epsilon);
+    let line: Vec<(f64, f64)> = s
+        .teams
+        .iter()
+        .enumerate()
+        .map(|(k, a)| ((k + 1) as f64, which.value(a).0))
+        .collect();
+    chart
+        .draw_series(LineSeries::new(line, colour.stroke_width(2)))
+        .map_err(err)?
+        .label(format!("ε = {}", s.epsilon))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+    for (k, a) in s.teams.iter().enumerate() {
+        let (m, h) = which.value(a);
+        let x = (k + 1) as f64;
+        chart
+            .draw_series(LineSeries::new(
+                vec![(x, m - h), (x, m + h)],
+                colour.stroke_width(1),
+            ))
+            .map_err(err)?;
+        chart
+            .draw_series(std::iter::once(Circle::new((x, m), 3, colour.filled())))
+            .map_err(err)?;
+    }
+    if let Some(a) = s.heuristic {
+        let p = (a.0, which.value(&a).0);
+        chart
+            .draw_series(std::iter::once(Cross::new(p, 6, colour.stroke_width(2))))
+            .map_err(err)?;
+    }
+    if let Some(a) = s.oracle {
+        let p = (a.0, which.value(&a).0);
+        chart
+            .draw_series(std::iter::once(TriangleMarker::new(p, 7, colour.filled())))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// Legend entries for the two markers, in black.
+fn marker_legend<DB: DrawingBackend>(chart: &mut Chart<'_, DB>) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the legend: {e:?}");
     chart
         .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
         .map_err(err)?
@@ -158,11 +181,7 @@ where
         .map_err(err)?
         .label("oracle, at its mean team size")
         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 7, BLACK.filled()));
-    let at = match which {
-        Panel::Efficiency => SeriesLabelPosition::UpperLeft,
-        Panel::Covertness => SeriesLabelPosition::LowerLeft,
-    };
-    legend(&mut chart, at)
+    Ok(())
 }
 
 /// Writes `stem.{png,svg}`: η and covertness against the team size, one line per ε.

@@ -8,6 +8,7 @@ use std::path::Path;
 use anyhow::{Result, anyhow};
 use hrl::evaluate::SlotTrace;
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::{FAMILY, both_with, legend};
@@ -112,25 +113,7 @@ where
         .axis_desc_style((FAMILY, 17))
         .draw()
         .map_err(err)?;
-    let grey = RGBColor(150, 150, 150);
-    for (s, slot) in trace.iter().enumerate() {
-        let [x, y, _, l, wd] = slot.area;
-        let rect = Rectangle::new(
-            [(x - l / 2.0, y - wd / 2.0), (x + l / 2.0, y + wd / 2.0)],
-            grey,
-        );
-        let series = chart.draw_series(std::iter::once(rect)).map_err(err)?;
-        if s == 0 {
-            series
-                .label("target area")
-                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], grey));
-        }
-        for &(c, r) in &slot.subtargets {
-            chart
-                .draw_series(LineSeries::new(circle(c, r), grey.mix(0.6)))
-                .map_err(err)?;
-        }
-    }
+    draw_areas(&mut chart, trace)?;
     for (i, path) in paths(trace).iter().enumerate() {
         let colour = auv_colour(i);
         chart
@@ -164,6 +147,37 @@ where
         .label("eavesdropper")
         .legend(|(x, y)| TriangleMarker::new((x + 10, y), 6, BLACK.filled()));
     legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+    Ok(())
+}
+
+/// The slots' target areas (grey rectangles) and sub-target circles, in the top view.
+fn draw_areas<DB: DrawingBackend>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    trace: &[SlotTrace],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the target areas: {e:?}");
+    let grey = RGBColor(150, 150, 150);
+    for (s, slot) in trace.iter().enumerate() {
+        let [x, y, _, l, wd] = slot.area;
+        let rect = Rectangle::new(
+            [(x - l / 2.0, y - wd / 2.0), (x + l / 2.0, y + wd / 2.0)],
+            grey,
+        );
+        let series = chart.draw_series(std::iter::once(rect)).map_err(err)?;
+        if s == 0 {
+            series
+                .label("target area")
+                .legend(move |(x, y)| Rectangle::new([(x, y - 5), (x + 15, y + 5)], grey));
+        }
+        for &(c, r) in &slot.subtargets {
+            chart
+                .draw_series(LineSeries::new(circle(c, r), grey.mix(0.6)))
+                .map_err(err)?;
+        }
+    }
     Ok(())
 }
 

@@ -120,30 +120,28 @@ fn resume_equals_an_uninterrupted_run() {
 fn a_bad_config_gives_a_named_error_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let cfg = dir.path().join("bad.toml");
-    std::fs::write(&cfg, "[train]\nepisodes = 0\n").unwrap();
     let run = dir.path().join("run");
-    let out = hmappo(&[
-        "train",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        run.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("train.episodes"), "{err}");
-    assert!(!err.contains("panicked"));
-    assert!(!run.exists());
-    std::fs::write(&cfg, "[scenario.covert]\nepsilon = nan\n").unwrap();
-    let out = hmappo(&[
-        "train",
-        "--config",
-        cfg.to_str().unwrap(),
-        "--out",
-        run.to_str().unwrap(),
-    ]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("scenario.covert.epsilon"));
+    for (text, field) in [
+        ("[train]\nepisodes = 0\n", "train.episodes"),
+        (
+            "[scenario.covert]\nepsilon = nan\n",
+            "scenario.covert.epsilon",
+        ),
+    ] {
+        std::fs::write(&cfg, text).unwrap();
+        let out = hmappo(&[
+            "train",
+            "--config",
+            cfg.to_str().unwrap(),
+            "--out",
+            run.to_str().unwrap(),
+        ]);
+        assert_eq!(out.status.code(), Some(2));
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(field), "{err}");
+        assert!(!err.contains("panicked"));
+        assert!(!run.exists());
+    }
 }
 
 #[test]

@@ -9,13 +9,13 @@
 //! to their own losses.
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
-use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
+use burn::optim::{AdamConfig, ModuleOptimizer};
 use burn::tensor::{Device, Tensor, TensorData};
 use rand::Rng;
 
-use crate::error::{HrlError, Result};
+use crate::error::Result;
+use crate::grad::Faults;
 use crate::nets::{Mlp, POLICY_HEAD_GAIN, VALUE_HEAD_GAIN};
-use crate::ppo::{all_finite, clip_global_norm};
 use crate::stats::UpdateStats;
 use crate::tensor_io::read_f32;
 
@@ -120,7 +120,7 @@ impl AgentGroup {
 
     /// A policy's action from its pre-tanh output `z`: tanh, or for hard groups its sign with
     /// the tanh's gradient (straight-through).
-    fn policy_output(hard: bool, z: Tensor<2>) -> Tensor<2> {
+    pub(super) fn policy_output(hard: bool, z: Tensor<2>) -> Tensor<2> {
         let a = z.tanh();
         if hard {
             let sign = a.clone().sign().detach();
@@ -170,136 +170,56 @@ impl AgentGroup {
         let t2 = |v: &[f32], cols: usize| {
             Tensor::<2>::from_data(TensorData::new(v.to_vec(), [rows, cols]), &d)
         };
-        let obs = t2(&b.obs, n * t.obs_dim);
-        let actions = t2(&b.actions, n * t.action_dim);
-        let mask = t2(&b.mask, n);
-        let y = t2(&y, n);
-        let active: Vec<f32> = (0..n)
-            .map(|i| (0..rows).map(|r| b.mask[r * n + i]).sum::<f32>())
-            .collect();
-
-        // Critics: masked mean squared TD error, one backward pass for all (disjoint parameters).
-        let input = Tensor::cat(vec![obs.clone(), actions.clone()], 1);
-        let mut critic_loss: Option<Tensor<1>> = None;
-        let mut q_sum: Option<Tensor<1>> = None;
-        for i in (0..n).filter(|&i| active[i] > 0.0) {
-            let q = self.critics[i].forward(input.clone());
-            let m_i = mask.clone().narrow(1, i, 1);
-            let q_mean = (q.clone().detach() * m_i.clone())
-                .sum()
-                .div_scalar(active[i]);
-            let err = (q - y.clone().narrow(1, i, 1)).square() * m_i;
-            let loss = err.sum().div_scalar(active[i]);
-            critic_loss = Some(match critic_loss {
-                Some(l) => l + loss,
-                None => loss,
-            });
-            q_sum = Some(match q_sum {
-                Some(s) => s + q_mean,
-                None => q_mean,
-            });
-        }
-        let Some(critic_loss) = critic_loss else {
+        let data = super::step::UpdateData {
+            obs: t2(&b.obs, n * t.obs_dim),
+            actions: t2(&b.actions, n * t.action_dim),
+            mask: t2(&b.mask, n),
+            active: (0..n)
+                .map(|i| (0..rows).map(|r| b.mask[r * n + i]).sum::<f32>())
+                .collect(),
+        };
+        let Some(critic) = self.critic_step(&data, t2(&y, n), cfg, episode)? else {
             return Ok(UpdateStats::default());
         };
-        let critic_loss_v = self.read_loss(critic_loss.clone(), "critic", episode)?;
-        let agents = active.iter().filter(|&&a| a > 0.0).count() as f64;
-        let q_mean = q_sum.map(|q| q.into_scalar::<f32>() as f64 / agents);
-        let mut grads = critic_loss.backward();
-        let mut critic_norm = 0.0;
-        for i in (0..n).filter(|&i| active[i] > 0.0) {
-            let g = GradientsParams::from_module(&mut grads, &self.critics[i]);
-            let (g, norm) = clip_global_norm(g, &self.critics[i], cfg.max_grad_norm);
-            self.check_norm(norm, "critic", episode)?;
-            critic_norm += norm / n as f64;
-            self.critics[i] = self.critic_opts[i].step(cfg.lr_critic, self.critics[i].clone(), g);
-        }
-
-        // Actors: each maximizes its own critic with its own action replaced by μ_i(o_i).
-        let mut actor_loss: Option<Tensor<1>> = None;
-        for i in (0..n).filter(|&i| active[i] > 0.0) {
-            let z = self.actors[i].forward(obs.clone().narrow(1, i * t.obs_dim, t.obs_dim));
-            let m_i = mask.clone().narrow(1, i, 1);
-            let a_i = Self::policy_output(self.shape.hard, z.clone()) * m_i.clone();
-            let blocks: Vec<Tensor<2>> = (0..n)
-                .map(|j| {
-                    if j == i {
-                        a_i.clone()
-                    } else {
-                        actions.clone().narrow(1, j * t.action_dim, t.action_dim)
-                    }
-                })
-                .collect();
-            let q =
-                self.critics[i].forward(Tensor::cat(vec![obs.clone(), Tensor::cat(blocks, 1)], 1));
-            let reg = (z.square() * m_i.clone())
-                .sum()
-                .div_scalar(active[i] * t.action_dim as f32);
-            let loss = (q * m_i).sum().div_scalar(-active[i]) + reg.mul_scalar(cfg.action_reg);
-            actor_loss = Some(match actor_loss {
-                Some(l) => l + loss,
-                None => loss,
-            });
-        }
-        let actor_loss = actor_loss.expect("some agent is active");
-        let actor_loss_v = self.read_loss(actor_loss.clone(), "actor", episode)?;
-        let mut grads = actor_loss.backward();
-        let mut actor_norm = 0.0;
-        for i in (0..n).filter(|&i| active[i] > 0.0) {
-            let g = GradientsParams::from_module(&mut grads, &self.actors[i]);
-            let (g, norm) = clip_global_norm(g, &self.actors[i], cfg.max_grad_norm);
-            self.check_norm(norm, "actor", episode)?;
-            actor_norm += norm / n as f64;
-            self.actors[i] = self.actor_opts[i].step(cfg.lr_actor, self.actors[i].clone(), g);
-        }
+        let (actor_loss, actor_norm) = self.actor_step(&data, cfg, episode)?;
         self.check_parameters(episode)?;
         self.soft_update(cfg.tau);
         self.sync_inference();
         Ok(UpdateStats {
-            actor_loss: actor_loss_v,
-            critic_loss: critic_loss_v,
+            actor_loss,
+            critic_loss: critic.loss,
             actor_grad_norm: actor_norm,
-            critic_grad_norm: critic_norm,
-            q_mean,
+            critic_grad_norm: critic.norm,
+            q_mean: critic.q_mean,
             ..UpdateStats::default()
         })
     }
 
     /// Reads a scalar loss back, failing on NaN or infinity.
-    fn read_loss(&self, loss: Tensor<1>, network: &'static str, episode: usize) -> Result<f64> {
+    pub(super) fn read_loss(
+        &self,
+        loss: Tensor<1>,
+        network: &'static str,
+        episode: usize,
+    ) -> Result<f64> {
         let v = loss.detach().into_scalar::<f32>() as f64;
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            Err(self.non_finite(network, "loss", episode))
-        }
-    }
-
-    fn check_norm(&self, norm: f64, network: &'static str, episode: usize) -> Result<()> {
-        if norm.is_finite() {
-            Ok(())
-        } else {
-            Err(self.non_finite(network, "gradient", episode))
-        }
+        self.faults().loss(v, network, episode)
     }
 
     fn check_parameters(&self, episode: usize) -> Result<()> {
-        if !self.actors.iter().all(all_finite) {
-            return Err(self.non_finite("actor", "parameters", episode));
+        let faults = self.faults();
+        for actor in &self.actors {
+            faults.parameters(actor, "actor", episode)?;
         }
-        if !self.critics.iter().all(all_finite) {
-            return Err(self.non_finite("critic", "parameters", episode));
+        for critic in &self.critics {
+            faults.parameters(critic, "critic", episode)?;
         }
         Ok(())
     }
 
-    fn non_finite(&self, network: &'static str, what: &'static str, episode: usize) -> HrlError {
-        HrlError::NonFinite {
-            level: self.level,
-            network,
-            what,
-            episode,
-        }
+    /// This group's error reporter.
+    pub(super) fn faults(&self) -> Faults {
+        Faults { level: self.level }
     }
 
     /// θ' ← τ θ + (1 − τ) θ' for every target network.

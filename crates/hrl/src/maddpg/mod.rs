@@ -8,6 +8,7 @@
 pub mod config;
 pub mod group;
 pub mod replay;
+mod step;
 pub mod trainer;
 
 use rand::{Rng, SeedableRng};

@@ -13,118 +13,21 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::acoustics::{path_loss_with_alpha, thorp_absorption_db_per_km};
 use crate::auv::{AuvState, Derived, SliceContext};
-use crate::covert::{is_covert, kl_divergence, kl_limit, max_covert_snr};
+use crate::covert::{kl_divergence, kl_limit, max_covert_snr};
 use crate::current::OceanCurrent;
 use crate::energy::Battery;
 use crate::error::{Result, UwsimError};
 use crate::link::{shannon_rate_bps, snr};
-use crate::observation::{
-    DISTANCE_SCALE_M, HIGH_OBS_PER_AUV, LOW_OBS_DIM, LowFeatures, PositionScale, high_obs_dim,
-    write_low,
-};
+use crate::observation::{LOW_OBS_DIM, PositionScale, high_obs_dim};
 use crate::reward;
 use crate::scenario::Scenario;
 use crate::task::{self, TargetArea, TaskPhase};
 
-/// One AUV's action for one slice, in physical units.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct AuvAction {
-    /// Transmit power, W; clamped into [P_min, P_max].
-    pub power_w: f64,
-    /// Thrust velocity through the water, m/s; its norm is limited to V_max.
-    pub thrust_mps: [f64; 3],
-}
+mod inspect;
+mod observe;
+mod outcome;
 
-/// What the environment reports after one slice.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct SliceInfo {
-    /// Eve's SNR summed over the team this slice, linear.
-    pub team_snr: f64,
-    /// D(P0‖P1) of that SNR, nats.
-    pub kl_divergence: f64,
-    /// Whether D ≤ 2ε² held.
-    pub covert: bool,
-    /// AUVs that reached their sub-target this slice.
-    pub arrivals: usize,
-    /// AUVs that finished their upload this slice.
-    pub deliveries: usize,
-    /// Slice index within the slot after this step (1-based: 1 after the first slice).
-    pub slice: usize,
-}
-
-/// Per-AUV accounting of one slot.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct AuvSlotRecord {
-    /// Whether the AUV was selected.
-    pub selected: bool,
-    /// Whether it reached its sub-target area.
-    pub arrived: bool,
-    /// Whether all its data reached the central AUV within the slot.
-    pub delivered: bool,
-    /// Dispatch delay T^d, s.
-    pub dispatch_s: f64,
-    /// Move delay T^m, s: Δτ per slice until arrival (Δτ·T if it never arrived).
-    pub move_s: f64,
-    /// Time spent scanning, s: Δτ per scan slice (⌈T^e/Δτ⌉ slices for a whole scan).
-    pub scan_s: f64,
-    /// Upload delay T^up, s: the seconds spent transmitting data (the last slice counts only
-    /// its fraction) plus, once delivered, the last bit's propagation to the central AUV.
-    pub upload_s: f64,
-    /// Energy spent in the slot, J.
-    pub energy_j: f64,
-    /// Sum of its low-level rewards over the slot.
-    pub reward_sum: f64,
-}
-
-impl AuvSlotRecord {
-    /// T_n = T^d + T^m + T^e + T^up, s. For an AUV that did not deliver, the phases fill the
-    /// whole slot, so this is T^d + Δτ·T.
-    pub fn total_s(&self) -> f64 {
-        self.dispatch_s + self.move_s + self.scan_s + self.upload_s
-    }
-}
-
-/// The outcome of one finished slot (one task).
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct SlotOutcome {
-    /// Index of the slot in the episode (0-based).
-    pub slot: usize,
-    /// Coverage ς of the target area (by the AUVs that delivered).
-    pub coverage: f64,
-    /// T_task, s.
-    pub task_time_s: f64,
-    /// η = ς / T_task, 1/s.
-    pub efficiency_per_s: f64,
-    /// Share of the selected AUVs that delivered their data.
-    pub completion_ratio: f64,
-    /// Energy spent by the team in the slot, J.
-    pub energy_j: f64,
-    /// Share of the slot's slices in which the team was covert.
-    pub covert_fraction: f64,
-    /// Slices the slot lasted.
-    pub slices: usize,
-    /// Number of selected AUVs.
-    pub selected: usize,
-    /// Mean low-level reward per agent-slice.
-    pub mean_low_reward: f64,
-    /// The central AUV's reward for this slot.
-    pub high_reward: f64,
-    /// Sum over the slot's slices of the team's D, nats (for the mean D).
-    pub kl_sum: f64,
-    /// Per-AUV records, indexed by AUV.
-    pub auvs: Vec<AuvSlotRecord>,
-}
-
-/// The result of one [`Env::step`].
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct StepResult {
-    /// Whether the slot ended because every selected AUV delivered (terminal for the low level).
-    pub terminated: bool,
-    /// Whether the slot ended at its T-slice time limit (bootstrap from the last observation).
-    pub truncated: bool,
-    /// Per-slice information.
-    pub info: SliceInfo,
-}
+pub use outcome::{AuvAction, AuvSlotRecord, SliceInfo, SlotOutcome, StepResult};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Phase {
@@ -410,119 +313,6 @@ impl Env {
         Ok(&self.step_result)
     }
 
-    /// The low-level rewards of the last slice, one per AUV (0 for AUVs not selected).
-    pub fn rewards(&self) -> &[f64] {
-        &self.rewards
-    }
-
-    /// The low-level observations after the last `begin_slot` or `step`, `N × LOW_OBS_DIM`
-    /// values, zeros for AUVs not selected. Concatenated, they are also the centralized critic's
-    /// state 𝒪_global (the critic appends the agent id itself).
-    pub fn low_observations(&self) -> &[f32] {
-        &self.low_obs
-    }
-
-    /// The high-level observation for the next slot (`6N + 6` values).
-    pub fn high_observation(&self) -> &[f32] {
-        &self.high_obs
-    }
-
-    /// The outcome of the slot that the last `step` finished, if it finished one.
-    pub fn slot_outcome(&self) -> Option<&SlotOutcome> {
-        self.outcome.as_ref()
-    }
-
-    /// Whether every slot of the episode is done.
-    pub fn episode_done(&self) -> bool {
-        self.phase == Phase::Finished
-    }
-
-    /// Whether a slot is running.
-    pub fn in_slot(&self) -> bool {
-        self.phase == Phase::InSlot
-    }
-
-    /// Index of the current (or next) slot, 0-based.
-    pub fn slot(&self) -> usize {
-        self.slot
-    }
-
-    /// Which AUVs the current slot selected.
-    pub fn selection(&self) -> &[bool] {
-        &self.selected
-    }
-
-    /// The target area of the current (or next) slot.
-    pub fn target_area(&self) -> &TargetArea {
-        &self.area
-    }
-
-    /// Position of AUV `n`, m.
-    pub fn position_m(&self, n: usize) -> Vector3<f64> {
-        self.auvs[n].position_m
-    }
-
-    /// Sub-target centre of AUV `n` in the current slot, m.
-    pub fn subtarget_m(&self, n: usize) -> Vector3<f64> {
-        self.auvs[n].subtarget_m
-    }
-
-    /// Exploration radius r_n of AUV `n`, m.
-    pub fn radius_m(&self, n: usize) -> f64 {
-        self.auvs[n].radius_m
-    }
-
-    /// Whether AUV `n` has reached its sub-target in the current slot.
-    pub fn arrived(&self, n: usize) -> bool {
-        self.auvs[n].arrived()
-    }
-
-    /// The phase of AUV `n` in the current slot (meaningful for selected AUVs).
-    pub fn task_phase(&self, n: usize) -> TaskPhase {
-        self.auvs[n].phase
-    }
-
-    /// Bits AUV `n` still has to deliver in the current slot.
-    pub fn data_left_bits(&self, n: usize) -> f64 {
-        self.auvs[n].data_left_bits
-    }
-
-    /// Whether AUV `n` transmitted in the last slice (selected and not yet delivered before it).
-    pub fn transmitted(&self, n: usize) -> bool {
-        self.active[n]
-    }
-
-    /// Remaining energy of AUV `n`, J.
-    pub fn energy_j(&self, n: usize) -> f64 {
-        self.auvs[n].battery.remaining_j()
-    }
-
-    /// The current field of this episode.
-    pub fn current(&self) -> &OceanCurrent {
-        &self.current
-    }
-
-    /// The path loss between `a` and `b` (m), linear, as the environment computes it.
-    pub fn path_loss_between(&self, a: &Vector3<f64>, b: &Vector3<f64>) -> f64 {
-        self.derived
-            .path_loss(a, b, self.scenario.acoustics.spreading_k)
-    }
-
-    /// The receiver noise power σ², W-equivalent.
-    pub fn noise_power_w(&self) -> f64 {
-        self.derived.noise_power_w
-    }
-
-    /// The largest covert team SNR γ*(ε).
-    pub fn max_covert_snr(&self) -> f64 {
-        self.derived.max_snr
-    }
-
-    /// Whether a team SNR is covert under this scenario's ε.
-    pub fn is_covert_snr(&self, team_snr: f64) -> bool {
-        is_covert(team_snr, self.scenario.covert.epsilon)
-    }
-
     fn link_bandwidth_hz(&self, team: usize) -> f64 {
         let b = self.scenario.acoustics.bandwidth_hz;
         if self.scenario.acoustics.split_bandwidth {
@@ -629,67 +419,6 @@ impl Env {
         self.area = TargetArea::sample(&self.scenario.task, &self.scenario.geometry, &mut self.rng);
         self.phase = Phase::AwaitSlot;
         self.write_high_observation();
-    }
-
-    fn write_low_observations(&mut self) {
-        let s = &self.scenario;
-        let d = &self.derived;
-        let team = self.selected.iter().filter(|&&g| g).count();
-        let transmitting = self
-            .auvs
-            .iter()
-            .zip(&self.selected)
-            .filter(|(a, sel)| **sel && a.phase != TaskPhase::Delivered)
-            .count();
-        let fleet = self.auvs.len() as f64;
-        for (n, auv) in self.auvs.iter().enumerate() {
-            let out = &mut self.low_obs[n * LOW_OBS_DIM..(n + 1) * LOW_OBS_DIM];
-            if !self.selected[n] {
-                out.fill(0.0);
-                continue;
-            }
-            let features = LowFeatures {
-                position_m: auv.position_m,
-                central_m: d.central_m,
-                subtarget_m: auv.subtarget_m,
-                eve_m: d.eve_m,
-                thrust_mps: auv.thrust_mps,
-                current_mps: auv.current_mps,
-                energy_fraction: auv.battery.remaining_j() / d.energy_scale_j,
-                phase: auv.phase,
-                data_left_fraction: if auv.data_bits > 0.0 {
-                    auv.data_left_bits / auv.data_bits
-                } else {
-                    0.0
-                },
-                slice_fraction: self.slice as f64 / s.episode.slices_per_slot as f64,
-                team_fraction: team as f64 / fleet,
-                transmitting_fraction: transmitting as f64 / fleet,
-                covert_load: if self.slice == 0 {
-                    0.0
-                } else {
-                    self.step_result.info.team_snr / d.max_snr
-                },
-            };
-            write_low(&features, &d.pos_scale, s.fleet.v_max_mps, out);
-        }
-    }
-
-    fn write_high_observation(&mut self) {
-        let d = &self.derived;
-        let n = self.auvs.len();
-        for (i, auv) in self.auvs.iter().enumerate() {
-            let out = &mut self.high_obs[i * HIGH_OBS_PER_AUV..(i + 1) * HIGH_OBS_PER_AUV];
-            d.pos_scale.write(&auv.position_m, &mut out[0..3]);
-            out[3] = (auv.battery.remaining_j() / d.energy_scale_j) as f32;
-            out[4] = ((auv.position_m - self.area.centre_m).norm() / DISTANCE_SCALE_M) as f32;
-            out[5] = ((auv.position_m - d.eve_m).norm() / DISTANCE_SCALE_M) as f32;
-        }
-        let out = &mut self.high_obs[n * HIGH_OBS_PER_AUV..];
-        d.pos_scale.write(&self.area.centre_m, &mut out[0..3]);
-        out[3] = (self.area.length_m / DISTANCE_SCALE_M) as f32;
-        out[4] = (self.area.width_m / DISTANCE_SCALE_M) as f32;
-        out[5] = self.slot as f32 / self.scenario.episode.slots_per_episode as f32;
     }
 }
 

@@ -1,0 +1,101 @@
+//! What crosses the environment's boundary: an AUV's action, and what a slice and a slot report.
+
+/// One AUV's action for one slice, in physical units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AuvAction {
+    /// Transmit power, W; clamped into [P_min, P_max].
+    pub power_w: f64,
+    /// Thrust velocity through the water, m/s; its norm is limited to V_max.
+    pub thrust_mps: [f64; 3],
+}
+
+/// What the environment reports after one slice.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SliceInfo {
+    /// Eve's SNR summed over the team this slice, linear.
+    pub team_snr: f64,
+    /// D(P0‖P1) of that SNR, nats.
+    pub kl_divergence: f64,
+    /// Whether D ≤ 2ε² held.
+    pub covert: bool,
+    /// AUVs that reached their sub-target this slice.
+    pub arrivals: usize,
+    /// AUVs that finished their upload this slice.
+    pub deliveries: usize,
+    /// Slice index within the slot after this step (1-based: 1 after the first slice).
+    pub slice: usize,
+}
+
+/// Per-AUV accounting of one slot.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AuvSlotRecord {
+    /// Whether the AUV was selected.
+    pub selected: bool,
+    /// Whether it reached its sub-target area.
+    pub arrived: bool,
+    /// Whether all its data reached the central AUV within the slot.
+    pub delivered: bool,
+    /// Dispatch delay T^d, s.
+    pub dispatch_s: f64,
+    /// Move delay T^m, s: Δτ per slice until arrival (Δτ·T if it never arrived).
+    pub move_s: f64,
+    /// Time spent scanning, s: Δτ per scan slice (⌈T^e/Δτ⌉ slices for a whole scan).
+    pub scan_s: f64,
+    /// Upload delay T^up, s: the seconds spent transmitting data (the last slice counts only
+    /// its fraction) plus, once delivered, the last bit's propagation to the central AUV.
+    pub upload_s: f64,
+    /// Energy spent in the slot, J.
+    pub energy_j: f64,
+    /// Sum of its low-level rewards over the slot.
+    pub reward_sum: f64,
+}
+
+impl AuvSlotRecord {
+    /// T_n = T^d + T^m + T^e + T^up, s. For an AUV that did not deliver, the phases fill the
+    /// whole slot, so this is T^d + Δτ·T.
+    pub fn total_s(&self) -> f64 {
+        self.dispatch_s + self.move_s + self.scan_s + self.upload_s
+    }
+}
+
+/// The outcome of one finished slot (one task).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SlotOutcome {
+    /// Index of the slot in the episode (0-based).
+    pub slot: usize,
+    /// Coverage ς of the target area (by the AUVs that delivered).
+    pub coverage: f64,
+    /// T_task, s.
+    pub task_time_s: f64,
+    /// η = ς / T_task, 1/s.
+    pub efficiency_per_s: f64,
+    /// Share of the selected AUVs that delivered their data.
+    pub completion_ratio: f64,
+    /// Energy spent by the team in the slot, J.
+    pub energy_j: f64,
+    /// Share of the slot's slices in which the team was covert.
+    pub covert_fraction: f64,
+    /// Slices the slot lasted.
+    pub slices: usize,
+    /// Number of selected AUVs.
+    pub selected: usize,
+    /// Mean low-level reward per agent-slice.
+    pub mean_low_reward: f64,
+    /// The central AUV's reward for this slot.
+    pub high_reward: f64,
+    /// Sum over the slot's slices of the team's D, nats (for the mean D).
+    pub kl_sum: f64,
+    /// Per-AUV records, indexed by AUV.
+    pub auvs: Vec<AuvSlotRecord>,
+}
+
+/// The result of one [`Env::step`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct StepResult {
+    /// Whether the slot ended because every selected AUV delivered (terminal for the low level).
+    pub terminated: bool,
+    /// Whether the slot ended at its T-slice time limit (bootstrap from the last observation).
+    pub truncated: bool,
+    /// Per-slice information.
+    pub info: SliceInfo,
+}
