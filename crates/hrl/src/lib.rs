@@ -4,31 +4,31 @@
 //! slot) and the AUVs' MAPPO with a shared Gaussian actor and a centralized critic (one decision
 //! per slice), trained together as in Algorithm 1 of the paper; and the flat MADDPG baseline.
 //! The crate prints nothing; it returns plain statistics.
+//!
+//! By concept: `common` (networks, distributions, PPO, GAE, buffers, gradient tools), [`hmappo`]
+//! (how the central AUV picks a team, MAPPO, the trainer), [`maddpg`] (the flat baseline), `run`
+//! (lockstep, the learner interface, seeds), `eval` (baselines and evaluation), [`checkpoint`]
+//! and [`stats`]. The modules of `common`, `run` and `eval` are re-exported at the crate's root
+//! (`hrl::ppo`, `hrl::lockstep`, `hrl::evaluate`, …).
 
-pub mod action;
+mod common;
+mod eval;
+mod run;
+
 pub mod backend;
-pub mod baseline;
-pub mod buffer;
 pub mod checkpoint;
 pub mod config;
-pub mod dist;
 pub mod error;
-pub mod evaluate;
-pub mod gae;
-pub mod grad;
 pub mod hmappo;
-pub mod learner;
-pub mod lockstep;
 pub mod maddpg;
-pub mod mappo;
-pub mod minibatch;
-pub mod nets;
-pub mod policy;
-pub mod ppo;
-pub mod seed;
 pub mod stats;
-pub mod tensor_io;
-pub mod valuenorm;
 pub mod workload;
+
+pub use common::{
+    action, buffer, dist, gae, grad, minibatch, nets, policy, ppo, tensor_io, valuenorm,
+};
+pub use eval::{baseline, evaluate};
+pub use hmappo::mappo;
+pub use run::{learner, lockstep, seed, slices};
 
 pub use error::{HrlError, Result};

@@ -3,12 +3,12 @@
 //! both learners take a few gradient steps after each slot.
 
 use rand_chacha::ChaCha8Rng;
-use uwsim::{AuvAction, LOW_OBS_DIM, Scenario};
+use uwsim::{Env, Scenario, StepResult};
 
-use crate::action::ACTION_DIM;
 use crate::config::TrainConfig;
 use crate::error::Result;
 use crate::lockstep::{Lockstep, Round, episode_rows};
+use crate::slices::{SlicePolicy, run_slices};
 use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
@@ -168,9 +168,6 @@ impl MaddpgTrainer {
     /// Runs the slices of one slot in every environment until all slots ended, storing every
     /// environment's joint transition of each slice.
     fn run_slot(&mut self, k_envs: usize, noise: f64, rng: &mut ChaCha8Rng) -> Result<()> {
-        let n = self.agent.num_auvs();
-        let width = n * LOW_OBS_DIM;
-        let mut obs = vec![0.0f32; k_envs * width];
         // The teams are fixed for the slot.
         let selected: Vec<bool> = self.run.envs[..k_envs]
             .iter()
@@ -180,45 +177,57 @@ impl MaddpgTrainer {
             .iter()
             .map(|&s| if s { 1.0 } else { 0.0 })
             .collect();
-        let mut rewards = vec![0.0f32; n];
-        let mut actions = vec![AuvAction::default(); n];
-        let mut running = vec![true; k_envs];
-        while running.iter().any(|&r| r) {
-            for (k, env) in self.run.envs.iter().take(k_envs).enumerate() {
-                obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
-            }
-            let raw = self
-                .agent
-                .motions(&obs, &selected, k_envs, Some((noise, &mut *rng)))?;
-            for k in 0..k_envs {
-                if !running[k] {
-                    continue;
-                }
-                let raw_k = &raw[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM];
-                for (a, act) in actions.iter_mut().enumerate() {
-                    *act = self
-                        .agent
-                        .physical(&raw_k[a * ACTION_DIM..(a + 1) * ACTION_DIM]);
-                }
-                let env = &mut self.run.envs[k];
-                let (terminated, truncated) = {
-                    let step = env.step(&actions)?;
-                    (step.terminated, step.truncated)
-                };
-                for (r, &x) in rewards.iter_mut().zip(env.rewards()) {
-                    *r = x as f32;
-                }
-                self.slice_replay.push(&Transition {
-                    obs: &obs[k * width..(k + 1) * width],
-                    actions: raw_k,
-                    rewards: &rewards,
-                    next_obs: env.low_observations(),
-                    mask: &mask[k * n..(k + 1) * n],
-                    terminal: terminated,
-                });
-                running[k] = !(terminated || truncated);
-            }
-        }
+        let mut policy = SliceLevel {
+            agent: &self.agent,
+            replay: &mut self.slice_replay,
+            selected,
+            mask,
+            rewards: vec![0.0f32; self.agent.num_auvs()],
+            noise,
+            rng,
+            raw: Vec::new(),
+        };
+        run_slices(&mut self.run.envs, k_envs, &self.agent.map, &mut policy)?;
         Ok(())
+    }
+}
+
+/// MADDPG's slice level in the shared slice loop: one batched noisy call per slice, then each
+/// environment's joint transition into the slice replay buffer.
+struct SliceLevel<'a> {
+    agent: &'a Maddpg,
+    replay: &'a mut ReplayBuffer,
+    selected: Vec<bool>,
+    mask: Vec<f32>,
+    rewards: Vec<f32>,
+    noise: f64,
+    rng: &'a mut ChaCha8Rng,
+    raw: Vec<f32>,
+}
+
+impl SlicePolicy for SliceLevel<'_> {
+    fn act(&mut self, obs: &[f32], envs: usize) -> Result<&[f32]> {
+        self.raw = self.agent.motions(
+            obs,
+            &self.selected,
+            envs,
+            Some((self.noise, &mut *self.rng)),
+        )?;
+        Ok(&self.raw)
+    }
+
+    fn record(&mut self, k: usize, obs: &[f32], raw: &[f32], env: &Env, step: &StepResult) {
+        let n = self.rewards.len();
+        for (r, &x) in self.rewards.iter_mut().zip(env.rewards()) {
+            *r = x as f32;
+        }
+        self.replay.push(&Transition {
+            obs,
+            actions: raw,
+            rewards: &self.rewards,
+            next_obs: env.low_observations(),
+            mask: &self.mask[k * n..(k + 1) * n],
+            terminal: step.terminated,
+        });
     }
 }

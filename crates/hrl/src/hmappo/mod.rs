@@ -7,9 +7,11 @@
 //! (minibatches of `low.minibatch`); the central AUV's PPO trains after the episodes end
 //! (minibatches of `high.minibatch`), or every `high_update_slots` slots when that is set.
 
+pub mod mappo;
+
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use uwsim::{AuvAction, LOW_OBS_DIM, Scenario, high_obs_dim};
+use uwsim::{Env, LOW_OBS_DIM, Scenario, StepResult, high_obs_dim};
 
 use crate::action::{ACTION_DIM, ActionMap};
 use crate::buffer::{Row, TrajectoryBuffer};
@@ -21,6 +23,7 @@ use crate::mappo::{ActOutput, Mappo, MappoShape};
 use crate::nets::{BernoulliActor, Critic};
 use crate::ppo::ActorCritic;
 use crate::seed::{Stream, derive};
+use crate::slices::{SlicePolicy, run_slices};
 use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
@@ -261,46 +264,15 @@ impl Trainer {
         buf: &mut TrajectoryBuffer,
     ) -> Result<()> {
         let n = self.agent.num_auvs;
-        let width = n * LOW_OBS_DIM;
-        let mut obs = vec![0.0f32; k_envs * width];
-        let mut out = ActOutput::default();
-        let mut actions = vec![AuvAction::default(); n];
-        // Per env: None while running, Some(terminated) once its slot ended.
-        let mut ended: Vec<Option<bool>> = vec![None; k_envs];
-        let mut final_obs = vec![0.0f32; k_envs * width];
-        while ended.iter().any(Option::is_none) {
-            for (k, env) in self.run.envs.iter().take(k_envs).enumerate() {
-                obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
-            }
-            self.agent.low.act(&obs, k_envs, rng, &mut out)?;
-            for k in 0..k_envs {
-                if ended[k].is_some() {
-                    continue;
-                }
-                let env = &mut self.run.envs[k];
-                for (a, act) in actions.iter_mut().enumerate() {
-                    let row = k * n + a;
-                    *act = self
-                        .agent
-                        .map
-                        .apply(&out.actions[row * ACTION_DIM..(row + 1) * ACTION_DIM]);
-                }
-                let step = env.step(&actions)?.clone();
-                for a in 0..n {
-                    if env.selection()[a] {
-                        self.agent.low.record(buf, k * n + a, k * n + a, &out);
-                        buf.reward(k * n + a, env.rewards()[a]);
-                    }
-                }
-                if step.terminated || step.truncated {
-                    ended[k] = Some(step.terminated);
-                    final_obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
-                }
-            }
-        }
-        let bootstrap = self.agent.low.values(&final_obs, k_envs)?;
-        for (k, end) in ended.iter().enumerate() {
-            let terminated = end.unwrap_or(true);
+        let mut policy = LowLevel {
+            low: &mut self.agent.low,
+            buf: &mut *buf,
+            rng: &mut *rng,
+            out: ActOutput::default(),
+        };
+        let ends = run_slices(&mut self.run.envs, k_envs, &self.agent.map, &mut policy)?;
+        let bootstrap = self.agent.low.values(&ends.final_obs, k_envs)?;
+        for (k, &terminated) in ends.terminated.iter().enumerate() {
             for a in 0..n {
                 let key = k * n + a;
                 if buf.is_open(key) {
@@ -316,5 +288,29 @@ impl Trainer {
             }
         }
         Ok(())
+    }
+}
+
+/// The AUVs' MAPPO in the shared slice loop: one batched sample per slice, then each selected
+/// AUV's transition and reward into its trajectory.
+struct LowLevel<'a> {
+    low: &'a mut Mappo,
+    buf: &'a mut TrajectoryBuffer,
+    rng: &'a mut ChaCha8Rng,
+    out: ActOutput,
+}
+
+impl SlicePolicy for LowLevel<'_> {
+    fn act(&mut self, obs: &[f32], envs: usize) -> Result<&[f32]> {
+        self.low.act(obs, envs, self.rng, &mut self.out)?;
+        Ok(&self.out.actions)
+    }
+
+    fn record(&mut self, k: usize, _obs: &[f32], _raw: &[f32], env: &Env, _step: &StepResult) {
+        let n = env.num_auvs();
+        for a in (0..n).filter(|&a| env.selection()[a]) {
+            self.low.record(self.buf, k * n + a, k * n + a, &self.out);
+            self.buf.reward(k * n + a, env.rewards()[a]);
+        }
     }
 }

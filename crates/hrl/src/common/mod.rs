@@ -1,0 +1,15 @@
+//! The parts every learner is built of: networks and distributions, the PPO loss and update
+//! with its minibatches, GAE, value normalization, the trajectory buffer, gradient tools, tensor
+//! reads and the raw-action map.
+
+pub mod action;
+pub mod buffer;
+pub mod dist;
+pub mod gae;
+pub mod grad;
+pub mod minibatch;
+pub mod nets;
+pub mod policy;
+pub mod ppo;
+pub mod tensor_io;
+pub mod valuenorm;

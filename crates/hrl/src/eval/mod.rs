@@ -1,0 +1,5 @@
+//! Evaluation: the baselines' rules (random delegation, the heuristic, the oracle) and the
+//! methods and loop that play any of them, or a trained learner, on seeded episodes.
+
+pub mod baseline;
+pub mod evaluate;
