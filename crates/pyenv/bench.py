@@ -2,12 +2,14 @@
 
     python crates/pyenv/bench.py [--hmappo target/release/hmappo] [--envs 64] [--json]
 
-Runs `hmappo bench --json` (the one-core figure of the Rust slice loop: 5 AUVs, all selected,
-no policy) and then drives a VecEnv of `--envs` environments from Python on one core, with random
-raw actions drawn by numpy every step and every AUV selected, so both count the same work:
+Takes the one-core figure of the Rust slice loop from `hmappo bench --json` (5 AUVs, all
+selected, no policy) and drives a VecEnv of `--envs` environments from Python on one core, with
+random raw actions drawn by numpy every step and every AUV selected, so both count the same work:
 agent-slices, one per selected AUV per slice step (selection steps count none but take their
-time). Each figure is the median of `--repetitions` timed runs after a warm-up. A second Python
-line uses random teams (each AUV with probability 1/2) for scale.
+time). The two alternate, `--repetitions` rounds of one Rust and one Python measurement each, so
+that a machine whose speed drifts (a shared VM) affects both alike; the share printed is the
+median of the rounds' ratios. Each Python measurement is, like `hmappo bench`'s, the median of 7 timed batches
+of `--seconds`. A last line uses random teams (each AUV with probability 1/2).
 """
 
 from __future__ import annotations
@@ -31,60 +33,77 @@ def rust_rate(hmappo: Path) -> float:
     """The one-core environment throughput that `hmappo bench` reports, agent-slices/s."""
     if not hmappo.exists():
         sys.exit(f"{hmappo}: not found; build it with `cargo build --release` or pass --hmappo")
-    out = subprocess.run([str(hmappo), "bench", "--json"], check=True, capture_output=True, text=True)
+    cmd = [str(hmappo), "bench", "--json", "--repetitions", "1", "--threads", "1"]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True)
     return float(json.loads(out.stdout)["env_agent_slices_per_s"])
 
 
-def python_rate(num_envs: int, seconds: float, repetitions: int, p_select: float) -> float:
-    """Agent-slices/s of a VecEnv driven from Python with random actions."""
-    vec = hmappo_env.VecEnv(num_envs=num_envs, seed=0)
-    _, _, active = vec.reset()
-    rng = np.random.default_rng(0)
-    n = vec.num_auvs
-    everyone = np.ones((num_envs, n), dtype=bool)
+class PythonLoop:
+    """A VecEnv driven from Python with random actions; `rate` times one run of it."""
 
-    def run(duration: float) -> float:
-        nonlocal active
+    def __init__(self, num_envs: int, p_select: float):
+        self.vec = hmappo_env.VecEnv(num_envs=num_envs, seed=0)
+        _, _, self.active = self.vec.reset()
+        self.rng = np.random.default_rng(0)
+        self.num_envs, self.p_select = num_envs, p_select
+        self.everyone = np.ones((num_envs, self.vec.num_auvs), dtype=bool)
+
+    def rate(self, seconds: float, batches: int = 7) -> float:
+        """Agent-slices per second: the median of `batches` timed batches of about `seconds`
+        each (as `hmappo bench` times its workloads)."""
+        return float(np.median([self.batch(seconds) for _ in range(batches)]))
+
+    def batch(self, seconds: float) -> float:
+        """Agent-slices per second over about `seconds`."""
+        shape = (self.num_envs, self.vec.num_auvs)
         slices = 0
         start = time.perf_counter()
-        while (elapsed := time.perf_counter() - start) < duration:
-            for _ in range(100):
-                sel = everyone if p_select >= 1.0 else rng.random((num_envs, n), dtype=np.float32) < p_select
-                actions = rng.random((num_envs, n, 4), dtype=np.float32) * 2.0 - 1.0
-                slices += int(np.count_nonzero(active[:, 1:]))
-                active = vec.step(sel, actions).active
+        while (elapsed := time.perf_counter() - start) < seconds:
+            for _ in range(20):
+                if self.p_select >= 1.0:
+                    sel = self.everyone
+                else:
+                    sel = self.rng.random(shape, dtype=np.float32) < self.p_select
+                actions = self.rng.random((*shape, 4), dtype=np.float32) * 2.0 - 1.0
+                slices += int(np.count_nonzero(self.active[:, 1:]))
+                self.active = self.vec.step(sel, actions).active
         return slices / elapsed
-
-    run(seconds / 2)  # warm-up
-    return float(np.median([run(seconds) for _ in range(repetitions)]))
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--hmappo", type=Path, default=REPO / "target" / "release" / "hmappo")
     parser.add_argument("--envs", type=int, default=64)
-    parser.add_argument("--seconds", type=float, default=2.0, help="per timed repetition")
+    parser.add_argument("--seconds", type=float, default=0.3, help="per timed batch (7 per measurement)")
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--json", action="store_true", help="print one JSON document")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core, inherited by hmappo
-    rust = rust_rate(args.hmappo)
-    full = python_rate(args.envs, args.seconds, args.repetitions, 1.0)
-    random_teams = python_rate(args.envs, args.seconds, args.repetitions, 0.5)
+    full, teams = PythonLoop(args.envs, 1.0), PythonLoop(args.envs, 0.5)
+    full.batch(1.0)  # warm-up
+    rust, python, shares = [], [], []
+    for _ in range(args.repetitions):
+        rust.append(rust_rate(args.hmappo))
+        python.append(full.rate(args.seconds))
+        shares.append(python[-1] / rust[-1])
+    random_teams = float(np.median([teams.rate(args.seconds) for _ in range(args.repetitions)]))
     doc = {
-        "rust_env_agent_slices_per_s": rust,
-        "vecenv_agent_slices_per_s": full,
-        "vecenv_share_of_rust": full / rust,
+        "rust_env_agent_slices_per_s": float(np.median(rust)),
+        "vecenv_agent_slices_per_s": float(np.median(python)),
+        "vecenv_share_of_rust": float(np.median(shares)),
+        "vecenv_share_of_rust_per_round": shares,
         "vecenv_random_teams_agent_slices_per_s": random_teams,
         "num_envs": args.envs,
     }
     if args.json:
         print(json.dumps(doc))
         return
-    print(f"Rust env, one core (hmappo bench):          {rust:.3e} agent-slices/s")
-    print(f"VecEnv x{args.envs} from Python, one core, all AUVs: {full:.3e} agent-slices/s ({full / rust:.0%} of Rust)")
-    print(f"VecEnv x{args.envs} from Python, random teams:       {random_teams:.3e} agent-slices/s")
+    print(f"Rust env, one core (hmappo bench), median:   {doc['rust_env_agent_slices_per_s']:.3e} agent-slices/s")
+    print(f"VecEnv x{args.envs} from Python, all AUVs, median: {doc['vecenv_agent_slices_per_s']:.3e} agent-slices/s")
+    print(f"VecEnv share of Rust, median of the rounds: {doc['vecenv_share_of_rust']:.0%} "
+          f"(rounds: {', '.join(f'{x:.0%}' for x in shares)})")
+    print(f"VecEnv x{args.envs} from Python, random teams:  {random_teams:.3e} agent-slices/s")
 
 
 if __name__ == "__main__":

@@ -89,7 +89,7 @@ pub struct SlotOutcome {
     pub auvs: Vec<AuvSlotRecord>,
 }
 
-/// The result of one [`Env::step`].
+/// The result of one [`Env::step`](super::Env::step).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct StepResult {
     /// Whether the slot ended because every selected AUV delivered (terminal for the low level).
