@@ -15,7 +15,7 @@ use rand::seq::SliceRandom;
 use crate::buffer::Samples;
 use crate::dist;
 use crate::error::Result;
-use crate::grad::{Faults, all_finite, clip_global_norm};
+use crate::grad::{Faults, clip_global_norm};
 use crate::minibatch::{Minibatch, fill_minibatch, normalize_advantages};
 use crate::nets::{BernoulliActor, Critic, GaussianActor};
 use crate::policy::PolicyNet;
@@ -305,11 +305,6 @@ impl<P: PolicyNet> ActorCritic<P> {
         faults.parameters(&self.critic, "critic", episode)?;
         self.sync_inference();
         Ok(mean)
-    }
-
-    /// Whether every parameter of both networks is finite.
-    pub fn parameters_finite(&self) -> (bool, bool) {
-        (all_finite(&self.actor), all_finite(&self.critic))
     }
 
     /// This learner's error reporter.
