@@ -26,13 +26,16 @@ pub type MethodMetrics = BTreeMap<&'static str, Estimate>;
 pub type Metric = (&'static str, fn(&EpisodeStats) -> f64);
 
 /// The metrics of `eval.json` (and the columns of `sweep.csv`), in order.
-pub const METRICS: [Metric; 8] = [
+pub const METRICS: [Metric; 11] = [
     ("efficiency", |s| s.efficiency),
     ("completion_ratio", |s| s.completion_ratio),
+    ("arrival_ratio", |s| s.arrival_ratio),
     ("covertness", |s| s.covertness),
     ("task_efficiency", |s| s.task_efficiency),
     ("coverage", |s| s.coverage),
     ("task_time_s", |s| s.task_time_s),
+    ("move_s", |s| s.move_s),
+    ("upload_s", |s| s.upload_s),
     ("energy_j", |s| s.energy_j),
     ("selected_mean", |s| s.selected_mean),
 ];

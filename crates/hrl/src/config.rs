@@ -3,6 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::action::FlightPrior;
 use crate::backend::Backend;
 use uwsim::validate::Checker;
 
@@ -67,6 +68,10 @@ pub struct TrainConfig {
     pub actor_hidden: Vec<usize>,
     /// Hidden widths of every critic.
     pub critic_hidden: Vec<usize>,
+    /// What the AUVs' raw actions are added to: nothing (the paper's formulation) or the
+    /// heuristic's action, of which the policy learns a residual (see `docs/ALGORITHMS.md`).
+    /// Both learners use it.
+    pub low_prior: FlightPrior,
     /// Initial log σ of the AUVs' Gaussian policy on the three thrust components.
     pub log_std_init: f64,
     /// Initial log σ of the AUVs' Gaussian policy on the (raw, log-scale) transmit power.
@@ -97,6 +102,7 @@ impl Default for TrainConfig {
             backend: Backend::Flex,
             actor_hidden: vec![64, 64],
             critic_hidden: vec![64, 64],
+            low_prior: FlightPrior::Heuristic,
             log_std_init: -2.5,
             power_log_std_init: -1.0,
             checkpoint_every: 100,
@@ -111,6 +117,7 @@ impl Default for TrainConfig {
                 minibatch: 512,
                 epochs: 5,
                 entropy_coef: 0.0,
+                mean_reg: 1.0,
                 ..PpoConfig::default()
             },
             maddpg: MaddpgConfig::default(),
@@ -133,6 +140,7 @@ fn check_ppo(c: &mut Checker, prefix: &str, p: &PpoConfig) {
     }
     c.non_negative(&f("entropy_coef"), p.entropy_coef);
     c.non_negative(&f("value_coef"), p.value_coef);
+    c.non_negative(&f("mean_reg"), p.mean_reg);
     c.count_at_least(&f("epochs"), p.epochs, 1);
     c.count_at_least(&f("minibatch"), p.minibatch, 1);
 }

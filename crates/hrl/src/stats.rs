@@ -74,8 +74,17 @@ pub struct EpisodeStats {
     pub coverage: f64,
     /// T_task, mean over slots, s.
     pub task_time_s: f64,
-    /// Share of selected AUVs that reached their sub-target, mean over slots.
+    /// Share of selected AUVs that delivered all their data within the slot, mean over slots.
     pub completion_ratio: f64,
+    /// Share of selected AUVs that reached their sub-target (delivered or not), mean over slots:
+    /// with the completion ratio, it tells a failed flight from a failed upload.
+    pub arrival_ratio: f64,
+    /// Move delay T^m of the selected AUVs, s, mean over them and over slots (Δτ·T for an AUV
+    /// that never arrived).
+    pub move_s: f64,
+    /// Upload delay T^up of the selected AUVs that arrived, s, mean over them and over the
+    /// slots that had any (0 for an episode without arrivals).
+    pub upload_s: f64,
     /// Share of slices in which the team was covert.
     pub covertness: f64,
     /// Coverage per kJ spent, mean over slots.
@@ -106,6 +115,10 @@ pub struct EpisodeAccumulator {
     coverage: f64,
     task_time_s: f64,
     completion: f64,
+    arrival: f64,
+    move_s: f64,
+    upload_s: f64,
+    upload_slots: usize,
     task_efficiency: f64,
     energy_j: f64,
     selected: f64,
@@ -125,6 +138,14 @@ impl EpisodeAccumulator {
         self.coverage += o.coverage;
         self.task_time_s += o.task_time_s;
         self.completion += o.completion_ratio;
+        let team = || o.auvs.iter().filter(|a| a.selected);
+        let arrived: Vec<_> = team().filter(|a| a.arrived).collect();
+        self.arrival += arrived.len() as f64 / o.selected.max(1) as f64;
+        self.move_s += team().map(|a| a.move_s).sum::<f64>() / o.selected.max(1) as f64;
+        if !arrived.is_empty() {
+            self.upload_s += arrived.iter().map(|a| a.upload_s).sum::<f64>() / arrived.len() as f64;
+            self.upload_slots += 1;
+        }
         self.task_efficiency += if o.energy_j > 0.0 {
             o.coverage / (o.energy_j / 1000.0)
         } else {
@@ -145,6 +166,9 @@ impl EpisodeAccumulator {
             coverage: self.coverage / s,
             task_time_s: self.task_time_s / s,
             completion_ratio: self.completion / s,
+            arrival_ratio: self.arrival / s,
+            move_s: self.move_s / s,
+            upload_s: self.upload_s / self.upload_slots.max(1) as f64,
             covertness: self.covert_slices / self.slices.max(1) as f64,
             task_efficiency: self.task_efficiency / s,
             energy_j: self.energy_j,

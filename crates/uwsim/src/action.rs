@@ -45,6 +45,14 @@ impl ActionMap {
         let u = 2.0 * (power_w.ln() - self.ln_p_min) / self.ln_p_range - 1.0;
         u.clamp(-1.0, 1.0) as f32
     }
+
+    /// The raw action that maps to `action` (the inverse of [`ActionMap::apply`] inside the
+    /// bounds; a thrust component beyond V_max maps to ±1).
+    pub fn raw(&self, action: &AuvAction) -> [f32; ACTION_DIM] {
+        let t = |v: f64| (v / self.v_max_mps).clamp(-1.0, 1.0) as f32;
+        let [x, y, z] = action.thrust_mps;
+        [self.raw_power(action.power_w), t(x), t(y), t(z)]
+    }
 }
 
 #[cfg(test)]
@@ -60,5 +68,14 @@ mod tests {
         assert!((m.apply(&[0.0; 4]).power_w - 0.141_421).abs() < 1e-6);
         assert_eq!(m.apply(&[0.0, 0.5, -3.0, 1.0]).thrust_mps, [2.5, -5.0, 5.0]);
         assert!((m.raw_power(0.141_421_356) - 0.0).abs() < 1e-6);
+        let act = AuvAction {
+            power_w: 0.5,
+            thrust_mps: [1.5, -4.0, 0.2],
+        };
+        let back = m.apply(&m.raw(&act));
+        assert!((back.power_w - 0.5).abs() < 1e-6);
+        for (b, a) in back.thrust_mps.iter().zip(act.thrust_mps) {
+            assert!((b - a).abs() < 1e-6);
+        }
     }
 }

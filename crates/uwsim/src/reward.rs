@@ -91,8 +91,8 @@ mod tests {
             deficit_j: 2000.0,
             ..SliceEvents::default()
         };
-        // −0.5 − 2
-        assert!((low_level(&breach, &w) + 2.5).abs() < 1e-12);
+        // −2 (the breach) − 2 (2 kJ of deficit)
+        assert!((low_level(&breach, &w) + 4.0).abs() < 1e-12);
     }
 
     #[test]

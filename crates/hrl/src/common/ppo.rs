@@ -39,6 +39,10 @@ pub struct PpoConfig {
     pub entropy_coef: f64,
     /// Weight of the value loss.
     pub value_coef: f64,
+    /// Weight of the Gaussian mean's squared norm in the actor loss (0: none). With a flight
+    /// prior the mean is a residual on the heuristic's action, and this pulls it back towards
+    /// the prior where the reward does not push it away (see `docs/ALGORITHMS.md`).
+    pub mean_reg: f64,
     /// Largest global gradient norm of each network (10, as the official MAPPO code).
     pub max_grad_norm: f64,
     /// Passes over the batch per update.
@@ -58,6 +62,7 @@ impl Default for PpoConfig {
             value_clip: 0.2,
             entropy_coef: 0.01,
             value_coef: 1.0,
+            mean_reg: 0.0,
             max_grad_norm: 10.0,
             epochs: 5,
             minibatch: 512,
@@ -200,12 +205,10 @@ impl<P: PolicyNet> ActorCritic<P> {
         };
         let t1 = |v: &[f32]| Tensor::<1>::from_data(TensorData::new(v.to_vec(), [rows]), d);
         let mask = t1(&mb.mask);
-        let (log_prob, entropy) = self.actor.log_prob_and_entropy(
-            t2(&mb.actor_obs),
-            t2(&mb.actions),
-            mask.clone(),
-            active,
-        );
+        let scores = self
+            .actor
+            .score(t2(&mb.actor_obs), t2(&mb.actions), mask.clone(), active);
+        let (log_prob, entropy) = (scores.log_prob, scores.entropy);
         let adv = t1(&mb.advantages);
         let log_ratio = log_prob - t1(&mb.old_log_prob);
         let ratio = log_ratio.clone().exp();
@@ -225,7 +228,8 @@ impl<P: PolicyNet> ActorCritic<P> {
             .sum()
             .div_scalar(2.0 * active);
         let total = actor.clone() - entropy.clone().mul_scalar(cfg.entropy_coef)
-            + critic.clone().mul_scalar(cfg.value_coef);
+            + critic.clone().mul_scalar(cfg.value_coef)
+            + scores.mean_square.mul_scalar(cfg.mean_reg);
         let ratio_d = ratio.detach();
         let kl = ((ratio_d.clone() - 1.0) - log_ratio.detach()) * mask.clone();
         let clipped_rows = (ratio_d.sub_scalar(1.0).abs().greater_elem(cfg.clip).float()) * mask;
@@ -475,6 +479,45 @@ mod tests {
         for (x, y) in params(&a.critic).iter().zip(params(&b.critic)) {
             assert!((x - y).abs() < 1e-6);
         }
+    }
+
+    // With zero advantages the surrogate has no gradient: the mean regularizer alone moves the
+    // Gaussian's mean, and only towards zero; without it the actor does not move.
+    #[test]
+    fn the_mean_regularizer_pulls_the_mean_towards_zero() {
+        let obs = [0.3, -0.2, 0.5];
+        let norm = |ac: &mut ActorCritic<GaussianActor>| {
+            ac.sync_inference();
+            let (mean, _) = ac.mean_action(&obs, 1).unwrap();
+            mean.iter().map(|m| m * m).sum::<f32>()
+        };
+        let mut ac = learner();
+        let before = params(&ac.actor);
+        let still = one_row(&ac, 0.0, 0.0);
+        ac.update_minibatch(&still, &actor_only(), 0).unwrap();
+        assert_eq!(
+            params(&ac.actor),
+            before,
+            "mean_reg 0 and A = 0 change nothing"
+        );
+        // Move the mean away from zero, towards the row's action (0.4, −0.1).
+        for _ in 0..30 {
+            let towards = one_row(&ac, 0.0, 1.0);
+            ac.update_minibatch(&towards, &actor_only(), 0).unwrap();
+        }
+        let start = norm(&mut ac);
+        assert!(start > 0.01, "the mean moved: {start}");
+        let cfg = PpoConfig {
+            mean_reg: 1.0,
+            lr_actor: 1e-3,
+            ..actor_only()
+        };
+        for _ in 0..50 {
+            ac.update_minibatch(&one_row(&ac, 0.0, 0.0), &cfg, 0)
+                .unwrap();
+        }
+        let end = norm(&mut ac);
+        assert!(end < 0.5 * start, "{start} -> {end}");
     }
 
     // The norm over all tensors is brought down to the limit, every tensor scaled alike.

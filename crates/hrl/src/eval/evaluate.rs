@@ -49,12 +49,7 @@ impl Method for HmappoMethod<'_> {
     fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
         let mean = self.low.act_mean(env.low_observations(), 1)?;
         debug_assert_eq!(mean.len(), env.num_auvs() * ACTION_DIM);
-        for (n, act) in out.iter_mut().enumerate() {
-            *act = self
-                .agent
-                .map
-                .apply(&mean[n * ACTION_DIM..(n + 1) * ACTION_DIM]);
-        }
+        self.agent.actuator.actions(env, &mean, out);
         Ok(())
     }
 }
@@ -81,9 +76,7 @@ impl Method for MaddpgMethod<'_> {
         let raw = self
             .0
             .motions(env.low_observations(), env.selection(), 1, None)?;
-        for (n, act) in out.iter_mut().enumerate() {
-            *act = self.0.physical(&raw[n * ACTION_DIM..(n + 1) * ACTION_DIM]);
-        }
+        self.0.actuator.actions(env, &raw, out);
         Ok(())
     }
 }

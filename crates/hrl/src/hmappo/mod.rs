@@ -13,7 +13,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use uwsim::{Env, LOW_OBS_DIM, Scenario, StepResult, high_obs_dim};
 
-use crate::action::{ACTION_DIM, ActionMap};
+use crate::action::{ACTION_DIM, ActionMap, Actuator};
 use crate::buffer::{Row, TrajectoryBuffer};
 use crate::config::TrainConfig;
 use crate::dist;
@@ -34,8 +34,8 @@ pub struct Hmappo {
     pub high: ActorCritic<BernoulliActor>,
     /// The AUVs: shared Gaussian actor and centralized critic.
     pub low: Mappo,
-    /// Raw-to-physical action map.
-    pub map: ActionMap,
+    /// Raw-to-physical actions, with the run's flight prior.
+    pub actuator: Actuator,
     num_auvs: usize,
 }
 
@@ -61,7 +61,7 @@ impl Hmappo {
         Self {
             high,
             low,
-            map: ActionMap::new(scenario),
+            actuator: Actuator::new(ActionMap::new(scenario), cfg.low_prior),
             num_auvs: n,
         }
     }
@@ -270,7 +270,12 @@ impl Trainer {
             rng: &mut *rng,
             out: ActOutput::default(),
         };
-        let ends = run_slices(&mut self.run.envs, k_envs, &self.agent.map, &mut policy)?;
+        let ends = run_slices(
+            &mut self.run.envs,
+            k_envs,
+            &self.agent.actuator,
+            &mut policy,
+        )?;
         let bootstrap = self.agent.low.values(&ends.final_obs, k_envs)?;
         for (k, &terminated) in ends.terminated.iter().enumerate() {
             for a in 0..n {

@@ -1,7 +1,8 @@
 //! Settings of the MADDPG baseline (the `[train.maddpg]` table), one `validate` naming each bad
 //! field. The reference defaults (openai/maddpg: lr 1e-2, γ 0.95, batch 1024, buffer 1e6,
 //! clip 0.5) are tuned for tiny particle worlds; the values here are ours, chosen for networks
-//! of 64-64 and a budget of 2000 episodes, and explained in `docs/ALGORITHMS.md`.
+//! of 64-64, a budget of 2000 episodes and actions that are residuals on the heuristic's (the
+//! flight prior), and explained in `docs/ALGORITHMS.md`.
 
 use serde::{Deserialize, Serialize};
 
@@ -39,6 +40,10 @@ pub struct MaddpgConfig {
     pub noise_end: f64,
     /// Episodes over which the noise anneals linearly from `noise_start` to `noise_end`.
     pub noise_anneal_episodes: usize,
+    /// The participation outputs' noise as a multiple of the slice outputs' (1: the same): with
+    /// the flight prior the slice noise must stay small, while a team decision needs noise of
+    /// the order of its tanh output to be explored.
+    pub slot_noise_scale: f64,
     /// Global-norm clip of each network's gradient (the reference value 0.5).
     pub max_grad_norm: f64,
     /// Weight of the squared pre-tanh outputs in each actor's loss (keeps tanh unsaturated,
@@ -49,7 +54,7 @@ pub struct MaddpgConfig {
 impl Default for MaddpgConfig {
     fn default() -> Self {
         Self {
-            lr_actor: 1e-3,
+            lr_actor: 1e-4,
             lr_critic: 1e-3,
             gamma: 0.95,
             tau: 0.01,
@@ -57,14 +62,15 @@ impl Default for MaddpgConfig {
             slot_batch: 64,
             buffer_slices: 50_000,
             buffer_slots: 5_000,
-            warmup_slices: 2_000,
-            updates_per_slot: 8,
+            warmup_slices: 20_000,
+            updates_per_slot: 2,
             slot_updates_per_slot: 2,
-            noise_start: 0.3,
-            noise_end: 0.05,
+            noise_start: 0.1,
+            noise_end: 0.02,
             noise_anneal_episodes: 1_500,
+            slot_noise_scale: 3.0,
             max_grad_norm: 0.5,
-            action_reg: 1e-3,
+            action_reg: 1.0,
         }
     }
 }
@@ -96,6 +102,7 @@ impl MaddpgConfig {
             ("noise_start", self.noise_start),
             ("noise_end", self.noise_end),
             ("action_reg", self.action_reg),
+            ("slot_noise_scale", self.slot_noise_scale),
         ] {
             c.non_negative(&f(name), v);
         }
@@ -132,9 +139,9 @@ mod tests {
     #[test]
     fn noise_anneals_linearly_then_holds() {
         let c = MaddpgConfig::default();
-        assert_eq!(c.noise_std(0), 0.3);
-        assert!((c.noise_std(750) - 0.175).abs() < 1e-12);
-        assert!((c.noise_std(5000) - 0.05).abs() < 1e-12);
+        assert_eq!(c.noise_std(0), 0.1);
+        assert!((c.noise_std(750) - 0.06).abs() < 1e-12);
+        assert!((c.noise_std(5000) - 0.02).abs() < 1e-12);
     }
 
     fn issues(c: &MaddpgConfig) -> String {

@@ -14,9 +14,9 @@ pub mod trainer;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use uwsim::{AuvAction, HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, Scenario};
+use uwsim::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, Scenario};
 
-use crate::action::{ACTION_DIM, ActionMap};
+use crate::action::{ACTION_DIM, ActionMap, Actuator};
 use crate::config::TrainConfig;
 use crate::error::Result;
 use crate::seed::{Stream, derive};
@@ -34,8 +34,8 @@ pub struct Maddpg {
     pub slot: AgentGroup,
     /// Power and thrust: one 4-vector per joined AUV and slice.
     pub slice: AgentGroup,
-    /// Raw-to-physical action map.
-    pub map: ActionMap,
+    /// Raw-to-physical actions, with the run's flight prior.
+    pub actuator: Actuator,
     num_auvs: usize,
 }
 
@@ -68,7 +68,7 @@ impl Maddpg {
                 device,
                 "slice",
             ),
-            map: ActionMap::new(scenario),
+            actuator: Actuator::new(ActionMap::new(scenario), cfg.low_prior),
             num_auvs: n,
         }
     }
@@ -140,11 +140,6 @@ impl Maddpg {
             }
         }
         Ok(out)
-    }
-
-    /// The physical action of raw action row `raw`.
-    pub fn physical(&self, raw: &[f32]) -> AuvAction {
-        self.map.apply(raw)
     }
 }
 

@@ -79,7 +79,10 @@ impl MaddpgTrainer {
         for _ in 0..self.run.scenario.episode.slots_per_episode {
             let views = self.slot_views(k_envs);
             self.close_slots(&mut pending, &views, false);
-            let teams = self.agent.teams(&views, k_envs, Some((noise, &mut rng)))?;
+            let slot_noise = noise * self.run.cfg.maddpg.slot_noise_scale;
+            let teams = self
+                .agent
+                .teams(&views, k_envs, Some((slot_noise, &mut rng)))?;
             for (k, (team, _)) in teams.iter().enumerate() {
                 self.run.envs[k].begin_slot(team)?;
             }
@@ -187,7 +190,12 @@ impl MaddpgTrainer {
             rng,
             raw: Vec::new(),
         };
-        run_slices(&mut self.run.envs, k_envs, &self.agent.map, &mut policy)?;
+        run_slices(
+            &mut self.run.envs,
+            k_envs,
+            &self.agent.actuator,
+            &mut policy,
+        )?;
         Ok(())
     }
 }

@@ -6,7 +6,7 @@
 
 use uwsim::{AuvAction, Env, LOW_OBS_DIM, StepResult};
 
-use crate::action::{ACTION_DIM, ActionMap};
+use crate::action::{ACTION_DIM, Actuator};
 use crate::error::Result;
 
 /// What a learner does in the slice loop.
@@ -34,7 +34,7 @@ pub struct SlotEnds {
 pub fn run_slices(
     envs: &mut [Env],
     k_envs: usize,
-    map: &ActionMap,
+    actuator: &Actuator,
     policy: &mut impl SlicePolicy,
 ) -> Result<SlotEnds> {
     let n = envs.first().map_or(0, Env::num_auvs);
@@ -54,9 +54,7 @@ pub fn run_slices(
                 continue;
             }
             let raw_k = &raw[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM];
-            for (act, r) in actions.iter_mut().zip(raw_k.chunks_exact(ACTION_DIM)) {
-                *act = map.apply(r);
-            }
+            actuator.actions(env, raw_k, &mut actions);
             let step = env.step(&actions)?.clone();
             policy.record(k, &obs[k * width..(k + 1) * width], raw_k, env, &step);
             if step.terminated || step.truncated {

@@ -65,6 +65,9 @@ fn train(sign: f32) -> (f32, f32) {
         lr_critic: 3e-3,
         tau: 0.05,
         batch: 128,
+        // The reference code's regularizer: this task's best actions are near ±1, which the
+        // paper config's 1.0 (made for residuals near zero) would pull back.
+        action_reg: 1e-3,
         ..MaddpgConfig::default()
     };
     let mut buf = ReplayBuffer::new(SHAPE, 20_000);

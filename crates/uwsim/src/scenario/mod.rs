@@ -357,7 +357,7 @@ impl Default for Reward {
     fn default() -> Self {
         Self {
             covert_bonus: 0.0,
-            breach_penalty: 0.5,
+            breach_penalty: 2.0,
             progress_per_m: 0.2,
             arrival_bonus: 5.0,
             upload_bonus: 5.0,

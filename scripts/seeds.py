@@ -1,0 +1,76 @@
+#!/usr/bin/env python3
+"""Summaries over seeds for the README, from files that hmappo writes.
+
+    scripts/seeds.py eval runs/paper-seeds/eval.json
+        per learner (hmappo_1..k, maddpg_1..m) the mean over seeds of each metric's per-seed
+        mean, with a Student-t 95 % interval over seeds; the baselines as they are.
+    scripts/seeds.py convergence runs/paper-seed1 [runs/paper-seed2 ...]
+        per run and level (high_reward, low_reward): the change of the 200-episode moving
+        average over the last 400 episodes (its value at the end minus its value 400 episodes
+        earlier), as a share of its rise since the first 200 episodes (its value at the end
+        minus that of episodes 0-199).
+
+Only the standard library is used.
+"""
+
+import csv
+import json
+import re
+import statistics
+import sys
+from pathlib import Path
+
+# t quantile 0.975 for 1..10 degrees of freedom.
+T975 = [12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228]
+METRICS = ["efficiency", "completion_ratio", "covertness", "task_efficiency", "selected_mean",
+           "arrival_ratio", "task_time_s"]
+
+
+def mean_ci(xs):
+    m = statistics.fmean(xs)
+    if len(xs) < 2:
+        return m, float("nan")
+    t = T975[min(len(xs) - 1, len(T975)) - 1]
+    return m, t * statistics.stdev(xs) / len(xs) ** 0.5
+
+
+def eval_summary(path):
+    methods = json.loads(Path(path).read_text())["methods"]
+    groups = {}
+    for name, metrics in methods.items():
+        base = re.sub(r"_\d+$", "", name)
+        groups.setdefault(base, []).append(metrics)
+    print("method seeds " + " ".join(METRICS))
+    for base, runs in sorted(groups.items()):
+        cells = []
+        for m in METRICS:
+            mean, ci = mean_ci([r[m]["mean"] for r in runs])
+            cells.append(f"{mean:.4g}" if len(runs) < 2 else f"{mean:.4g}±{ci:.2g}")
+        per_seed = " ".join(f"{r['efficiency']['mean']:.4g}" for r in runs)
+        print(f"{base} {len(runs)} " + " ".join(cells) + f"  (η per seed: {per_seed})")
+
+
+def moving_average(xs, window):
+    return [statistics.fmean(xs[i - window:i]) for i in range(window, len(xs) + 1)]
+
+
+def convergence(runs, window=200, tail=400):
+    print("run level first_200 change_last_400 rise_since_first_200 share")
+    for run in runs:
+        rows = list(csv.DictReader(open(Path(run) / "metrics.csv")))
+        for level in ["high_reward", "low_reward"]:
+            xs = [float(r[level]) for r in rows]
+            ma = moving_average(xs, window)
+            change = ma[-1] - ma[-1 - tail]
+            rise = ma[-1] - ma[0]
+            share = abs(change) / abs(rise) if rise != 0 else float("inf")
+            print(f"{run} {level} {ma[0]:.4g} {change:.4g} {rise:.4g} {share:.3f}")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) < 3 or sys.argv[1] not in ("eval", "convergence"):
+        sys.exit(__doc__)
+    if sys.argv[1] == "eval":
+        eval_summary(sys.argv[2])
+    else:
+        convergence(sys.argv[2:])
