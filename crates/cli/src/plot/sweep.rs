@@ -19,12 +19,15 @@ pub struct SweepSeries {
     pub points: Vec<(f64, f64, f64)>,
 }
 
+/// One panel; `bounds` are the metric's own limits (a share lies in [0, 1]), at which the
+/// intervals' bars are cut.
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     y_desc: &str,
     series: &[SweepSeries],
     legend_at: SeriesLabelPosition,
+    bounds: (f64, f64),
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
@@ -36,7 +39,7 @@ where
         .collect();
     let ys: Vec<f64> = series
         .iter()
-        .flat_map(|s| s.points.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2]))
+        .flat_map(|s| s.points.iter().flat_map(|p| bar(p, bounds)))
         .collect();
     let lo = eps.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = eps.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -76,13 +79,15 @@ where
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
             });
-        for &(e, m, h) in &s.points {
+        for p in &s.points {
             // The interval as a vertical bar with short caps (caps ±4 % of ε on the log axis).
+            let (e, m) = (p.0, p.1);
+            let [low, high] = bar(p, bounds);
             let (l, r) = (e / 1.04, e * 1.04);
             for seg in [
-                vec![(e, m - h), (e, m + h)],
-                vec![(l, m - h), (r, m - h)],
-                vec![(l, m + h), (r, m + h)],
+                vec![(e, low), (e, high)],
+                vec![(l, low), (r, low)],
+                vec![(l, high), (r, high)],
             ] {
                 chart
                     .draw_series(LineSeries::new(seg, colour.stroke_width(1)))
@@ -95,6 +100,11 @@ where
     }
     legend(&mut chart, legend_at)?;
     Ok(())
+}
+
+/// The ends of a point's interval bar (mean ± half-width), cut at `bounds`.
+fn bar(&(_, mean, half): &(f64, f64, f64), (lo, hi): (f64, f64)) -> [f64; 2] {
+    [(mean - half).max(lo), (mean + half).min(hi)]
 }
 
 /// Writes `stem.{png,svg}` with the efficiency and covertness series.
@@ -112,13 +122,22 @@ pub fn sweep(stem: &Path, efficiency: &[SweepSeries], covertness: &[SweepSeries]
             SeriesLabelPosition::UpperLeft,
             SeriesLabelPosition::LowerRight,
         );
-        panel(&panels[0], "Cooperation efficiency", "η (1/s)", eff, upper)?;
+        let positive = (0.0, f64::INFINITY);
+        panel(
+            &panels[0],
+            "Cooperation efficiency",
+            "η (1/s)",
+            eff,
+            upper,
+            positive,
+        )?;
         panel(
             &panels[1],
             "Covertness",
             "share of covert slices",
             cov,
             lower,
+            (0.0, 1.0),
         )
     }
     both_with(
