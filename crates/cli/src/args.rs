@@ -93,8 +93,10 @@ pub struct SweepArgs {
     #[arg(long, value_name = "N", default_value_t = 12345)]
     pub eval_seed: u64,
     /// Baselines evaluated at the first learner's points, comma-separated: random, heuristic,
-    /// oracle (the best team of each slot, found by flying all 2^N − 1 with the heuristic).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle"])]
+    /// oracle (the best team of each slot, found by flying all 2^N − 1 with the heuristic), and
+    /// heuristic-teams / heuristic-flight (one level of the point's learner, the other the
+    /// heuristic's).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle", "heuristic-teams", "heuristic-flight"])]
     pub baselines: Vec<String>,
     /// Output folder: one run folder per point, sweep.csv, figures/ [default:
     /// runs/sweep-<config name>].
@@ -147,9 +149,11 @@ pub struct EvalArgs {
     #[arg(long, value_name = "DIR", required = true)]
     pub checkpoint: Vec<PathBuf>,
     /// Baselines to run too, comma-separated: random (random teams, the first checkpoint's
-    /// AUV policy), heuristic, and oracle (the best team of each slot, found by flying all
-    /// 2^N − 1 teams with the heuristic; N ≤ 12).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle"])]
+    /// AUV policy), heuristic, oracle (the best team of each slot, found by flying all
+    /// 2^N − 1 teams with the heuristic; N ≤ 12), heuristic-teams (the heuristic's teams, the
+    /// first checkpoint's AUV policy) and heuristic-flight (the first checkpoint's teams,
+    /// flown by the heuristic).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle", "heuristic-teams", "heuristic-flight"])]
     pub baselines: Vec<String>,
     /// Evaluation episodes per method.
     #[arg(long, value_name = "N", default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]

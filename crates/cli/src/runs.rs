@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use hrl::checkpoint::{self, Agent};
 use hrl::evaluate::{
-    Heuristic, HmappoMethod, MaddpgMethod, Method, Oracle, RandomTeams, SlotTrace, evaluate,
+    Heuristic, HmappoMethod, MaddpgMethod, Method, Mixed, Oracle, RandomTeams, SlotTrace, evaluate,
 };
 use uwsim::Scenario;
 
@@ -55,16 +55,33 @@ fn learned(agent: &Agent) -> Box<dyn Method + '_> {
     }
 }
 
-/// Random teams acting with the first H-MAPPO run's AUV policy (the first run's, if none).
-fn random_teams(runs: &[Run]) -> Box<dyn Method + '_> {
-    let run = runs
+/// The first H-MAPPO run (the first run, if none): the learner the baselines borrow a level of.
+fn first_hmappo(runs: &[Run]) -> &Agent {
+    &runs
         .iter()
         .find(|r| matches!(r.agent, Agent::Hmappo(_)))
-        .unwrap_or(&runs[0]);
-    match &run.agent {
+        .unwrap_or(&runs[0])
+        .agent
+}
+
+/// Random teams acting with the first H-MAPPO run's AUV policy (the first run's, if none).
+fn random_teams(runs: &[Run]) -> Box<dyn Method + '_> {
+    match first_hmappo(runs) {
         Agent::Hmappo(a) => Box::new(RandomTeams(HmappoMethod::new(a))),
         Agent::Maddpg(a) => Box::new(RandomTeams(MaddpgMethod(a))),
     }
+}
+
+/// `heuristic-teams`: the heuristic's teams flown by the first H-MAPPO run's AUV policy;
+/// `heuristic-flight`: that run's teams flown by the heuristic.
+fn mixed(runs: &[Run], heuristic_teams: bool) -> Box<dyn Method + '_> {
+    let learned = learned(first_hmappo(runs));
+    let (teams, flight): (Box<dyn Method>, Box<dyn Method>) = if heuristic_teams {
+        (Box::new(Heuristic), learned)
+    } else {
+        (learned, Box::new(Heuristic))
+    };
+    Box::new(Mixed { teams, flight })
 }
 
 /// Every run and baseline on the same `episodes` seeded from `seed`; the first run's first
@@ -86,6 +103,8 @@ pub fn evaluate_all(
     for b in baselines {
         let mut method: Box<dyn Method> = match b.as_str() {
             "random" => random_teams(runs),
+            "heuristic-teams" => mixed(runs, true),
+            "heuristic-flight" => mixed(runs, false),
             "oracle" => Box::new(
                 Oracle::new(scenario.fleet.num_auvs)
                     .map_err(|e| InputError(format!("--baselines oracle: {e}")))?,

@@ -65,6 +65,31 @@ fn smoke_train_then_eval() {
             assert!(doc["methods"][m][k]["ci95"].is_number(), "{m}.{k}");
         }
     }
+    // One level swapped for the heuristic's: the learned flight with the heuristic's teams and
+    // the learned teams with the heuristic's flight.
+    let swapped = ok(&[
+        "eval",
+        "--checkpoint",
+        run.to_str().unwrap(),
+        "--episodes",
+        "3",
+        "--baselines",
+        "heuristic,heuristic-teams,heuristic-flight",
+        "--out",
+        dir.path().join("swapped").to_str().unwrap(),
+        "--json",
+    ]);
+    let swapped: serde_json::Value = serde_json::from_slice(&swapped.stdout).unwrap();
+    for m in ["heuristic-teams", "heuristic-flight"] {
+        assert!(
+            swapped["methods"][m]["efficiency"]["mean"].is_number(),
+            "{m}"
+        );
+    }
+    assert_eq!(
+        swapped["methods"]["hmappo"], doc["methods"]["hmappo"],
+        "the learner itself is unchanged"
+    );
     assert!(run.join("eval.json").exists());
     for f in ["radar", "trajectories", "convergence"] {
         for ext in ["png", "svg"] {

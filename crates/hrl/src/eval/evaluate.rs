@@ -95,6 +95,25 @@ impl<M: Method> Method for RandomTeams<M> {
     }
 }
 
+/// The teams of one method flown by another's actions: with the heuristic on one side and a
+/// learner on the other, it tells which of the learner's two levels loses to the heuristic.
+pub struct Mixed<'a> {
+    /// Picks each slot's team.
+    pub teams: Box<dyn Method + 'a>,
+    /// Acts every slice.
+    pub flight: Box<dyn Method + 'a>,
+}
+
+impl Method for Mixed<'_> {
+    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+        self.teams.team(env, rng)
+    }
+
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
+        self.flight.actions(env, out)
+    }
+}
+
 /// The heuristic rule for both the team and the actions.
 pub struct Heuristic;
 
@@ -257,5 +276,32 @@ mod tests {
         let r = evaluate(&s, &mut RandomTeams(Heuristic), 1, 9, Some(&mut trace)).unwrap();
         assert_eq!(trace.len(), s.episode.slots_per_episode);
         assert!(r[0].completion_ratio > 0.5);
+    }
+
+    // Mixed takes the team from one method and every action from the other.
+    #[test]
+    fn mixed_takes_each_level_from_its_own_method() {
+        let mut env = Env::new(Scenario::default()).unwrap();
+        env.reset(3);
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        let cfg = crate::config::TrainConfig {
+            low_prior: crate::action::FlightPrior::None,
+            ..Default::default()
+        };
+        let agent = Hmappo::new(env.scenario(), &cfg);
+        let mut mixed = Mixed {
+            teams: Box::new(FixedTeam(1)),
+            flight: Box::new(HmappoMethod::new(&agent)),
+        };
+        let team = mixed.team(&env, &mut rng).unwrap();
+        assert_eq!(team, baseline::team_of_size(&env, 1));
+        env.begin_slot(&team).unwrap();
+        let mut got = vec![AuvAction::default(); env.num_auvs()];
+        let (mut want, mut heuristic) = (got.clone(), got.clone());
+        mixed.actions(&env, &mut got).unwrap();
+        HmappoMethod::new(&agent).actions(&env, &mut want).unwrap();
+        baseline::heuristic_actions(&env, &mut heuristic);
+        assert_eq!(got, want);
+        assert_ne!(got, heuristic, "the flight is not the team method's");
     }
 }
