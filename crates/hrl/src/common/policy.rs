@@ -14,8 +14,9 @@ pub struct Scores {
     /// The mean entropy over the rows where the mask is 1, `[1]`.
     pub entropy: Tensor<1>,
     /// The Gaussian's squared mean, summed over the action's dimensions and averaged over the
-    /// masked rows, `[1]` (zero for a policy without a mean): the size of a residual on a prior.
-    pub mean_square: Tensor<1>,
+    /// masked rows, `[1]` (`None` for a policy without a mean): the size of a residual on a
+    /// prior.
+    pub mean_square: Option<Tensor<1>>,
 }
 
 /// A policy network PPO can train: it scores given actions.
@@ -35,7 +36,7 @@ impl PolicyNet for GaussianActor {
         Scores {
             log_prob: dist::gaussian_log_prob(mean, log_std.clone(), actions),
             entropy: dist::gaussian_entropy(log_std),
-            mean_square,
+            mean_square: Some(mean_square),
         }
     }
 }
@@ -44,13 +45,13 @@ impl PolicyNet for BernoulliActor {
     fn score(&self, obs: Tensor<2>, actions: Tensor<2>, mask: Tensor<1>, active: f64) -> Scores {
         let logits = self.logits(obs);
         let log_prob = dist::bernoulli_log_prob(logits.clone(), actions);
-        let entropy = (dist::bernoulli_entropy(logits) * mask.clone())
+        let entropy = (dist::bernoulli_entropy(logits) * mask)
             .sum()
             .div_scalar(active);
         Scores {
             log_prob,
             entropy,
-            mean_square: mask.sum().mul_scalar(0.0),
+            mean_square: None,
         }
     }
 }

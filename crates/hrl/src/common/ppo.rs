@@ -227,9 +227,11 @@ impl<P: PolicyNet> ActorCritic<P> {
         let critic = (loss_raw.max_pair(loss_clip) * mask.clone())
             .sum()
             .div_scalar(2.0 * active);
-        let total = actor.clone() - entropy.clone().mul_scalar(cfg.entropy_coef)
-            + critic.clone().mul_scalar(cfg.value_coef)
-            + scores.mean_square.mul_scalar(cfg.mean_reg);
+        let mut total = actor.clone() - entropy.clone().mul_scalar(cfg.entropy_coef)
+            + critic.clone().mul_scalar(cfg.value_coef);
+        if let Some(m) = scores.mean_square.filter(|_| cfg.mean_reg > 0.0) {
+            total = total + m.mul_scalar(cfg.mean_reg);
+        }
         let ratio_d = ratio.detach();
         let kl = ((ratio_d.clone() - 1.0) - log_ratio.detach()) * mask.clone();
         let clipped_rows = (ratio_d.sub_scalar(1.0).abs().greater_elem(cfg.clip).float()) * mask;
