@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::action::FlightPrior;
 use crate::backend::Backend;
+use crate::team_prior::TeamPrior;
 use uwsim::validate::Checker;
 
 use crate::error::{HrlError, Result};
@@ -72,6 +73,13 @@ pub struct TrainConfig {
     /// heuristic's action, of which the policy learns a residual (see `docs/ALGORITHMS.md`).
     /// Both learners use it.
     pub low_prior: FlightPrior,
+    /// What the central AUV's selection starts from: nothing (the paper's formulation) or the
+    /// heuristic's team, which the selector sees and its logits are offset towards (see
+    /// `docs/ALGORITHMS.md`).
+    pub high_prior: TeamPrior,
+    /// The logit offset of the team prior (σ(2) ≈ 0.88: an untrained selector keeps each of the
+    /// heuristic's choices with that probability).
+    pub high_prior_logit: f64,
     /// Initial log σ of the AUVs' Gaussian policy on the three thrust components.
     pub log_std_init: f64,
     /// Initial log σ of the AUVs' Gaussian policy on the (raw, log-scale) transmit power.
@@ -103,6 +111,8 @@ impl Default for TrainConfig {
             actor_hidden: vec![64, 64],
             critic_hidden: vec![64, 64],
             low_prior: FlightPrior::Heuristic,
+            high_prior: TeamPrior::Heuristic,
+            high_prior_logit: 2.0,
             log_std_init: -2.5,
             power_log_std_init: -1.0,
             checkpoint_every: 100,
@@ -111,6 +121,7 @@ impl Default for TrainConfig {
                 minibatch: 16,
                 epochs: 5,
                 entropy_coef: 0.01,
+                mean_reg: 10.0,
                 ..PpoConfig::default()
             },
             low: PpoConfig {
@@ -178,6 +189,7 @@ impl TrainConfig {
         }
         c.within("log_std_init", self.log_std_init, -10.0, 2.0);
         c.within("power_log_std_init", self.power_log_std_init, -10.0, 2.0);
+        c.within("high_prior_logit", self.high_prior_logit, 0.0, 20.0);
         c.count_at_least("checkpoint_every", self.checkpoint_every, 1);
         check_ppo(c, "high", &self.high);
         check_ppo(c, "low", &self.low);

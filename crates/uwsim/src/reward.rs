@@ -8,6 +8,8 @@ use crate::scenario::Reward as RewardConfig;
 pub struct SliceEvents {
     /// Whether the team's D(P0‖P1) stayed within 2ε² this slice (shared by the team).
     pub team_covert: bool,
+    /// Eve's summed SNR over the covert bound, γ_team/γ* (shared by the team).
+    pub snr_over_bound: f64,
     /// Reduction of the distance to the sub-target this slice, m (negative when moving away).
     pub progress_m: f64,
     /// Whether the AUV reached its sub-target area for the first time this slice.
@@ -20,7 +22,8 @@ pub struct SliceEvents {
     pub spent_j: f64,
 }
 
-/// Low-level reward R_n(t,τ) = w_c 1\[D ≤ 2ε²\] − w_breach 1\[D > 2ε²\] + w_p Δd + w_b 1\[arrival\]
+/// Low-level reward R_n(t,τ) = w_c 1\[D ≤ 2ε²\] − (w_breach + w_x ln(γ/γ*)) 1\[D > 2ε²\] + w_p Δd
+/// + w_b 1\[arrival\]
 /// + w_u ΔD′/D′ − w_e ReLU(−E)/1 kJ − w_s E_spent/1 kJ.
 ///
 /// The paper's reward has the covertness, progress, arrival and energy terms. The breach penalty
@@ -30,15 +33,17 @@ pub struct SliceEvents {
 /// the low level's horizon ends with the slot, and without a price nothing charges for energy
 /// until the battery is empty.
 pub fn low_level(events: &SliceEvents, w: &RewardConfig) -> f64 {
-    covertness(events.team_covert, w) + individual(events, w)
+    covertness(events.team_covert, events.snr_over_bound, w) + individual(events, w)
 }
 
-/// The shared covertness term: +w_c when the team is covert this slice, −w_breach otherwise.
-pub fn covertness(team_covert: bool, w: &RewardConfig) -> f64 {
+/// The shared covertness term: +w_c when the team is covert this slice, otherwise −w_breach −
+/// w_x ln(γ_team/γ*), with `snr_over_bound` = γ_team/γ* (Eve's summed SNR over the covert
+/// bound; > 1 exactly when the team breaches, as D grows with γ).
+pub fn covertness(team_covert: bool, snr_over_bound: f64, w: &RewardConfig) -> f64 {
     if team_covert {
         w.covert_bonus
     } else {
-        -w.breach_penalty
+        -w.breach_penalty - w.excess_penalty * snr_over_bound.ln().max(0.0)
     }
 }
 
@@ -71,6 +76,7 @@ mod tests {
         let w = RewardConfig::default();
         let e = SliceEvents {
             team_covert: true,
+            snr_over_bound: 0.5,
             progress_m: 4.0,
             first_arrival: true,
             delivered_share: 0.25,
@@ -93,6 +99,21 @@ mod tests {
         };
         // −2 (the breach) − 2 (2 kJ of deficit)
         assert!((low_level(&breach, &w) + 4.0).abs() < 1e-12);
+        let priced = RewardConfig {
+            excess_penalty: 3.0,
+            ..RewardConfig::default()
+        };
+        // The excess is priced only in a breach: −2 − 3·ln(e²) − 2 = −10.
+        let over = SliceEvents {
+            snr_over_bound: std::f64::consts::E.powi(2),
+            ..breach
+        };
+        assert!((low_level(&over, &priced) + 10.0).abs() < 1e-12);
+        let covert = SliceEvents {
+            team_covert: true,
+            ..over
+        };
+        assert!((low_level(&covert, &priced) + 2.0).abs() < 1e-12);
     }
 
     #[test]

@@ -11,5 +11,6 @@ pub mod minibatch;
 pub mod nets;
 pub mod policy;
 pub mod ppo;
+pub mod team_prior;
 pub mod tensor_io;
 pub mod valuenorm;

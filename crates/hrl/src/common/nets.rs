@@ -143,30 +143,54 @@ impl GaussianActor {
     }
 }
 
-/// Policy network for N independent binary choices (the central AUV's selection): one logit each.
+/// Policy network for N independent binary choices (the central AUV's selection): one logit each,
+/// optionally offset towards a prior's choices.
 #[derive(Module, Debug)]
 pub struct BernoulliActor {
     /// Maps observations to logits.
     pub mlp: Mlp,
+    /// Offset of each logit towards a prior's choice (0: no prior). When positive, the last
+    /// `choices` input columns hold the prior's choices (0/1) and choice i's logit is the
+    /// network's plus `prior_logit·(2·prior_i − 1)`.
+    #[module(skip)]
+    pub prior_logit: f64,
 }
 
 impl BernoulliActor {
-    /// A new selector over `choices` binary decisions.
+    /// A new selector over `choices` binary decisions, with logits offset by `prior_logit`
+    /// towards the prior's choices in the last `choices` inputs (0: no prior).
     pub fn new(
         obs_dim: usize,
         hidden: &[usize],
         choices: usize,
+        prior_logit: f64,
         rng: &mut impl Rng,
         device: &Device,
     ) -> Self {
         Self {
             mlp: Mlp::new(obs_dim, hidden, choices, POLICY_HEAD_GAIN, rng, device),
+            prior_logit,
         }
     }
 
     /// Logits, `[batch, choices]`.
     pub fn logits(&self, obs: Tensor<2>) -> Tensor<2> {
-        self.mlp.forward(obs)
+        self.residual_and_logits(obs).1
+    }
+
+    /// The network's own logits (the residual on the prior) and the logits with the prior's
+    /// offset, both `[batch, choices]` (equal without a prior).
+    pub fn residual_and_logits(&self, obs: Tensor<2>) -> (Tensor<2>, Tensor<2>) {
+        let residual = self.mlp.forward(obs.clone());
+        if self.prior_logit == 0.0 {
+            return (residual.clone(), residual);
+        }
+        let [batch, dim] = obs.dims();
+        let choices = residual.dims()[1];
+        let prior = obs.slice([0..batch, dim - choices..dim]);
+        let g = self.prior_logit;
+        let logits = residual.clone() + prior.mul_scalar(2.0 * g).sub_scalar(g);
+        (residual, logits)
     }
 }
 
@@ -223,5 +247,29 @@ mod tests {
         assert_eq!(actor.mean(x.clone()).dims(), [7, 3]);
         let critic = Critic::new(5, &[8], &mut rng, &device);
         assert_eq!(critic.value(x).dims(), [7]);
+    }
+
+    // The prior's offset is ±prior_logit on top of the network's logits, read from the last
+    // `choices` inputs.
+    #[test]
+    fn the_prior_offsets_each_logit_towards_its_choice() {
+        let device = Device::flex();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let mut plain = BernoulliActor::new(5, &[8], 2, 0.0, &mut rng, &device);
+        let x = Tensor::<2>::from_data(
+            TensorData::new(vec![0.3f32, -1.0, 2.0, 1.0, 0.0], [1, 5]),
+            &device,
+        );
+        let base: Vec<f32> = plain.logits(x.clone()).into_data().try_to_vec().unwrap();
+        plain.prior_logit = 1.5;
+        let got: Vec<f32> = plain.logits(x).into_data().try_to_vec().unwrap();
+        assert!(
+            (got[0] - (base[0] + 1.5)).abs() < 1e-6,
+            "{got:?} vs {base:?}"
+        );
+        assert!(
+            (got[1] - (base[1] - 1.5)).abs() < 1e-6,
+            "{got:?} vs {base:?}"
+        );
     }
 }

@@ -13,9 +13,9 @@ pub struct Scores {
     pub log_prob: Tensor<1>,
     /// The mean entropy over the rows where the mask is 1, `[1]`.
     pub entropy: Tensor<1>,
-    /// The Gaussian's squared mean, summed over the action's dimensions and averaged over the
-    /// masked rows, `[1]` (`None` for a policy without a mean): the size of a residual on a
-    /// prior.
+    /// The size of a residual on a prior, `[1]`: the Gaussian's squared mean or the Bernoulli
+    /// network's squared logits (without the prior's offset), summed over the action's
+    /// dimensions and averaged over the masked rows; `None` when not computed.
     pub mean_square: Option<Tensor<1>>,
 }
 
@@ -30,9 +30,7 @@ impl PolicyNet for GaussianActor {
     fn score(&self, obs: Tensor<2>, actions: Tensor<2>, mask: Tensor<1>, active: f64) -> Scores {
         let log_std = self.log_std.val();
         let mean = self.mean(obs);
-        let mean_square = (mean.clone().square().sum_dim(1).squeeze_dim::<1>(1) * mask)
-            .sum()
-            .div_scalar(active);
+        let mean_square = masked_square(mean.clone(), mask, active);
         Scores {
             log_prob: dist::gaussian_log_prob(mean, log_std.clone(), actions),
             entropy: dist::gaussian_entropy(log_std),
@@ -43,15 +41,65 @@ impl PolicyNet for GaussianActor {
 
 impl PolicyNet for BernoulliActor {
     fn score(&self, obs: Tensor<2>, actions: Tensor<2>, mask: Tensor<1>, active: f64) -> Scores {
-        let logits = self.logits(obs);
+        let (residual, logits) = self.residual_and_logits(obs);
         let log_prob = dist::bernoulli_log_prob(logits.clone(), actions);
-        let entropy = (dist::bernoulli_entropy(logits) * mask)
+        let entropy = (dist::bernoulli_entropy(logits) * mask.clone())
             .sum()
             .div_scalar(active);
+        let mean_square = masked_square(residual, mask, active);
         Scores {
             log_prob,
             entropy,
-            mean_square: None,
+            mean_square: Some(mean_square),
         }
+    }
+}
+
+/// `x`'s squares summed over its columns and averaged over the rows where `mask` is 1
+/// (`active` of them), `[1]`.
+fn masked_square(x: Tensor<2>, mask: Tensor<1>, active: f64) -> Tensor<1> {
+    (x.square().sum_dim(1).squeeze_dim::<1>(1) * mask)
+        .sum()
+        .div_scalar(active)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use burn::tensor::{Device, TensorData};
+    use rand::SeedableRng;
+
+    // The selector's regularized size is its network's logits, not the prior's offset: with the
+    // prior on, the offset logits differ from the residual but the squared size does not.
+    #[test]
+    fn the_selector_residual_excludes_the_prior_offset() {
+        let device = Device::flex();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let mut actor = BernoulliActor::new(4, &[8], 2, 0.0, &mut rng, &device);
+        let obs = || {
+            Tensor::<2>::from_data(
+                TensorData::new(vec![0.5f32, -0.4, 1.0, 0.0, -0.2, 0.9, 0.0, 1.0], [2, 4]),
+                &device,
+            )
+        };
+        let actions = || Tensor::<2>::from_data(TensorData::new(vec![1.0f32; 4], [2, 2]), &device);
+        let mask = || Tensor::<1>::from_data(TensorData::new(vec![1.0f32, 1.0], [2]), &device);
+        let size = |a: &BernoulliActor| {
+            let s = a.score(obs(), actions(), mask(), 2.0);
+            s.mean_square
+                .unwrap()
+                .into_data()
+                .try_to_vec::<f32>()
+                .unwrap()[0]
+        };
+        let logits: Vec<f32> = actor.logits(obs()).into_data().try_to_vec().unwrap();
+        let want =
+            (logits[0].powi(2) + logits[1].powi(2) + logits[2].powi(2) + logits[3].powi(2)) / 2.0;
+        let plain = size(&actor);
+        assert!((plain - want).abs() < 1e-6, "{plain} vs {want}");
+        actor.prior_logit = 2.0;
+        assert!((size(&actor) - plain).abs() < 1e-7);
+        let offset: Vec<f32> = actor.logits(obs()).into_data().try_to_vec().unwrap();
+        assert!((offset[0] - logits[0] - 2.0).abs() < 1e-6, "{offset:?}");
     }
 }

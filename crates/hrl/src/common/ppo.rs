@@ -39,9 +39,10 @@ pub struct PpoConfig {
     pub entropy_coef: f64,
     /// Weight of the value loss.
     pub value_coef: f64,
-    /// Weight of the Gaussian mean's squared norm in the actor loss (0: none). With a flight
-    /// prior the mean is a residual on the heuristic's action, and this pulls it back towards
-    /// the prior where the reward does not push it away (see `docs/ALGORITHMS.md`).
+    /// Weight of the residual's squared norm in the actor loss (0: none): the Gaussian's mean
+    /// (with the flight prior, a residual on the heuristic's action) or the selector network's
+    /// logits (with the team prior, a residual on the heuristic's team). It pulls the policy back
+    /// towards the prior where the reward does not push it away (see `docs/ALGORITHMS.md`).
     pub mean_reg: f64,
     /// Largest global gradient norm of each network (10, as the official MAPPO code).
     pub max_grad_norm: f64,

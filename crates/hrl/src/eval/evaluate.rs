@@ -42,7 +42,8 @@ impl<'a> HmappoMethod<'a> {
 
 impl Method for HmappoMethod<'_> {
     fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
-        let picks = self.agent.select(env.high_observation(), 1, rng, true)?;
+        let obs = self.agent.selector_obs([env]);
+        let picks = self.agent.select(&obs, 1, rng, true)?;
         first_team(picks.into_iter().map(|p| p.0))
     }
 
@@ -67,7 +68,7 @@ pub struct MaddpgMethod<'a>(pub &'a Maddpg);
 
 impl Method for MaddpgMethod<'_> {
     fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
-        let views = self.0.slot_views(env.high_observation());
+        let views = self.0.slot_views(env);
         let teams = self.0.teams(&views, 1, None)?;
         first_team(teams.into_iter().map(|t| t.0))
     }

@@ -26,6 +26,7 @@ use crate::seed::{Stream, derive};
 use crate::slices::{SlicePolicy, run_slices};
 use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
+use crate::team_prior::TeamPrior;
 
 /// Both levels' networks.
 #[derive(Clone)]
@@ -36,6 +37,8 @@ pub struct Hmappo {
     pub low: Mappo,
     /// Raw-to-physical actions, with the run's flight prior.
     pub actuator: Actuator,
+    /// What the selector's logits are offset towards.
+    pub team_prior: TeamPrior,
     num_auvs: usize,
 }
 
@@ -46,7 +49,9 @@ impl Hmappo {
         let device = cfg.backend.device();
         let mut rng = ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::Init, 0));
         let hd = high_obs_dim(n);
-        let actor = BernoulliActor::new(hd, &cfg.actor_hidden, n, &mut rng, &device);
+        let offset = cfg.high_prior.logit_offset(cfg.high_prior_logit);
+        let actor_dim = cfg.high_prior.actor_obs_dim(n);
+        let actor = BernoulliActor::new(actor_dim, &cfg.actor_hidden, n, offset, &mut rng, &device);
         let critic = Critic::new(hd, &cfg.critic_hidden, &mut rng, &device);
         let high = ActorCritic::new(actor, critic, &cfg.high, device.clone(), "high");
         let shape = MappoShape {
@@ -62,6 +67,7 @@ impl Hmappo {
             high,
             low,
             actuator: Actuator::new(ActionMap::new(scenario), cfg.low_prior),
+            team_prior: cfg.high_prior,
             num_auvs: n,
         }
     }
@@ -71,18 +77,27 @@ impl Hmappo {
         self.num_auvs
     }
 
-    /// Selections for `envs` high-level observations: sampled from `rng`, or the most likely
+    /// The selector's inputs in `envs`, concatenated (see [`TeamPrior::actor_obs`]).
+    pub fn selector_obs<'e>(&self, envs: impl IntoIterator<Item = &'e Env>) -> Vec<f32> {
+        let mut out = Vec::new();
+        for env in envs {
+            self.team_prior.actor_obs(env, &mut out);
+        }
+        out
+    }
+
+    /// Selections for `envs` selector inputs ([`selector_obs`](Self::selector_obs)): sampled from `rng`, or the most likely
     /// subset when `greedy`. An empty draw falls back to the single most likely AUV; the
     /// returned log-probability is that of the selection actually taken.
     pub fn select(
         &self,
-        high_obs: &[f32],
+        selector_obs: &[f32],
         envs: usize,
         rng: &mut ChaCha8Rng,
         greedy: bool,
     ) -> Result<Vec<(Vec<bool>, f64)>> {
         let n = self.num_auvs;
-        let logits = self.high.logits(high_obs, envs)?;
+        let logits = self.high.logits(selector_obs, envs)?;
         Ok((0..envs)
             .map(|k| {
                 let l = &logits[k * n..(k + 1) * n];
@@ -148,7 +163,8 @@ impl Trainer {
         } = self.run.begin_round();
         let n = self.agent.num_auvs;
         let hd = high_obs_dim(n);
-        let mut high_buf = TrajectoryBuffer::new(k_envs, hd, hd, n);
+        let ad = self.agent.team_prior.actor_obs_dim(n);
+        let mut high_buf = TrajectoryBuffer::new(k_envs, ad, hd, n);
         let mut low_buf = self.agent.low.buffer(k_envs);
         let mut acc = vec![EpisodeAccumulator::default(); k_envs];
         let mut updates = RoundUpdates::default();
@@ -235,16 +251,17 @@ impl Trainer {
     ) -> Result<()> {
         let obs = self.high_observations(k_envs);
         let hd = obs.len() / k_envs;
+        let actor_obs = self.agent.selector_obs(self.run.envs.iter().take(k_envs));
+        let ad = actor_obs.len() / k_envs;
         let values = self.agent.high.values(&obs, k_envs)?;
-        let picks = self.agent.select(&obs, k_envs, rng, false)?;
+        let picks = self.agent.select(&actor_obs, k_envs, rng, false)?;
         for (k, (bits, lp)) in picks.iter().enumerate() {
             let action: Vec<f32> = bits.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
-            let o = &obs[k * hd..(k + 1) * hd];
             buf.record(
                 k,
                 Row {
-                    actor_obs: o,
-                    critic_obs: o,
+                    actor_obs: &actor_obs[k * ad..(k + 1) * ad],
+                    critic_obs: &obs[k * hd..(k + 1) * hd],
                     action: &action,
                     log_prob: *lp,
                     value: values[k],

@@ -33,6 +33,10 @@ pub struct GroupShape {
     pub critic_hidden: Vec<usize>,
     /// Whether the actions are hard ±1 decisions (straight-through).
     pub hard: bool,
+    /// Offset of each actor's pre-tanh output towards a prior's choice (0: no prior). When
+    /// positive, an agent's last observation column holds the prior's choice (0/1) and its
+    /// output is `tanh(z + prior_logit·(2·prior − 1))`, z the network's.
+    pub prior_logit: f64,
 }
 
 /// Actors, critics, their targets and optimizers for N agents.
@@ -115,7 +119,20 @@ impl AgentGroup {
     pub fn act(&self, agent: usize, obs: &[f32], rows: usize) -> Result<Vec<f32>> {
         let od = self.shape.transition.obs_dim;
         let x = Tensor::<2>::from_data(TensorData::new(obs.to_vec(), [rows, od]), &self.inner());
-        read_f32(self.infer_actors[agent].forward(x).tanh(), "MADDPG action")
+        let z = self.infer_actors[agent].forward(x.clone());
+        read_f32(self.with_prior(z, x).tanh(), "MADDPG action")
+    }
+
+    /// The pre-tanh output `z` of an actor on `obs` with the prior's offset added (see
+    /// [`GroupShape::prior_logit`]); `z` itself without a prior.
+    pub(super) fn with_prior(&self, z: Tensor<2>, obs: Tensor<2>) -> Tensor<2> {
+        let g = self.shape.prior_logit;
+        if g == 0.0 {
+            return z;
+        }
+        let [rows, dim] = obs.dims();
+        let prior = obs.slice([0..rows, dim - 1..dim]);
+        z + prior.mul_scalar(2.0 * g).sub_scalar(g)
     }
 
     /// A policy's action from its pre-tanh output `z`: tanh, or for hard groups its sign with
@@ -144,7 +161,8 @@ impl AgentGroup {
         let next_actions: Vec<Tensor<2>> = (0..n)
             .map(|j| {
                 let o = next_obs.clone().narrow(1, j * t.obs_dim, t.obs_dim);
-                let a = Self::policy_output(self.shape.hard, self.target_actors[j].forward(o));
+                let z = self.with_prior(self.target_actors[j].forward(o.clone()), o);
+                let a = Self::policy_output(self.shape.hard, z);
                 a * mask.clone().narrow(1, j, 1)
             })
             .collect();
@@ -300,6 +318,7 @@ mod tests {
             actor_hidden: hidden.to_vec(),
             critic_hidden: hidden.to_vec(),
             hard: false,
+            prior_logit: 0.0,
         };
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         AgentGroup::new(shape, &mut rng, Backend::Flex.device(), "test")

@@ -14,12 +14,14 @@ pub mod trainer;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rand_distr::StandardNormal;
-use uwsim::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, Scenario};
+use uwsim::{Env, HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, Scenario};
 
 use crate::action::{ACTION_DIM, ActionMap, Actuator};
+use crate::baseline;
 use crate::config::TrainConfig;
 use crate::error::Result;
 use crate::seed::{Stream, derive};
+use crate::team_prior::TeamPrior;
 use group::{AgentGroup, GroupShape};
 use replay::TransitionShape;
 
@@ -36,6 +38,8 @@ pub struct Maddpg {
     pub slice: AgentGroup,
     /// Raw-to-physical actions, with the run's flight prior.
     pub actuator: Actuator,
+    /// What the participation outputs are offset towards.
+    pub team_prior: TeamPrior,
     num_auvs: usize,
 }
 
@@ -44,7 +48,7 @@ impl Maddpg {
     pub fn new(scenario: &Scenario, cfg: &TrainConfig) -> Self {
         let n = scenario.fleet.num_auvs;
         let mut rng = ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::Init, 0));
-        let shape = |obs_dim, action_dim, hard| GroupShape {
+        let shape = |obs_dim, action_dim, hard, prior_logit| GroupShape {
             transition: TransitionShape {
                 agents: n,
                 obs_dim,
@@ -53,22 +57,26 @@ impl Maddpg {
             actor_hidden: cfg.actor_hidden.clone(),
             critic_hidden: cfg.critic_hidden.clone(),
             hard,
+            prior_logit,
         };
         let device = cfg.backend.device();
+        let offset = cfg.high_prior.logit_offset(cfg.high_prior_logit);
+        let slot_dim = slot_obs_dim(cfg.high_prior);
         Self {
             slot: AgentGroup::new(
-                shape(SLOT_OBS_DIM, 1, true),
+                shape(slot_dim, 1, true, offset),
                 &mut rng,
                 device.clone(),
                 "slot",
             ),
             slice: AgentGroup::new(
-                shape(LOW_OBS_DIM, ACTION_DIM, false),
+                shape(LOW_OBS_DIM, ACTION_DIM, false, 0.0),
                 &mut rng,
                 device,
                 "slice",
             ),
             actuator: Actuator::new(ActionMap::new(scenario), cfg.low_prior),
+            team_prior: cfg.high_prior,
             num_auvs: n,
         }
     }
@@ -78,22 +86,35 @@ impl Maddpg {
         self.num_auvs
     }
 
-    /// Every AUV's slot view from a high-level observation, `N × SLOT_OBS_DIM`.
-    pub fn slot_views(&self, high_obs: &[f32]) -> Vec<f32> {
+    /// Width of one AUV's slot view.
+    pub fn slot_obs_dim(&self) -> usize {
+        slot_obs_dim(self.team_prior)
+    }
+
+    /// Every AUV's slot view in `env`, `N × slot_obs_dim`: its own block of the high-level
+    /// observation and the task's block, then (with the heuristic team prior) 1 when the
+    /// heuristic's team holds the AUV, else 0.
+    pub fn slot_views(&self, env: &Env) -> Vec<f32> {
         let n = self.num_auvs;
+        let high_obs = env.high_observation();
         let task = &high_obs[n * HIGH_OBS_PER_AUV..];
-        (0..n)
-            .flat_map(|i| {
-                high_obs[i * HIGH_OBS_PER_AUV..(i + 1) * HIGH_OBS_PER_AUV]
-                    .iter()
-                    .chain(task)
-                    .copied()
-            })
-            .collect()
+        let prior = match self.team_prior {
+            TeamPrior::None => None,
+            TeamPrior::Heuristic => Some(baseline::heuristic_selection(env)),
+        };
+        let mut out = Vec::with_capacity(n * self.slot_obs_dim());
+        for i in 0..n {
+            out.extend_from_slice(&high_obs[i * HIGH_OBS_PER_AUV..(i + 1) * HIGH_OBS_PER_AUV]);
+            out.extend_from_slice(task);
+            if let Some(team) = &prior {
+                out.push(if team[i] { 1.0 } else { 0.0 });
+            }
+        }
+        out
     }
 
     /// Each AUV's participation for the slot views of `envs` environments (`envs × N ×
-    /// SLOT_OBS_DIM`), with `noise` (a standard deviation and its random source) added to the
+    /// slot_obs_dim`), with `noise` (a standard deviation and its random source) added to the
     /// tanh outputs, or greedy when `None`. An AUV
     /// joins when its output is positive; when none does, the one with the largest output
     /// joins. Returns per environment the team and the ±1 actions taken.
@@ -104,7 +125,7 @@ impl Maddpg {
         mut noise: Option<(f64, &mut ChaCha8Rng)>,
     ) -> Result<Vec<(Vec<bool>, Vec<f32>)>> {
         let n = self.num_auvs;
-        let out = batched(&self.slot, views, envs, SLOT_OBS_DIM, 1)?;
+        let out = batched(&self.slot, views, envs, self.slot_obs_dim(), 1)?;
         Ok((0..envs)
             .map(|k| {
                 let mut a: Vec<f32> = out[k * n..(k + 1) * n].to_vec();
@@ -168,6 +189,14 @@ fn batched(
         }
     }
     Ok(out)
+}
+
+/// Width of one AUV's slot view under `prior`: [`SLOT_OBS_DIM`], plus the prior's choice.
+fn slot_obs_dim(prior: TeamPrior) -> usize {
+    match prior {
+        TeamPrior::None => SLOT_OBS_DIM,
+        TeamPrior::Heuristic => SLOT_OBS_DIM + 1,
+    }
 }
 
 /// Adds N(0, std²) noise to each entry and clamps to [−1, 1] (nothing without `noise`).

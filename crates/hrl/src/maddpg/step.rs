@@ -96,9 +96,11 @@ impl AgentGroup {
         let n = t.agents;
         let mut actor_loss: Option<Tensor<1>> = None;
         for i in data.active_agents() {
-            let z = self.actors[i].forward(data.obs.clone().narrow(1, i * t.obs_dim, t.obs_dim));
+            let o_i = data.obs.clone().narrow(1, i * t.obs_dim, t.obs_dim);
+            let z = self.actors[i].forward(o_i.clone());
             let m_i = data.mask.clone().narrow(1, i, 1);
-            let a_i = Self::policy_output(self.shape().hard, z.clone()) * m_i.clone();
+            let a_i = Self::policy_output(self.shape().hard, self.with_prior(z.clone(), o_i))
+                * m_i.clone();
             let blocks: Vec<Tensor<2>> = (0..n)
                 .map(|j| {
                     if j == i {

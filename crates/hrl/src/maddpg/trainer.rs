@@ -12,8 +12,8 @@ use crate::slices::{SlicePolicy, run_slices};
 use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
+use super::Maddpg;
 use super::replay::{Batch, ReplayBuffer, Transition};
-use super::{Maddpg, SLOT_OBS_DIM};
 
 /// A slot transition waiting for the next slot's views.
 struct PendingSlot {
@@ -87,7 +87,7 @@ impl MaddpgTrainer {
                 self.run.envs[k].begin_slot(team)?;
             }
             self.run_slot(k_envs, noise, &mut rng)?;
-            let width = self.agent.num_auvs() * SLOT_OBS_DIM;
+            let width = self.agent.num_auvs() * self.agent.slot_obs_dim();
             for (k, (_, taken)) in teams.into_iter().enumerate() {
                 if let Some(o) = self.run.envs[k].slot_outcome() {
                     acc[k].add(o);
@@ -121,14 +121,14 @@ impl MaddpgTrainer {
             .envs
             .iter()
             .take(k_envs)
-            .flat_map(|e| self.agent.slot_views(e.high_observation()))
+            .flat_map(|e| self.agent.slot_views(e))
             .collect()
     }
 
     /// Stores each environment's pending slot transition with `next_views` as its next state.
     fn close_slots(&mut self, pending: &mut [Option<PendingSlot>], next_views: &[f32], last: bool) {
         let n = self.agent.num_auvs();
-        let width = n * SLOT_OBS_DIM;
+        let width = n * self.agent.slot_obs_dim();
         for (k, p) in pending.iter_mut().enumerate() {
             if let Some(p) = p.take() {
                 self.slot_replay.push(&Transition {

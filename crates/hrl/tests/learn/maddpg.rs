@@ -58,6 +58,7 @@ fn train(sign: f32) -> (f32, f32) {
         actor_hidden: vec![32, 32],
         critic_hidden: vec![64, 64],
         hard: false,
+        prior_logit: 0.0,
     };
     let mut g = AgentGroup::new(shape, &mut rng, Backend::Flex.device(), "test");
     let cfg = MaddpgConfig {

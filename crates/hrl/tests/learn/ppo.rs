@@ -148,7 +148,7 @@ fn train_bandit(advantages: Advantages) -> f64 {
     let device = Backend::Flex.device();
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     let cfg = test_cfg(128, 4);
-    let actor = BernoulliActor::new(1, &[16], 5, &mut rng, &device);
+    let actor = BernoulliActor::new(1, &[16], 5, 0.0, &mut rng, &device);
     let critic = Critic::new(1, &[16], &mut rng, &device);
     let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test");
     let batch = 128;

@@ -279,7 +279,7 @@ impl Env {
         }
         let kl = kl_divergence(team_snr);
         let covert = kl <= d.kl_limit;
-        let covert_term = reward::covertness(covert, &s.reward);
+        let covert_term = reward::covertness(covert, team_snr / d.max_snr, &s.reward);
         for (n, auv) in self.auvs.iter_mut().enumerate() {
             if self.active[n] {
                 self.rewards[n] += covert_term;

@@ -196,6 +196,7 @@ impl Scenario {
         for (name, v) in [
             ("reward.covert_bonus", r.covert_bonus),
             ("reward.breach_penalty", r.breach_penalty),
+            ("reward.excess_penalty", r.excess_penalty),
             ("reward.progress_per_m", r.progress_per_m),
             ("reward.arrival_bonus", r.arrival_bonus),
             ("reward.upload_bonus", r.upload_bonus),

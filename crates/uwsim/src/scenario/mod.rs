@@ -331,6 +331,10 @@ pub struct Reward {
     pub covert_bonus: f64,
     /// Penalty for a slice in which the team's D exceeds 2ε² (the "penalty" side of w_c).
     pub breach_penalty: f64,
+    /// w_x: penalty per unit of ln(γ_team/γ*) above 0 in a breached slice, γ_team Eve's summed
+    /// SNR and γ* the covert bound (an addition: a flat penalty costs nothing more once the team
+    /// has breached, so every AUV may as well transmit louder; this prices each decibel over).
+    pub excess_penalty: f64,
     /// w_p: reward per metre of progress towards the sub-target, 1/m.
     pub progress_per_m: f64,
     /// w_b: one-off reward when the AUV first reaches its sub-target area.
@@ -358,6 +362,7 @@ impl Default for Reward {
         Self {
             covert_bonus: 0.0,
             breach_penalty: 2.0,
+            excess_penalty: 2.0,
             progress_per_m: 0.2,
             arrival_bonus: 5.0,
             upload_bonus: 5.0,

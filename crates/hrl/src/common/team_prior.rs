@@ -1,0 +1,118 @@
+//! The team prior (`train.high_prior`): what the central AUV's selection starts from. With the
+//! heuristic prior the selector sees the heuristic's team (`baseline::heuristic_selection`: every
+//! AUV that can afford the trip) as N extra 0/1 inputs, and each logit is offset by
+//! ±`train.high_prior_logit` towards that team, so that an untrained selector sends the
+//! heuristic's team and learns where to differ from it (see `docs/ALGORITHMS.md`).
+
+use serde::{Deserialize, Serialize};
+use uwsim::{Env, high_obs_dim};
+
+use crate::baseline;
+
+/// What the central AUV's logits are offset towards.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TeamPrior {
+    /// Nothing: the logits are the network's alone (the paper's formulation).
+    #[default]
+    None,
+    /// The heuristic's team, as inputs and as a logit offset.
+    Heuristic,
+}
+
+impl TeamPrior {
+    /// Width of the selector's input for `n` AUVs: the high-level observation, plus N prior
+    /// choices with the heuristic prior.
+    pub fn actor_obs_dim(self, n: usize) -> usize {
+        match self {
+            Self::None => high_obs_dim(n),
+            Self::Heuristic => high_obs_dim(n) + n,
+        }
+    }
+
+    /// Appends the selector's input in `env` to `out`: its high-level observation, then (with
+    /// the heuristic prior) 1 for each AUV of the heuristic's team and 0 for the others.
+    pub fn actor_obs(self, env: &Env, out: &mut Vec<f32>) {
+        out.extend_from_slice(env.high_observation());
+        if self == Self::Heuristic {
+            let team = baseline::heuristic_selection(env);
+            out.extend(team.iter().map(|&b| if b { 1.0f32 } else { 0.0 }));
+        }
+    }
+
+    /// The logit offset of the selector's network: 0 without a prior.
+    pub fn logit_offset(self, logit: f64) -> f64 {
+        match self {
+            Self::None => 0.0,
+            Self::Heuristic => logit,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::config::TrainConfig;
+    use crate::hmappo::Hmappo;
+    use crate::maddpg::Maddpg;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+    use uwsim::{AuvAction, Scenario};
+
+    /// The heuristic's team at the start of every slot of one heuristic episode.
+    fn heuristic_slots(env: &mut Env) -> Vec<(Env, Vec<bool>)> {
+        env.reset(4);
+        let mut acts = vec![AuvAction::default(); env.num_auvs()];
+        let mut out = Vec::new();
+        while !env.episode_done() {
+            let team = baseline::heuristic_selection(env);
+            out.push((env.clone(), team.clone()));
+            env.begin_slot(&team).unwrap();
+            while env.in_slot() {
+                baseline::heuristic_actions(env, &mut acts);
+                env.step(&acts).unwrap();
+            }
+        }
+        out
+    }
+
+    // An untrained selector's logits are near zero, so with the prior its greedy team is the
+    // heuristic's, in every slot, also when the heuristic leaves AUVs out.
+    #[test]
+    fn untrained_learners_with_the_prior_send_the_heuristic_team() {
+        let mut env = Env::new(Scenario::default()).unwrap();
+        let slots = heuristic_slots(&mut env);
+        assert!(
+            slots.iter().any(|(_, t)| t.iter().any(|&b| !b)),
+            "some slot must leave an AUV out for the test to tell"
+        );
+        let cfg = TrainConfig::default();
+        assert_eq!(cfg.high_prior, TeamPrior::Heuristic);
+        let hmappo = Hmappo::new(env.scenario(), &cfg);
+        let maddpg = Maddpg::new(env.scenario(), &cfg);
+        let mut rng = ChaCha8Rng::seed_from_u64(0);
+        for (state, team) in &slots {
+            let obs = hmappo.selector_obs([state]);
+            assert_eq!(obs.len(), cfg.high_prior.actor_obs_dim(state.num_auvs()));
+            let picks = hmappo.select(&obs, 1, &mut rng, true).unwrap();
+            assert_eq!(&picks[0].0, team);
+            let views = maddpg.slot_views(state);
+            assert_eq!(&maddpg.teams(&views, 1, None).unwrap()[0].0, team);
+        }
+    }
+
+    #[test]
+    fn without_the_prior_the_input_is_the_observation() {
+        let mut env = Env::new(Scenario::default()).unwrap();
+        env.reset(1);
+        let mut out = Vec::new();
+        TeamPrior::None.actor_obs(&env, &mut out);
+        assert_eq!(out, env.high_observation());
+        assert_eq!(TeamPrior::None.logit_offset(2.0), 0.0);
+        out.clear();
+        TeamPrior::Heuristic.actor_obs(&env, &mut out);
+        let team = baseline::heuristic_selection(&env);
+        let bits: Vec<f32> = team.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
+        assert_eq!(&out[high_obs_dim(env.num_auvs())..], &bits[..]);
+    }
+}
