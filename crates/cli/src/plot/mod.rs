@@ -46,12 +46,18 @@ pub fn method_colour(name: &str) -> RGBColor {
     }
 }
 
-/// An axis label: three decimals, or scientific notation below 0.01 (η is of order 1e-3).
-pub fn axis_number(y: &f64) -> String {
-    if y.abs() >= 0.01 || *y == 0.0 {
-        format!("{y:.3}")
-    } else {
-        format!("{y:.1e}")
+/// The label formatter of an axis over `lo..hi`: scientific notation below 0.01 (η is of order
+/// 1e-3), otherwise as many decimals as a tick spacing of a tenth of the range needs, at least
+/// three (so that a covertness axis from 0.998 to 1 reads 0.9985, 0.9990, …).
+pub fn axis_number(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+    let step = ((hi - lo) / 10.0).abs().max(1e-12);
+    let decimals = (-step.log10()).ceil().clamp(3.0, 8.0) as usize;
+    move |y: &f64| {
+        if y.abs() >= 0.01 || *y == 0.0 {
+            format!("{y:.decimals$}")
+        } else {
+            format!("{y:.1e}")
+        }
     }
 }
 
@@ -117,6 +123,22 @@ pub fn both_with(
 
 #[cfg(test)]
 mod tests {
+    use super::axis_number;
+
+    #[test]
+    fn axis_labels_have_the_decimals_their_range_needs() {
+        let wide = axis_number(0.0, 1.0);
+        assert_eq!(
+            (wide(&0.5), wide(&0.0025)),
+            ("0.500".into(), "2.5e-3".into())
+        );
+        let narrow = axis_number(0.998, 1.0);
+        assert_eq!(
+            (narrow(&0.9985), narrow(&1.0)),
+            ("0.9985".into(), "1.0000".into())
+        );
+    }
+
     use super::*;
 
     #[test]

@@ -62,7 +62,7 @@ where
         .x_labels(4)
         .y_desc(y_desc)
         .x_label_formatter(&|x| format!("{x}"))
-        .y_label_formatter(&axis_number)
+        .y_label_formatter(&axis_number(y_lo, y_hi))
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
         .draw()

@@ -96,7 +96,7 @@ where
         .x_labels(k_max as usize + 1)
         .x_label_formatter(&|x| format!("{x:.0}"))
         .y_desc(y_desc)
-        .y_label_formatter(&axis_number)
+        .y_label_formatter(&axis_number(y_lo, y_hi))
         .label_style((FAMILY, 15))
         .axis_desc_style((FAMILY, 17))
         .draw()
