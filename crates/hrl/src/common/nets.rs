@@ -185,13 +185,18 @@ impl BernoulliActor {
         if self.prior_logit == 0.0 {
             return (residual.clone(), residual);
         }
-        let [batch, dim] = obs.dims();
-        let choices = residual.dims()[1];
-        let prior = obs.slice([0..batch, dim - choices..dim]);
-        let g = self.prior_logit;
-        let logits = residual.clone() + prior.mul_scalar(2.0 * g).sub_scalar(g);
+        let logits = offset_towards_prior(residual.clone(), obs, self.prior_logit);
         (residual, logits)
     }
+}
+
+/// `z` (`[batch, choices]`) offset by ±`g` towards the prior's choices, which are the last
+/// `choices` columns of `obs` (0/1): `z + g·(2·prior − 1)`. The team prior of both learners.
+pub fn offset_towards_prior(z: Tensor<2>, obs: Tensor<2>, g: f64) -> Tensor<2> {
+    let [batch, dim] = obs.dims();
+    let choices = z.dims()[1];
+    let prior = obs.slice([0..batch, dim - choices..dim]);
+    z + prior.mul_scalar(2.0 * g).sub_scalar(g)
 }
 
 /// A state-value network, `[batch, input] → [batch]`.

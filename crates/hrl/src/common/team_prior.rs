@@ -34,9 +34,16 @@ impl TeamPrior {
     /// the heuristic prior) 1 for each AUV of the heuristic's team and 0 for the others.
     pub fn actor_obs(self, env: &Env, out: &mut Vec<f32>) {
         out.extend_from_slice(env.high_observation());
-        if self == Self::Heuristic {
-            let team = baseline::heuristic_selection(env);
-            out.extend(team.iter().map(|&b| if b { 1.0f32 } else { 0.0 }));
+        if let Some(team) = self.team(env) {
+            out.extend(team.iter().map(|&b| f32::from(u8::from(b))));
+        }
+    }
+
+    /// The prior's team in `env` (`None` without a prior).
+    pub fn team(self, env: &Env) -> Option<Vec<bool>> {
+        match self {
+            Self::None => None,
+            Self::Heuristic => Some(baseline::heuristic_selection(env)),
         }
     }
 

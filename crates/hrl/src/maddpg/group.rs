@@ -15,7 +15,7 @@ use rand::Rng;
 
 use crate::error::Result;
 use crate::grad::Faults;
-use crate::nets::{Mlp, POLICY_HEAD_GAIN, VALUE_HEAD_GAIN};
+use crate::nets::{Mlp, POLICY_HEAD_GAIN, VALUE_HEAD_GAIN, offset_towards_prior};
 use crate::stats::UpdateStats;
 use crate::tensor_io::read_f32;
 
@@ -130,9 +130,7 @@ impl AgentGroup {
         if g == 0.0 {
             return z;
         }
-        let [rows, dim] = obs.dims();
-        let prior = obs.slice([0..rows, dim - 1..dim]);
-        z + prior.mul_scalar(2.0 * g).sub_scalar(g)
+        offset_towards_prior(z, obs, g)
     }
 
     /// A policy's action from its pre-tanh output `z`: tanh, or for hard groups its sign with

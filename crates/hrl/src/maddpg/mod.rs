@@ -17,7 +17,6 @@ use rand_distr::StandardNormal;
 use uwsim::{Env, HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, Scenario};
 
 use crate::action::{ACTION_DIM, ActionMap, Actuator};
-use crate::baseline;
 use crate::config::TrainConfig;
 use crate::error::Result;
 use crate::seed::{Stream, derive};
@@ -98,16 +97,13 @@ impl Maddpg {
         let n = self.num_auvs;
         let high_obs = env.high_observation();
         let task = &high_obs[n * HIGH_OBS_PER_AUV..];
-        let prior = match self.team_prior {
-            TeamPrior::None => None,
-            TeamPrior::Heuristic => Some(baseline::heuristic_selection(env)),
-        };
+        let prior = self.team_prior.team(env);
         let mut out = Vec::with_capacity(n * self.slot_obs_dim());
         for i in 0..n {
             out.extend_from_slice(&high_obs[i * HIGH_OBS_PER_AUV..(i + 1) * HIGH_OBS_PER_AUV]);
             out.extend_from_slice(task);
             if let Some(team) = &prior {
-                out.push(if team[i] { 1.0 } else { 0.0 });
+                out.push(f32::from(u8::from(team[i])));
             }
         }
         out
