@@ -59,12 +59,18 @@ pub fn individual(events: &SliceEvents, w: &RewardConfig) -> f64 {
         - w.energy_price_per_kj * events.spent_j / 1000.0
 }
 
-/// High-level reward R_global = Δ1 ς + Δ2 T_task/scale + Δ3 avg(R), with avg(R) the mean
-/// low-level reward per agent-slice of the slot.
+/// High-level reward R_global = Δ1 ς + Δ2 T_task/scale + Δ3 avg(R) + Δη ς·scale/T_task, with
+/// avg(R) the mean low-level reward per agent-slice of the slot.
+///
+/// The first three terms are the paper's. The last (Δη, 0 by default) is an addition: the slot's
+/// efficiency η = ς/T_task counted per `scale`, so that the reward ranks teams as η does; a slot
+/// whose task took no time (nobody selected) adds nothing.
 pub fn high_level(coverage: f64, task_time_s: f64, mean_low_reward: f64, w: &RewardConfig) -> f64 {
+    let efficiency = crate::task::efficiency_per_s(coverage, task_time_s) * w.task_time_scale_s;
     w.coverage_weight * coverage
         + w.task_time_weight * task_time_s / w.task_time_scale_s
         + w.low_reward_weight * mean_low_reward
+        + w.efficiency_weight * efficiency
 }
 
 #[cfg(test)]
@@ -121,5 +127,12 @@ mod tests {
         let w = RewardConfig::default();
         // 10·0.3 − 1·60/100 + 1·0.2 = 2.6
         assert!((high_level(0.3, 60.0, 0.2, &w) - 2.6).abs() < 1e-12);
+        let with_efficiency = RewardConfig {
+            efficiency_weight: 4.0,
+            ..RewardConfig::default()
+        };
+        // 2.6 + 4·0.3·100/60 = 4.6; an empty slot (no time) adds no efficiency.
+        assert!((high_level(0.3, 60.0, 0.2, &with_efficiency) - 4.6).abs() < 1e-12);
+        assert!((high_level(0.0, 0.0, 0.0, &with_efficiency)).abs() < 1e-12);
     }
 }

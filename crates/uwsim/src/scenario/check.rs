@@ -205,6 +205,7 @@ impl Scenario {
             ("reward.coverage_weight", r.coverage_weight),
             ("reward.task_time_weight", r.task_time_weight),
             ("reward.low_reward_weight", r.low_reward_weight),
+            ("reward.efficiency_weight", r.efficiency_weight),
         ] {
             c.finite(name, v);
         }

@@ -355,6 +355,9 @@ pub struct Reward {
     pub task_time_scale_s: f64,
     /// Δ3: weight of the mean low-level reward per agent-slice in the high-level reward.
     pub low_reward_weight: f64,
+    /// Δη: weight of the slot's efficiency η = ς/T_task, counted per `task_time_scale_s`
+    /// (an addition, 0 by default: a term that ranks teams as η does).
+    pub efficiency_weight: f64,
 }
 
 impl Default for Reward {
@@ -372,6 +375,7 @@ impl Default for Reward {
             task_time_weight: -1.0,
             task_time_scale_s: 100.0,
             low_reward_weight: 1.0,
+            efficiency_weight: 0.0,
         }
     }
 }
