@@ -247,6 +247,43 @@ impl Batch {
         Ok(())
     }
 
+    /// The heuristic's decisions for the step each environment waits for
+    /// ([`uwsim::heuristic`]): where the central AUV is active, its team (K × N flags, written to
+    /// `selection`); where AUVs are, every AUV's action in raw units (K × N × 4, written to
+    /// `raw_actions`, the inverse of the map [`Batch::step`] applies). The rest is left false and
+    /// 0, as is everything of an environment whose episode is over.
+    pub fn heuristic(
+        &mut self,
+        selection: &mut [bool],
+        raw_actions: &mut [f32],
+    ) -> Result<(), String> {
+        let (k_envs, n) = (self.num_envs(), self.num_auvs());
+        if !self.started {
+            return Err("heuristic: reset first".to_owned());
+        }
+        check_len("selection", selection.len(), k_envs * n)?;
+        check_len("actions", raw_actions.len(), k_envs * n * ACTION_DIM)?;
+        selection.fill(false);
+        raw_actions.fill(0.0);
+        for (k, env) in self.envs.iter().enumerate() {
+            if env.episode_done() {
+                continue;
+            }
+            if !env.in_slot() {
+                let team = uwsim::heuristic::heuristic_selection(env);
+                selection[k * n..(k + 1) * n].copy_from_slice(&team);
+                continue;
+            }
+            uwsim::heuristic::heuristic_actions(env, &mut self.actions);
+            let rows = raw_actions[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM]
+                .chunks_exact_mut(ACTION_DIM);
+            for (row, act) in rows.zip(&self.actions) {
+                row.copy_from_slice(&self.map.raw(act));
+            }
+        }
+        Ok(())
+    }
+
     /// Refuses output arrays of the wrong sizes.
     fn check_out(&self, out: &Out<'_>) -> Result<(), String> {
         let (k, n) = (self.num_envs(), self.num_auvs());
@@ -418,6 +455,57 @@ mod tests {
         assert_eq!(r.b.seeds(), [12, 13]);
         let mut fresh = Env::new(Scenario::default()).unwrap();
         assert_eq!(r.o.high_obs[..36], *fresh.reset(12));
+    }
+
+    /// The heuristic played through the batch (its raw actions mapped back by `step`) flies the
+    /// episode the heuristic flies on a bare environment: the same teams, the same η.
+    #[test]
+    fn the_heuristic_plays_through_the_batch_as_on_a_bare_env() {
+        use uwsim::heuristic::{heuristic_actions, heuristic_selection};
+        let mut r = Rig::new(1, false);
+        r.reset(&[5]);
+        let (mut team, mut raw) = (vec![false; 5], vec![0.0f32; 20]);
+        let (mut teams, mut eta) = (Vec::new(), Vec::new());
+        while !r.b.envs()[0].episode_done() {
+            r.b.heuristic(&mut team, &mut raw).unwrap();
+            if r.b.envs()[0].in_slot() {
+                assert!(team.iter().all(|&g| !g), "no team while flying");
+            } else {
+                assert!(raw.iter().all(|&x| x == 0.0), "no flight while selecting");
+                teams.push(team.clone());
+            }
+            let out = r.step(&team, &raw).unwrap();
+            if out.slot_end[0] != SlotEnd::None as i8 {
+                assert_eq!(out.slot[4], 1.0, "covert in every slice");
+                eta.push(out.slot[2]);
+            }
+        }
+        let mut env = Env::new(Scenario::default()).unwrap();
+        env.reset(5);
+        let mut acts = vec![AuvAction::default(); 5];
+        let mut covered = 0;
+        for (slot, want) in teams.iter().enumerate() {
+            assert_eq!(&heuristic_selection(&env), want, "slot {slot}");
+            env.begin_slot(want).unwrap();
+            while env.in_slot() {
+                heuristic_actions(&env, &mut acts);
+                env.step(&acts).unwrap();
+            }
+            let direct = env.slot_outcome().unwrap().efficiency_per_s;
+            covered += usize::from(direct > 0.0);
+            assert!(
+                (eta[slot] - direct).abs() <= 1e-3 * direct,
+                "slot {slot}: η {} through the batch, {direct} on the env",
+                eta[slot]
+            );
+        }
+        assert_eq!(teams.len(), Scenario::default().episode.slots_per_episode);
+        assert!(
+            covered >= teams.len() / 2,
+            "only {covered} slots covered anything"
+        );
+        let e = r.b.heuristic(&mut team, &mut raw[..4]).unwrap_err();
+        assert!(e.contains("actions"), "{e}");
     }
 
     #[test]

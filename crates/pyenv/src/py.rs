@@ -121,6 +121,24 @@ impl Core {
         arrays.fill(|out| self.batch.step(selection, actions, out))?;
         PyTuple::new(py, arrays.into_items())
     }
+
+    /// The heuristic's decisions for the next step; returns (selection, actions) in the shapes
+    /// `step` takes (`Batch::heuristic` says which parts are filled).
+    fn heuristic<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
+        let (k, n) = (self.batch.num_envs(), self.batch.num_auvs());
+        let mut selection = vec![false; k * n];
+        let mut actions = vec![0.0f32; k * n * ACTION_DIM];
+        self.batch
+            .heuristic(&mut selection, &mut actions)
+            .map_err(value_error)?;
+        PyTuple::new(
+            py,
+            [
+                shaped(py, &selection, &[k, n])?,
+                shaped(py, &actions, &[k, n, ACTION_DIM])?,
+            ],
+        )
+    }
 }
 
 /// Fresh numpy arrays for one step's outputs, which the batch writes in place.

@@ -73,6 +73,40 @@ def test_a_slot_is_a_selection_step_then_slices():
     assert infos["central"]["slot"]["selected"] == 2.0
 
 
+def _slots(env, seed, policy):
+    """Plays one episode of `env` from `seed` with `policy(env)` giving every step's actions;
+    returns the slot outcomes."""
+    env.reset(seed=seed)
+    slots = []
+    while env.agents:
+        _, _, _, _, infos = env.step(policy(env))
+        if "slot" in infos["central"]:
+            slots.append(infos["central"]["slot"])
+    return slots
+
+
+def test_the_heuristic_plays_the_baseline_from_python():
+    env = hmappo_env.parallel_env()
+    env.reset(seed=7)
+    first = env.heuristic_actions()
+    assert set(first) == set(env.possible_agents)
+    assert first["central"].dtype == np.int8 and first["central"].any()
+    assert all(np.all(first[f"auv_{i}"] == 0.0) for i in range(5)), "no flight before a team"
+    slots = _slots(env, 7, lambda e: e.heuristic_actions())
+    assert len(slots) == 10
+    assert all(s["covert_fraction"] == 1.0 for s in slots)
+    eta = np.mean([s["efficiency_per_s"] for s in slots])
+    # The heuristic's teams hovering where they start cover nothing: the flight is what pays.
+    def hover(e):
+        acts = e.heuristic_actions()
+        return {a: (v if a == "central" else np.zeros(4, np.float32)) for a, v in acts.items()}
+
+    hovered = np.mean([s["efficiency_per_s"] for s in _slots(env, 7, hover)])
+    assert eta > 1e-3 and hovered < 0.2 * eta, (eta, hovered)
+    with pytest.raises(ValueError, match="reset"):
+        env.heuristic_actions()
+
+
 def test_an_empty_team_passes_the_slot():
     env = hmappo_env.parallel_env()
     env.reset(seed=2)

@@ -89,3 +89,16 @@ def test_bad_input_is_a_value_error():
         vec.step(np.ones((2, 5), bool), np.zeros((2, 5, 3), np.float32))
     with pytest.raises(ValueError, match="seed"):
         vec.reset(seed=-1)
+
+
+def test_the_heuristic_fills_what_the_next_step_reads():
+    env = hmappo_env.VecEnv(num_envs=3, seed=4)
+    env.reset()
+    selection, actions = env.heuristic()
+    assert selection.shape == (3, 5) and selection.dtype == np.bool_ and selection.any(axis=1).all()
+    assert actions.shape == (3, 5, 4) and actions.dtype == np.float32 and not actions.any()
+    step = env.step(selection, actions)
+    selection, actions = env.heuristic()
+    assert not selection.any()
+    flying = step.active[:, 1:]
+    assert np.abs(actions[flying]).sum() > 0.0 and np.all(np.abs(actions) <= 1.0 + 1e-6)

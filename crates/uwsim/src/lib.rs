@@ -21,6 +21,7 @@ pub mod current;
 pub mod energy;
 pub mod env;
 pub mod error;
+pub mod heuristic;
 pub mod kinematics;
 pub mod link;
 pub mod noise;

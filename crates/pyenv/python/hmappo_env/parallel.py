@@ -124,6 +124,18 @@ class HmappoParallelEnv(ParallelEnv):
             self.agents = []
         return obs, rew, terminations, truncations, infos
 
+    def heuristic_actions(self) -> dict:
+        """An action for every live agent, the heuristic's for the active ones (the team of
+        ``VecEnv.heuristic`` for ``"central"``, its raw flight and power for each AUV), zeros for
+        the others: ``env.step(env.heuristic_actions())`` plays the heuristic baseline."""
+        if not self.agents:
+            raise ValueError("heuristic_actions: the episode is over (reset first)")
+        selection, actions = self._core.heuristic()
+        out = {CENTRAL: selection[0].astype(np.int8)}
+        for i in range(self.num_auvs):
+            out[f"auv_{i}"] = actions[0, i]
+        return out
+
     def state(self) -> np.ndarray:
         """The AUVs' observations side by side (the centralized critic's input)."""
         return self._auv_obs.reshape(-1).copy()

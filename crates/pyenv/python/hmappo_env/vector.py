@@ -95,6 +95,16 @@ class VecEnv:
             raise ValueError(f"actions: expected shape {self._action_shape}, got {act.shape}")
         return VecStep(*self._core.step(np.ascontiguousarray(sel), np.ascontiguousarray(act)))
 
+    def heuristic(self) -> tuple[np.ndarray, np.ndarray]:
+        """The heuristic's decisions for the next step, as ``step`` takes them: ``selection``
+        bool [K, N], its team where the central AUV is active (every AUV whose battery covers the
+        trip to the area at 1.5 m/s), and ``actions`` float32 [K, N, 4], every AUV's action in
+        raw units where the AUVs are active (straight flight at 1.5 m/s over the ground, the
+        uploaders sharing 90 % of the covert budget at Eve); False and 0 elsewhere.
+        ``env.step(*env.heuristic())`` plays the heuristic baseline of ``hmappo eval``, and
+        a policy can learn a residual on it as the Rust learners do."""
+        return self._core.heuristic()
+
     @property
     def seeds(self) -> list[int]:
         """The seeds of the episodes running now, one per environment."""
