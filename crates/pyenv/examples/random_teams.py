@@ -1,4 +1,4 @@
-"""Random teams against the whole fleet, through the PettingZoo API, with a scripted AUV policy.
+"""Random teams against the whole fleet and the heuristic, through the PettingZoo API.
 
 Run from the repository's root after `pip install ./crates/pyenv`:
 
@@ -6,8 +6,10 @@ Run from the repository's root after `pip install ./crates/pyenv`:
 
 The AUVs fly straight at their sub-targets at 1.5 m/s over the ground (thrust compensates the
 observed current), whisper (P_min) while moving and scanning, and upload at a fixed raw power; the central AUV either sends a random team or everyone.
+The third row is the simulator's own heuristic (`env.heuristic_actions()`: its teams, the same
+flight, and uploads sharing the covert budget at Eve), the baseline of `hmappo eval`.
 Prints the mean cooperation efficiency eta = coverage / T_task per slot, the completion ratio and
-the covert fraction, over the same seeded episodes for both.
+the covert fraction, over the same seeded episodes for each.
 """
 
 import argparse
@@ -37,15 +39,24 @@ def auv_action(obs: np.ndarray, upload_power: float) -> np.ndarray:
     return np.array([power, *thrust], dtype=np.float32)
 
 
-def play(env, seed: int, choose_team, upload_power: float) -> list[dict]:
-    """One episode; returns the outcome of every slot."""
-    obs, infos = env.reset(seed=seed)
-    slots = []
-    while env.agents:
+def scripted(choose_team, upload_power: float):
+    """The policy that sends `choose_team()` and flies every AUV by `auv_action`."""
+
+    def policy(env, obs) -> dict:
         actions = {"central": choose_team()}
         for agent in env.agents[1:]:
             actions[agent] = auv_action(obs[agent], upload_power)
-        obs, _, _, _, infos = env.step(actions)
+        return actions
+
+    return policy
+
+
+def play(env, seed: int, policy) -> list[dict]:
+    """One episode with `policy(env, obs)` giving each step's actions; returns every slot's outcome."""
+    obs, infos = env.reset(seed=seed)
+    slots = []
+    while env.agents:
+        obs, _, _, _, infos = env.step(policy(env, obs))
         if "slot" in infos["central"]:
             slots.append(infos["central"]["slot"])
     return slots
@@ -68,10 +79,14 @@ def main() -> None:
             team = (rng.random(n) < 0.5).astype(np.int8)
         return team
 
-    policies = {"random teams": random_team, "whole fleet": lambda: np.ones(n, dtype=np.int8)}
+    policies = {
+        "random teams": scripted(random_team, args.upload_power),
+        "whole fleet": scripted(lambda: np.ones(n, dtype=np.int8), args.upload_power),
+        "heuristic": lambda env, _obs: env.heuristic_actions(),
+    }
     print(f"{'central AUV':<14} {'eta (1/s)':>10} {'completion':>11} {'covert':>7} {'team':>5}")
-    for name, choose in policies.items():
-        slots = [s for e in range(args.episodes) for s in play(env, args.seed + e, choose, args.upload_power)]
+    for name, policy in policies.items():
+        slots = [s for e in range(args.episodes) for s in play(env, args.seed + e, policy)]
         mean = {k: np.mean([s[k] for s in slots]) for k in ("efficiency_per_s", "completion_ratio", "covert_fraction", "selected")}
         print(
             f"{name:<14} {mean['efficiency_per_s']:>10.3e} {mean['completion_ratio']:>11.3f} "
