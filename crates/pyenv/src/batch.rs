@@ -249,9 +249,9 @@ impl Batch {
 
     /// The heuristic's decisions for the step each environment waits for
     /// ([`uwsim::heuristic`]): where the central AUV is active, its team (K × N flags, written to
-    /// `selection`); where AUVs are, every AUV's action in raw units (K × N × 4, written to
-    /// `raw_actions`, the inverse of the map [`Batch::step`] applies). The rest is left false and
-    /// 0, as is everything of an environment whose episode is over.
+    /// `selection`); where AUVs are, each selected AUV's action in raw units (K × N × 4, written
+    /// to `raw_actions`, the inverse of the map [`Batch::step`] applies). The rest is left false
+    /// and 0, as is everything of an environment whose episode is over.
     pub fn heuristic(
         &mut self,
         selection: &mut [bool],
@@ -277,8 +277,8 @@ impl Batch {
             uwsim::heuristic::heuristic_actions(env, &mut self.actions);
             let rows = raw_actions[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM]
                 .chunks_exact_mut(ACTION_DIM);
-            for (row, act) in rows.zip(&self.actions) {
-                row.copy_from_slice(&self.map.raw(act));
+            for (i, row) in rows.enumerate().filter(|&(i, _)| env.selection()[i]) {
+                row.copy_from_slice(&self.map.raw(&self.actions[i]));
             }
         }
         Ok(())
@@ -470,6 +470,12 @@ mod tests {
             r.b.heuristic(&mut team, &mut raw).unwrap();
             if r.b.envs()[0].in_slot() {
                 assert!(team.iter().all(|&g| !g), "no team while flying");
+                let selected = r.b.envs()[0].selection();
+                let idle = raw.chunks_exact(ACTION_DIM).zip(selected);
+                assert!(
+                    idle.filter(|(_, s)| !**s)
+                        .all(|(a, _)| a == [0.0; ACTION_DIM])
+                );
             } else {
                 assert!(raw.iter().all(|&x| x == 0.0), "no flight while selecting");
                 teams.push(team.clone());

@@ -101,4 +101,5 @@ def test_the_heuristic_fills_what_the_next_step_reads():
     selection, actions = env.heuristic()
     assert not selection.any()
     flying = step.active[:, 1:]
-    assert np.abs(actions[flying]).sum() > 0.0 and np.all(np.abs(actions) <= 1.0 + 1e-6)
+    assert np.abs(actions[flying]).sum() > 0.0 and not actions[~flying].any()
+    assert np.all(np.abs(actions) <= 1.0 + 1e-6)
