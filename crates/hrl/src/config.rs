@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::action::FlightPrior;
 use crate::backend::Backend;
+use crate::credit::HighCredit;
 use crate::team_prior::TeamPrior;
 use uwsim::validate::Checker;
 
@@ -77,6 +78,9 @@ pub struct TrainConfig {
     /// heuristic's team, which the selector sees and its logits are offset towards (see
     /// `docs/ALGORITHMS.md`).
     pub high_prior: TeamPrior,
+    /// How the central AUV's PPO credits its N choices: one advantage for the team (the
+    /// paper's) or one per AUV from a critic of the team (see `crate::credit`).
+    pub high_credit: HighCredit,
     /// The logit offset of the team prior (σ(2) ≈ 0.88: an untrained selector keeps each of the
     /// heuristic's choices with that probability).
     pub high_prior_logit: f64,
@@ -113,6 +117,7 @@ impl Default for TrainConfig {
             low_prior: FlightPrior::Heuristic,
             high_prior: TeamPrior::Heuristic,
             high_prior_logit: 2.0,
+            high_credit: HighCredit::Team,
             log_std_init: -2.5,
             power_log_std_init: -1.0,
             checkpoint_every: 100,
@@ -191,6 +196,17 @@ impl TrainConfig {
         c.within("power_log_std_init", self.power_log_std_init, -10.0, 2.0);
         c.within("high_prior_logit", self.high_prior_logit, 0.0, 20.0);
         c.count_at_least("checkpoint_every", self.checkpoint_every, 1);
+        if self.high_credit == HighCredit::PerAuv && self.high_update_slots > 0 {
+            c.fail(
+                "high_credit",
+                format!(
+                    "per_auv needs high_update_slots = 0 (its critic values a state with the team \
+                     dispatched, so a slot cut before its team is chosen cannot bootstrap), got \
+                     high_update_slots = {}",
+                    self.high_update_slots
+                ),
+            );
+        }
         check_ppo(c, "high", &self.high);
         check_ppo(c, "low", &self.low);
     }
@@ -235,5 +251,12 @@ mod tests {
             e.contains("num_envs") && e.contains("episodes"),
             "all at once: {e}"
         );
+        let c = TrainConfig {
+            high_credit: HighCredit::PerAuv,
+            high_update_slots: 16,
+            ..TrainConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("high_credit"), "{e}");
     }
 }

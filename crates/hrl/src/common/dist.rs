@@ -13,11 +13,23 @@ const HALF_LN_2PI: f64 = 0.918_938_533_204_672_7;
 /// Log-density of `actions` under N(mean, diag(exp(log_std))²), summed over dimensions:
 /// Σ_i [−½((a_i − μ_i)/σ_i)² − ln σ_i − ½ ln 2π]. Shapes `[B, A]`, `[B, A]`, `[A]` → `[B]`.
 pub fn gaussian_log_prob(mean: Tensor<2>, log_std: Tensor<1>, actions: Tensor<2>) -> Tensor<1> {
-    let [batch, dim] = mean.dims();
+    let batch = mean.dims()[0];
+    gaussian_dim_log_probs(mean, log_std, actions)
+        .sum_dim(1)
+        .reshape([batch])
+}
+
+/// Log-density of each dimension of `actions`, −½((a_i − μ_i)/σ_i)² − ln σ_i − ½ ln 2π, not
+/// summed: `[B, A]`.
+pub fn gaussian_dim_log_probs(
+    mean: Tensor<2>,
+    log_std: Tensor<1>,
+    actions: Tensor<2>,
+) -> Tensor<2> {
+    let dim = mean.dims()[1];
     let log_std = log_std.reshape([1, dim]);
     let z = (actions - mean) * log_std.clone().neg().exp();
-    let per_dim = z.square().mul_scalar(-0.5) - log_std - HALF_LN_2PI;
-    per_dim.sum_dim(1).reshape([batch])
+    z.square().mul_scalar(-0.5) - log_std - HALF_LN_2PI
 }
 
 /// Entropy of the diagonal Gaussian, Σ_i (ln σ_i + ½ ln 2πe), the same for every row: `[1]`.
@@ -30,10 +42,16 @@ pub fn gaussian_entropy(log_std: Tensor<1>) -> Tensor<1> {
 /// summed over choices: Σ a ln σ(l) + (1 − a) ln σ(−l). `[B, N]` → `[B]`.
 pub fn bernoulli_log_prob(logits: Tensor<2>, actions: Tensor<2>) -> Tensor<1> {
     let batch = logits.dims()[0];
+    bernoulli_choice_log_probs(logits, actions)
+        .sum_dim(1)
+        .reshape([batch])
+}
+
+/// Log-probability of each binary choice, a ln σ(l) + (1 − a) ln σ(−l), not summed: `[B, N]`.
+pub fn bernoulli_choice_log_probs(logits: Tensor<2>, actions: Tensor<2>) -> Tensor<2> {
     let on = log_sigmoid(logits.clone());
     let off = log_sigmoid(logits.neg());
-    let lp = actions.clone() * on + (actions.neg().add_scalar(1.0)) * off;
-    lp.sum_dim(1).reshape([batch])
+    actions.clone() * on + (actions.neg().add_scalar(1.0)) * off
 }
 
 /// Entropy of independent Bernoullis, summed over choices. `[B, N]` → `[B]`.
@@ -91,14 +109,17 @@ pub fn bernoulli_log_prob_cpu(logits: &[f32], bits: &[bool]) -> f64 {
     logits
         .iter()
         .zip(bits)
-        .map(|(&l, &b)| {
-            if b {
-                log_sigmoid_cpu(l as f64)
-            } else {
-                log_sigmoid_cpu(-(l as f64))
-            }
-        })
+        .map(|(&l, &b)| bernoulli_choice_log_prob_cpu(l, b))
         .sum()
+}
+
+/// Log-probability of one choice `bit` under a Bernoulli with `logit`: ln σ(±l).
+pub fn bernoulli_choice_log_prob_cpu(logit: f32, bit: bool) -> f64 {
+    if bit {
+        log_sigmoid_cpu(logit as f64)
+    } else {
+        log_sigmoid_cpu(-(logit as f64))
+    }
 }
 
 #[cfg(test)]

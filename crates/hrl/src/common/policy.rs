@@ -9,7 +9,8 @@ use crate::nets::{BernoulliActor, GaussianActor};
 
 /// What a policy network says about a minibatch's actions.
 pub struct Scores {
-    /// Log-probabilities `[B]` of the actions.
+    /// Log-probabilities of the actions: `[B]` of whole actions, or, when scored per choice,
+    /// `[B·A]` of each of the A dimensions (row-major: row b's dimension a at b·A + a).
     pub log_prob: Tensor<1>,
     /// The mean entropy over the rows where the mask is 1, `[1]`.
     pub entropy: Tensor<1>,
@@ -22,17 +23,38 @@ pub struct Scores {
 /// A policy network PPO can train: it scores given actions.
 pub trait PolicyNet: Module + Clone {
     /// The [`Scores`] of `actions` given `obs`; `mask` marks the real rows and `active` is their
-    /// number.
-    fn score(&self, obs: Tensor<2>, actions: Tensor<2>, mask: Tensor<1>, active: f64) -> Scores;
+    /// number. `per_choice` scores each action dimension on its own (the dimensions are
+    /// independent under both distributions), for PPO with one advantage per dimension.
+    fn score(
+        &self,
+        obs: Tensor<2>,
+        actions: Tensor<2>,
+        mask: Tensor<1>,
+        active: f64,
+        per_choice: bool,
+    ) -> Scores;
 }
 
 impl PolicyNet for GaussianActor {
-    fn score(&self, obs: Tensor<2>, actions: Tensor<2>, mask: Tensor<1>, active: f64) -> Scores {
+    fn score(
+        &self,
+        obs: Tensor<2>,
+        actions: Tensor<2>,
+        mask: Tensor<1>,
+        active: f64,
+        per_choice: bool,
+    ) -> Scores {
         let log_std = self.log_std.val();
         let mean = self.mean(obs);
         let mean_square = masked_square(mean.clone(), mask, active);
+        let log_prob = if per_choice {
+            let [batch, dim] = mean.dims();
+            dist::gaussian_dim_log_probs(mean, log_std.clone(), actions).reshape([batch * dim])
+        } else {
+            dist::gaussian_log_prob(mean, log_std.clone(), actions)
+        };
         Scores {
-            log_prob: dist::gaussian_log_prob(mean, log_std.clone(), actions),
+            log_prob,
             entropy: dist::gaussian_entropy(log_std),
             mean_square: Some(mean_square),
         }
@@ -40,9 +62,21 @@ impl PolicyNet for GaussianActor {
 }
 
 impl PolicyNet for BernoulliActor {
-    fn score(&self, obs: Tensor<2>, actions: Tensor<2>, mask: Tensor<1>, active: f64) -> Scores {
+    fn score(
+        &self,
+        obs: Tensor<2>,
+        actions: Tensor<2>,
+        mask: Tensor<1>,
+        active: f64,
+        per_choice: bool,
+    ) -> Scores {
         let (residual, logits) = self.residual_and_logits(obs);
-        let log_prob = dist::bernoulli_log_prob(logits.clone(), actions);
+        let log_prob = if per_choice {
+            let [batch, n] = logits.dims();
+            dist::bernoulli_choice_log_probs(logits.clone(), actions).reshape([batch * n])
+        } else {
+            dist::bernoulli_log_prob(logits.clone(), actions)
+        };
         let entropy = (dist::bernoulli_entropy(logits) * mask.clone())
             .sum()
             .div_scalar(active);
@@ -85,7 +119,7 @@ mod tests {
         let actions = || Tensor::<2>::from_data(TensorData::new(vec![1.0f32; 4], [2, 2]), &device);
         let mask = || Tensor::<1>::from_data(TensorData::new(vec![1.0f32, 1.0], [2]), &device);
         let size = |a: &BernoulliActor| {
-            let s = a.score(obs(), actions(), mask(), 2.0);
+            let s = a.score(obs(), actions(), mask(), 2.0, false);
             s.mean_square
                 .unwrap()
                 .into_data()

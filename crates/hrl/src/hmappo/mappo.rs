@@ -6,7 +6,7 @@
 use burn::tensor::Device;
 use rand::Rng;
 
-use crate::buffer::{Row, TrajectoryBuffer};
+use crate::buffer::{Row, TrajectoryBuffer, Widths};
 use crate::error::Result;
 use crate::nets::{Critic, GaussianActor};
 use crate::ppo::{ActorCritic, PpoConfig};
@@ -94,12 +94,8 @@ impl Mappo {
 
     /// A trajectory buffer keyed by `env × agents + agent`.
     pub fn buffer(&self, envs: usize) -> TrajectoryBuffer {
-        TrajectoryBuffer::new(
-            envs * self.shape.agents,
-            self.actor_dim(),
-            self.critic_dim(),
-            self.shape.action_dim,
-        )
+        let widths = Widths::joint(self.actor_dim(), self.critic_dim(), self.shape.action_dim);
+        TrajectoryBuffer::new(envs * self.shape.agents, widths)
     }
 
     /// Builds the actor and critic inputs of every row from `obs` (`envs × agents × obs_dim`).
@@ -164,7 +160,7 @@ impl Mappo {
                 actor_obs: &self.actor_in[row * ad..(row + 1) * ad],
                 critic_obs: &self.critic_in[row * cd..(row + 1) * cd],
                 action: &out.actions[row * acd..(row + 1) * acd],
-                log_prob: out.log_probs[row],
+                log_prob: std::slice::from_ref(&out.log_probs[row]),
                 value: out.values[row],
             },
         );

@@ -11,11 +11,12 @@ pub mod mappo;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use uwsim::{Env, LOW_OBS_DIM, Scenario, StepResult, high_obs_dim};
+use uwsim::{Env, LOW_OBS_DIM, Scenario, StepResult};
 
 use crate::action::{ACTION_DIM, ActionMap, Actuator};
-use crate::buffer::{Row, TrajectoryBuffer};
+use crate::buffer::{Row, TrajectoryBuffer, Widths};
 use crate::config::TrainConfig;
+use crate::credit::{self, HighCredit};
 use crate::dist;
 use crate::error::Result;
 use crate::lockstep::{Lockstep, Round, episode_rows};
@@ -39,6 +40,8 @@ pub struct Hmappo {
     pub actuator: Actuator,
     /// What the selector's logits are offset towards.
     pub team_prior: TeamPrior,
+    /// How the selector's PPO credits its choices (what its critic sees).
+    pub credit: HighCredit,
     num_auvs: usize,
 }
 
@@ -48,11 +51,11 @@ impl Hmappo {
         let n = scenario.fleet.num_auvs;
         let device = cfg.backend.device();
         let mut rng = ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::Init, 0));
-        let hd = high_obs_dim(n);
         let offset = cfg.high_prior.logit_offset(cfg.high_prior_logit);
         let actor_dim = cfg.high_prior.actor_obs_dim(n);
         let actor = BernoulliActor::new(actor_dim, &cfg.actor_hidden, n, offset, &mut rng, &device);
-        let critic = Critic::new(hd, &cfg.critic_hidden, &mut rng, &device);
+        let critic_dim = cfg.high_credit.critic_dim(n);
+        let critic = Critic::new(critic_dim, &cfg.critic_hidden, &mut rng, &device);
         let high = ActorCritic::new(actor, critic, &cfg.high, device.clone(), "high");
         let shape = MappoShape {
             agents: n,
@@ -68,6 +71,7 @@ impl Hmappo {
             low,
             actuator: Actuator::new(ActionMap::new(scenario), cfg.low_prior),
             team_prior: cfg.high_prior,
+            credit: cfg.high_credit,
             num_auvs: n,
         }
     }
@@ -88,14 +92,15 @@ impl Hmappo {
 
     /// Selections for `envs` selector inputs ([`selector_obs`](Self::selector_obs)): sampled from `rng`, or the most likely
     /// subset when `greedy`. An empty draw falls back to the single most likely AUV; the
-    /// returned log-probability is that of the selection actually taken.
+    /// returned log-probabilities are those of each choice of the selection actually taken
+    /// (their sum is the team's).
     pub fn select(
         &self,
         selector_obs: &[f32],
         envs: usize,
         rng: &mut ChaCha8Rng,
         greedy: bool,
-    ) -> Result<Vec<(Vec<bool>, f64)>> {
+    ) -> Result<Vec<(Vec<bool>, Vec<f64>)>> {
         let n = self.num_auvs;
         let logits = self.high.logits(selector_obs, envs)?;
         Ok((0..envs)
@@ -111,11 +116,29 @@ impl Hmappo {
                     let best = (0..n).max_by(|&a, &b| l[a].total_cmp(&l[b])).unwrap_or(0);
                     bits[best] = true;
                 }
-                let lp = dist::bernoulli_log_prob_cpu(l, &bits);
+                let lp = l
+                    .iter()
+                    .zip(&bits)
+                    .map(|(&x, &b)| dist::bernoulli_choice_log_prob_cpu(x, b))
+                    .collect();
                 (bits, lp)
             })
             .collect())
     }
+}
+
+/// The central AUV's rows of a round: its trajectory buffer and, with per-AUV credit, the
+/// critic's values with each choice flipped (N per recorded slot, in the buffer's row order).
+struct HighRows {
+    buf: TrajectoryBuffer,
+    flipped: Vec<f64>,
+}
+
+/// The central AUV's critic inputs and values for one slot per environment.
+#[derive(Default)]
+struct CriticRows {
+    inputs: Vec<f32>,
+    values: Vec<f64>,
 }
 
 /// What one round's updates measured.
@@ -162,19 +185,27 @@ impl Trainer {
             mut rng,
         } = self.run.begin_round();
         let n = self.agent.num_auvs;
-        let hd = high_obs_dim(n);
-        let ad = self.agent.team_prior.actor_obs_dim(n);
-        let mut high_buf = TrajectoryBuffer::new(k_envs, ad, hd, n);
+        let credit = self.agent.credit;
+        let widths = Widths {
+            actor: self.agent.team_prior.actor_obs_dim(n),
+            critic: credit.critic_dim(n),
+            action: n,
+            credit: credit.credit_dim(n),
+        };
+        let mut high = HighRows {
+            buf: TrajectoryBuffer::new(k_envs, widths),
+            flipped: Vec::new(),
+        };
         let mut low_buf = self.agent.low.buffer(k_envs);
         let mut acc = vec![EpisodeAccumulator::default(); k_envs];
         let mut updates = RoundUpdates::default();
         let slots = self.run.scenario.episode.slots_per_episode;
         for slot in 0..slots {
-            self.select_teams(k_envs, &mut rng, &mut high_buf)?;
+            self.select_teams(k_envs, &mut rng, &mut high)?;
             self.run_slot(k_envs, &mut rng, &mut low_buf)?;
             for (k, env) in self.run.envs.iter().take(k_envs).enumerate() {
                 if let Some(o) = env.slot_outcome() {
-                    high_buf.reward(k, o.high_reward);
+                    high.buf.reward(k, o.high_reward);
                     acc[k].add(o);
                 }
             }
@@ -188,8 +219,8 @@ impl Trainer {
             low_buf.clear();
             let last = slot + 1 == slots;
             let period = self.run.cfg.high_update_slots;
-            if last || (period > 0 && high_buf.samples.len() >= period) {
-                self.update_high(k_envs, last, &mut high_buf, &mut rng, first, &mut updates)?;
+            if last || (period > 0 && high.buf.samples.len() >= period) {
+                self.update_high(k_envs, last, &mut high, &mut rng, first, &mut updates)?;
             }
         }
         self.run.episodes_done += k_envs;
@@ -199,16 +230,18 @@ impl Trainer {
     /// Trains the central AUV on the slots collected since its last update (every
     /// `high_update_slots` slots when set, and at the end of the episodes). Mid-episode, each
     /// environment's trajectory is cut and bootstraps from the value of its next slot's state;
-    /// after the last slot it is terminal.
+    /// after the last slot it is terminal. With per-AUV credit the GAE advantages are replaced
+    /// by the counterfactual ones (`crate::credit`) before the update.
     fn update_high(
         &mut self,
         k_envs: usize,
         episode_over: bool,
-        buf: &mut TrajectoryBuffer,
+        high: &mut HighRows,
         rng: &mut ChaCha8Rng,
         episode: usize,
         updates: &mut RoundUpdates,
     ) -> Result<()> {
+        let buf = &mut high.buf;
         let next = if episode_over {
             vec![0.0; k_envs]
         } else {
@@ -224,11 +257,25 @@ impl Trainer {
                 self.run.cfg.gae_lambda,
             );
         }
+        if self.agent.credit == HighCredit::PerAuv {
+            let s = &mut buf.samples;
+            let n = s.credit_dim;
+            for r in 0..s.len() {
+                let span = r * n..(r + 1) * n;
+                credit::counterfactual_advantages(
+                    s.value[r],
+                    &high.flipped[span.clone()],
+                    &s.log_prob[span.clone()],
+                    &mut s.advantage[span],
+                );
+            }
+        }
         let s = &buf.samples;
         updates
             .high
             .push(self.agent.high.train(s, &self.run.cfg.high, rng, episode)?);
         buf.clear();
+        high.flipped.clear();
         Ok(())
     }
 
@@ -247,29 +294,72 @@ impl Trainer {
         &mut self,
         k_envs: usize,
         rng: &mut ChaCha8Rng,
-        buf: &mut TrajectoryBuffer,
+        high: &mut HighRows,
     ) -> Result<()> {
         let obs = self.high_observations(k_envs);
-        let hd = obs.len() / k_envs;
         let actor_obs = self.agent.selector_obs(self.run.envs.iter().take(k_envs));
         let ad = actor_obs.len() / k_envs;
-        let values = self.agent.high.values(&obs, k_envs)?;
         let picks = self.agent.select(&actor_obs, k_envs, rng, false)?;
+        let teams: Vec<&[bool]> = picks.iter().map(|p| p.0.as_slice()).collect();
+        let critic = self.high_critic(&obs, &teams, &mut high.flipped)?;
+        let cd = critic.inputs.len() / k_envs;
         for (k, (bits, lp)) in picks.iter().enumerate() {
             let action: Vec<f32> = bits.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
-            buf.record(
+            let joint = [lp.iter().sum::<f64>()];
+            let log_prob = match self.agent.credit {
+                HighCredit::Team => &joint[..],
+                HighCredit::PerAuv => &lp[..],
+            };
+            high.buf.record(
                 k,
                 Row {
                     actor_obs: &actor_obs[k * ad..(k + 1) * ad],
-                    critic_obs: &obs[k * hd..(k + 1) * hd],
+                    critic_obs: &critic.inputs[k * cd..(k + 1) * cd],
                     action: &action,
-                    log_prob: *lp,
-                    value: values[k],
+                    log_prob,
+                    value: critic.values[k],
                 },
             );
             self.run.envs[k].begin_slot(bits)?;
         }
         Ok(())
+    }
+
+    /// The central AUV's critic on the slots about to begin, whose high-level observations are
+    /// `obs` and teams `teams`: its inputs and values per slot. With per-AUV credit the inputs
+    /// carry the team and the values are Q(s, G); the values with each choice flipped are
+    /// appended to `flipped` (N per slot).
+    fn high_critic(
+        &self,
+        obs: &[f32],
+        teams: &[&[bool]],
+        flipped: &mut Vec<f64>,
+    ) -> Result<CriticRows> {
+        let k_envs = teams.len();
+        if self.agent.credit == HighCredit::Team {
+            let values = self.agent.high.values(obs, k_envs)?;
+            return Ok(CriticRows {
+                inputs: obs.to_vec(),
+                values,
+            });
+        }
+        let n = self.agent.num_auvs;
+        let hd = obs.len() / k_envs;
+        let mut all = Vec::new();
+        for (k, team) in teams.iter().enumerate() {
+            credit::counterfactual_inputs(&obs[k * hd..(k + 1) * hd], team, &mut all);
+        }
+        let q = self.agent.high.values(&all, k_envs * (n + 1))?;
+        let cd = hd + n;
+        let mut rows = CriticRows::default();
+        for k in 0..k_envs {
+            let first = k * (n + 1);
+            rows.inputs
+                .extend_from_slice(&all[first * cd..(first + 1) * cd]);
+            rows.values.push(q[first]);
+            flipped.extend_from_slice(&q[first + 1..first + n + 1]);
+        }
+        Ok(rows)
     }
 
     /// Runs the slices of one slot in every environment until all slots ended, recording the
