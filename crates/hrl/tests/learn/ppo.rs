@@ -29,6 +29,15 @@ enum Advantages {
     Negated,
 }
 
+impl Advantages {
+    /// Hands `adv` to the learner as they are, or negated.
+    fn apply(self, adv: &mut [f64]) {
+        if self == Advantages::Negated {
+            adv.iter_mut().for_each(|a| *a = -*a);
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // (a) PPO with the Gaussian head: steer a point in the plane to a fixed target.
 
@@ -99,9 +108,7 @@ fn train_reach(advantages: Advantages) -> (f64, f64) {
         for (k, v) in last.into_iter().enumerate() {
             buf.finish(k, false, v, 0.95, 0.95);
         }
-        if advantages == Advantages::Negated {
-            buf.samples.advantage.iter_mut().for_each(|a| *a = -*a);
-        }
+        advantages.apply(&mut buf.samples.advantage);
         ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
     }
     (before, reach_eval(&ac))
@@ -178,12 +185,15 @@ fn train_bandit(advantages: Advantages) -> f64 {
             buf.reward(k, subset_reward(&bits));
             buf.finish(k, true, 0.0, 0.99, 0.95);
         }
-        if advantages == Advantages::Negated {
-            buf.samples.advantage.iter_mut().for_each(|a| *a = -*a);
-        }
+        advantages.apply(&mut buf.samples.advantage);
         ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
     }
-    let logits = ac.logits(&obs[..1], 1).unwrap();
+    best_subset_probability(&ac)
+}
+
+/// The probability that the trained selector picks [`BEST`].
+fn best_subset_probability(ac: &ActorCritic<BernoulliActor>) -> f64 {
+    let logits = ac.logits(&[1.0], 1).unwrap();
     logits
         .iter()
         .zip(BEST)
@@ -265,17 +275,10 @@ fn train_bandit_per_choice(advantages: Advantages) -> f64 {
                 &mut s.advantage[span],
             );
         }
-        if advantages == Advantages::Negated {
-            s.advantage.iter_mut().for_each(|a| *a = -*a);
-        }
+        advantages.apply(&mut s.advantage);
         ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
     }
-    let logits = ac.logits(&obs[..1], 1).unwrap();
-    logits
-        .iter()
-        .zip(BEST)
-        .map(|(&l, b)| dist::log_sigmoid_cpu(if b { l as f64 } else { -(l as f64) }).exp())
-        .product()
+    best_subset_probability(&ac)
 }
 
 #[test]
@@ -364,9 +367,7 @@ fn train_meet(advantages: Advantages) -> (f64, f64) {
         for (key, v) in last.into_iter().enumerate() {
             buf.finish(key, false, v, 0.95, 0.95);
         }
-        if advantages == Advantages::Negated {
-            buf.samples.advantage.iter_mut().for_each(|a| *a = -*a);
-        }
+        advantages.apply(&mut buf.samples.advantage);
         m.ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
     }
     (before, meet_eval(&mut m))
