@@ -209,6 +209,15 @@ impl TrainConfig {
         }
         check_ppo(c, "high", &self.high);
         check_ppo(c, "low", &self.low);
+        if let Some(w) = self.low.power_mean_reg {
+            c.non_negative("low.power_mean_reg", w);
+        }
+        if self.high.power_mean_reg.is_some() {
+            c.fail(
+                "high.power_mean_reg",
+                "the central AUV's choices have no transmit power; set it in [train.low]",
+            );
+        }
     }
 }
 
@@ -258,5 +267,13 @@ mod tests {
         };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("high_credit"), "{e}");
+        let mut c = TrainConfig::default();
+        c.low.power_mean_reg = Some(-1.0);
+        c.high.power_mean_reg = Some(1.0);
+        let e = c.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("low.power_mean_reg") && e.contains("high.power_mean_reg"),
+            "{e}"
+        );
     }
 }

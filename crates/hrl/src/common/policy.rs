@@ -18,6 +18,9 @@ pub struct Scores {
     /// network's squared logits (without the prior's offset), summed over the action's
     /// dimensions and averaged over the masked rows; `None` when not computed.
     pub mean_square: Option<Tensor<1>>,
+    /// The first action dimension's part of `mean_square` (the Gaussian's raw power), `[1]`;
+    /// `None` for the selector.
+    pub first_square: Option<Tensor<1>>,
 }
 
 /// A policy network PPO can train: it scores given actions.
@@ -46,9 +49,11 @@ impl PolicyNet for GaussianActor {
     ) -> Scores {
         let log_std = self.log_std.val();
         let mean = self.mean(obs);
+        let [batch, dim] = mean.dims();
+        let first = mean.clone().slice([0..batch, 0..1]);
+        let first_square = masked_square(first, mask.clone(), active);
         let mean_square = masked_square(mean.clone(), mask, active);
         let log_prob = if per_choice {
-            let [batch, dim] = mean.dims();
             dist::gaussian_dim_log_probs(mean, log_std.clone(), actions).reshape([batch * dim])
         } else {
             dist::gaussian_log_prob(mean, log_std.clone(), actions)
@@ -57,6 +62,7 @@ impl PolicyNet for GaussianActor {
             log_prob,
             entropy: dist::gaussian_entropy(log_std),
             mean_square: Some(mean_square),
+            first_square: Some(first_square),
         }
     }
 }
@@ -85,6 +91,7 @@ impl PolicyNet for BernoulliActor {
             log_prob,
             entropy,
             mean_square: Some(mean_square),
+            first_square: None,
         }
     }
 }

@@ -44,6 +44,13 @@ pub struct PpoConfig {
     /// logits (with the team prior, a residual on the heuristic's team). It pulls the policy back
     /// towards the prior where the reward does not push it away (see `docs/ALGORITHMS.md`).
     pub mean_reg: f64,
+    /// The AUVs' level only: the regularizer's weight on the raw power (the Gaussian's first
+    /// dimension) in place of `mean_reg`, which then weighs the thrust alone; absent:
+    /// `mean_reg` on every dimension. The learned powers pay for breaching under the training
+    /// noise, and a residual free to follow that lowers the evaluated (mean) power below the
+    /// heuristic's (see `docs/ALGORITHMS.md`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub power_mean_reg: Option<f64>,
     /// Largest global gradient norm of each network (10, as the official MAPPO code).
     pub max_grad_norm: f64,
     /// Passes over the batch per update.
@@ -64,6 +71,7 @@ impl Default for PpoConfig {
             entropy_coef: 0.01,
             value_coef: 1.0,
             mean_reg: 0.0,
+            power_mean_reg: None,
             max_grad_norm: 10.0,
             epochs: 5,
             minibatch: 512,
@@ -248,6 +256,9 @@ impl<P: PolicyNet> ActorCritic<P> {
             + critic.clone().mul_scalar(cfg.value_coef);
         if let Some(m) = scores.mean_square.filter(|_| cfg.mean_reg > 0.0) {
             total = total + m.mul_scalar(cfg.mean_reg);
+        }
+        if let (Some(w), Some(m)) = (cfg.power_mean_reg, scores.first_square) {
+            total = total + m.mul_scalar(w - cfg.mean_reg);
         }
         let ratio_d = ratio.detach();
         let kl = ((ratio_d.clone() - 1.0) - log_ratio.detach()) * choice_mask.clone();
@@ -583,6 +594,48 @@ mod tests {
         }
         let end = norm(&mut ac);
         assert!(end < 0.5 * start, "{start} -> {end}");
+    }
+
+    // `power_mean_reg` weighs the first dimension alone: with `mean_reg` 0 it pulls the first
+    // mean towards zero from where the advantage moved it; set equal to `mean_reg` it changes
+    // no bit of the update.
+    #[test]
+    fn the_power_regularizer_weighs_the_first_dimension() {
+        let obs = [0.3, -0.2, 0.5];
+        let mut ac = learner();
+        for _ in 0..30 {
+            let towards = one_row(&ac, 0.0, 1.0);
+            ac.update_minibatch(&towards, &actor_only(), 0).unwrap();
+        }
+        let first = |ac: &mut ActorCritic<GaussianActor>| {
+            ac.sync_inference();
+            ac.mean_action(&obs, 1).unwrap().0[0].powi(2)
+        };
+        let start = first(&mut ac);
+        assert!(start > 0.01, "the mean moved: {start}");
+        let (mut same, mut plain) = (ac.clone(), ac.clone());
+        let cfg = PpoConfig {
+            power_mean_reg: Some(1.0),
+            lr_actor: 1e-3,
+            ..actor_only()
+        };
+        for _ in 0..50 {
+            ac.update_minibatch(&one_row(&ac, 0.0, 0.0), &cfg, 0)
+                .unwrap();
+        }
+        let end = first(&mut ac);
+        assert!(end < 0.5 * start, "{start} -> {end}");
+        let with = |power_mean_reg| PpoConfig {
+            mean_reg: 1.0,
+            power_mean_reg,
+            ..cfg.clone()
+        };
+        same.update_minibatch(&one_row(&same, 0.0, 0.0), &with(Some(1.0)), 0)
+            .unwrap();
+        plain
+            .update_minibatch(&one_row(&plain, 0.0, 0.0), &with(None), 0)
+            .unwrap();
+        assert_eq!(params(&same.actor), params(&plain.actor));
     }
 
     // The norm over all tensors is brought down to the limit, every tensor scaled alike.
