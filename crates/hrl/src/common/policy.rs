@@ -23,43 +23,39 @@ pub struct Scores {
     pub first_square: Option<Tensor<1>>,
 }
 
+/// A minibatch to score: `obs` and `actions` row by row, `mask` marking the real rows (`active`
+/// of them). With `per_choice` each action dimension is scored on its own (the dimensions are
+/// independent under both distributions), for PPO with one advantage per dimension.
+pub struct ScoreBatch {
+    /// Policy inputs, `[B, obs]`.
+    pub obs: Tensor<2>,
+    /// Raw actions as sampled, `[B, A]`.
+    pub actions: Tensor<2>,
+    /// 1 for real rows, 0 for padding, `[B]`.
+    pub mask: Tensor<1>,
+    /// The number of real rows.
+    pub active: f64,
+    /// Log-probabilities per action dimension instead of per action.
+    pub per_choice: bool,
+}
+
 /// A policy network PPO can train: it scores given actions.
 pub trait PolicyNet: Module + Clone {
-    /// The [`Scores`] of `actions` given `obs`; `mask` marks the real rows and `active` is their
-    /// number. `per_choice` scores each action dimension on its own (the dimensions are
-    /// independent under both distributions), for PPO with one advantage per dimension.
-    fn score(
-        &self,
-        obs: Tensor<2>,
-        actions: Tensor<2>,
-        mask: Tensor<1>,
-        active: f64,
-        per_choice: bool,
-    ) -> Scores;
+    /// The [`Scores`] of the batch's actions given its inputs.
+    fn score(&self, batch: ScoreBatch) -> Scores;
 }
 
 impl PolicyNet for GaussianActor {
-    fn score(
-        &self,
-        obs: Tensor<2>,
-        actions: Tensor<2>,
-        mask: Tensor<1>,
-        active: f64,
-        per_choice: bool,
-    ) -> Scores {
+    fn score(&self, b: ScoreBatch) -> Scores {
         let log_std = self.log_std.val();
-        let mean = self.mean(obs);
-        let [batch, dim] = mean.dims();
-        let first = mean.clone().slice([0..batch, 0..1]);
-        let first_square = masked_square(first, mask.clone(), active);
-        let mean_square = masked_square(mean.clone(), mask, active);
-        let log_prob = if per_choice {
-            dist::gaussian_dim_log_probs(mean, log_std.clone(), actions).reshape([batch * dim])
-        } else {
-            dist::gaussian_log_prob(mean, log_std.clone(), actions)
-        };
+        let mean = self.mean(b.obs);
+        let rows = mean.dims()[0];
+        let first = mean.clone().slice([0..rows, 0..1]);
+        let first_square = masked_square(first, b.mask.clone(), b.active);
+        let mean_square = masked_square(mean.clone(), b.mask, b.active);
+        let parts = dist::gaussian_dim_log_probs(mean, log_std.clone(), b.actions);
         Scores {
-            log_prob,
+            log_prob: joint_or_per_choice(parts, b.per_choice),
             entropy: dist::gaussian_entropy(log_std),
             mean_square: Some(mean_square),
             first_square: Some(first_square),
@@ -68,31 +64,29 @@ impl PolicyNet for GaussianActor {
 }
 
 impl PolicyNet for BernoulliActor {
-    fn score(
-        &self,
-        obs: Tensor<2>,
-        actions: Tensor<2>,
-        mask: Tensor<1>,
-        active: f64,
-        per_choice: bool,
-    ) -> Scores {
-        let (residual, logits) = self.residual_and_logits(obs);
-        let log_prob = if per_choice {
-            let [batch, n] = logits.dims();
-            dist::bernoulli_choice_log_probs(logits.clone(), actions).reshape([batch * n])
-        } else {
-            dist::bernoulli_log_prob(logits.clone(), actions)
-        };
-        let entropy = (dist::bernoulli_entropy(logits) * mask.clone())
+    fn score(&self, b: ScoreBatch) -> Scores {
+        let (residual, logits) = self.residual_and_logits(b.obs);
+        let parts = dist::bernoulli_choice_log_probs(logits.clone(), b.actions);
+        let entropy = (dist::bernoulli_entropy(logits) * b.mask.clone())
             .sum()
-            .div_scalar(active);
-        let mean_square = masked_square(residual, mask, active);
+            .div_scalar(b.active);
         Scores {
-            log_prob,
+            log_prob: joint_or_per_choice(parts, b.per_choice),
             entropy,
-            mean_square: Some(mean_square),
+            mean_square: Some(masked_square(residual, b.mask, b.active)),
             first_square: None,
         }
+    }
+}
+
+/// Per-dimension log-probabilities `[B, A]` as [`Scores::log_prob`] wants them: summed per row
+/// (`[B]`, the whole action's), or flattened row-major (`[B·A]`) when `per_choice`.
+fn joint_or_per_choice(parts: Tensor<2>, per_choice: bool) -> Tensor<1> {
+    let [rows, dims] = parts.dims();
+    if per_choice {
+        parts.reshape([rows * dims])
+    } else {
+        parts.sum_dim(1).reshape([rows])
     }
 }
 
@@ -126,7 +120,13 @@ mod tests {
         let actions = || Tensor::<2>::from_data(TensorData::new(vec![1.0f32; 4], [2, 2]), &device);
         let mask = || Tensor::<1>::from_data(TensorData::new(vec![1.0f32, 1.0], [2]), &device);
         let size = |a: &BernoulliActor| {
-            let s = a.score(obs(), actions(), mask(), 2.0, false);
+            let s = a.score(ScoreBatch {
+                obs: obs(),
+                actions: actions(),
+                mask: mask(),
+                active: 2.0,
+                per_choice: false,
+            });
             s.mean_square
                 .unwrap()
                 .into_data()

@@ -18,7 +18,7 @@ use crate::error::Result;
 use crate::grad::{Faults, clip_global_norm};
 use crate::minibatch::{Minibatch, fill_minibatch, normalize_advantages};
 use crate::nets::{BernoulliActor, Critic, GaussianActor};
-use crate::policy::PolicyNet;
+use crate::policy::{PolicyNet, ScoreBatch};
 use crate::stats::{UpdateStats, explained_variance};
 use crate::tensor_io::read_f32;
 use crate::valuenorm::ValueNorm;
@@ -225,13 +225,13 @@ impl<P: PolicyNet> ActorCritic<P> {
         } else {
             mask.clone()
         };
-        let scores = self.actor.score(
-            t2(&mb.actor_obs),
-            t2(&mb.actions),
-            mask.clone(),
+        let scores = self.actor.score(ScoreBatch {
+            obs: t2(&mb.actor_obs),
+            actions: t2(&mb.actions),
+            mask: mask.clone(),
             active,
             per_choice,
-        );
+        });
         let (log_prob, entropy) = (scores.log_prob, scores.entropy);
         let adv = tc(&mb.advantages);
         let log_ratio = log_prob - tc(&mb.old_log_prob);
