@@ -106,20 +106,22 @@ pub fn sample_bernoulli(logits: &[f32], rng: &mut impl Rng, out: &mut [bool]) {
 
 /// Log-probability of `bits` under independent Bernoullis with `logits`.
 pub fn bernoulli_log_prob_cpu(logits: &[f32], bits: &[bool]) -> f64 {
+    bernoulli_choice_log_probs_cpu(logits, bits).iter().sum()
+}
+
+/// Log-probability of each of `bits` under its Bernoulli with `logits`: ln σ(±l), not summed.
+pub fn bernoulli_choice_log_probs_cpu(logits: &[f32], bits: &[bool]) -> Vec<f64> {
     logits
         .iter()
         .zip(bits)
-        .map(|(&l, &b)| bernoulli_choice_log_prob_cpu(l, b))
-        .sum()
-}
-
-/// Log-probability of one choice `bit` under a Bernoulli with `logit`: ln σ(±l).
-pub fn bernoulli_choice_log_prob_cpu(logit: f32, bit: bool) -> f64 {
-    if bit {
-        log_sigmoid_cpu(logit as f64)
-    } else {
-        log_sigmoid_cpu(-(logit as f64))
-    }
+        .map(|(&l, &b)| {
+            if b {
+                log_sigmoid_cpu(l as f64)
+            } else {
+                log_sigmoid_cpu(-(l as f64))
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]

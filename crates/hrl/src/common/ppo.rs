@@ -493,9 +493,9 @@ mod tests {
             let critic = Critic::new(1, &[8], &mut rng, &device);
             let mut ac = ActorCritic::new(actor, critic, &actor_only(), device, "test");
             let before = ac.logits(&[1.0], 1).unwrap();
-            let lp: Vec<f32> = before
-                .iter()
-                .map(|&l| dist::bernoulli_choice_log_prob_cpu(l, true) as f32)
+            let lp: Vec<f32> = dist::bernoulli_choice_log_probs_cpu(&before, &[true, true])
+                .into_iter()
+                .map(|l| l as f32)
                 .collect();
             let old_log_prob = if credit_dim == 1 {
                 vec![lp.iter().sum()]

@@ -116,11 +116,7 @@ impl Hmappo {
                     let best = (0..n).max_by(|&a, &b| l[a].total_cmp(&l[b])).unwrap_or(0);
                     bits[best] = true;
                 }
-                let lp = l
-                    .iter()
-                    .zip(&bits)
-                    .map(|(&x, &b)| dist::bernoulli_choice_log_prob_cpu(x, b))
-                    .collect();
+                let lp = dist::bernoulli_choice_log_probs_cpu(l, &bits);
                 (bits, lp)
             })
             .collect())

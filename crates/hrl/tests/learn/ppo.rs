@@ -247,11 +247,7 @@ fn train_bandit_per_choice(advantages: Advantages) -> f64 {
         for (k, team) in teams.iter().enumerate() {
             let l = &logits[5 * k..5 * k + 5];
             let a: Vec<f32> = team.iter().map(|&b| b as u8 as f32).collect();
-            let lp: Vec<f64> = l
-                .iter()
-                .zip(team)
-                .map(|(&x, &b)| dist::bernoulli_choice_log_prob_cpu(x, b))
-                .collect();
+            let lp = dist::bernoulli_choice_log_probs_cpu(l, team);
             buf.record(
                 k,
                 Row {
