@@ -134,6 +134,7 @@ impl Default for TrainConfig {
                 epochs: 5,
                 entropy_coef: 0.0,
                 mean_reg: 1.0,
+                power_mean_reg: Some(10.0),
                 ..PpoConfig::default()
             },
             maddpg: MaddpgConfig::default(),

@@ -125,14 +125,14 @@ mod tests {
     #[test]
     fn high_level_terms_add_up() {
         let w = RewardConfig::default();
-        // 10·0.3 − 1·60/100 + 1·0.2 = 2.6
-        assert!((high_level(0.3, 60.0, 0.2, &w) - 2.6).abs() < 1e-12);
+        // 10·0.3 − 4·60/100 + 1·0.2 = 0.8
+        assert!((high_level(0.3, 60.0, 0.2, &w) - 0.8).abs() < 1e-12);
         let with_efficiency = RewardConfig {
             efficiency_weight: 4.0,
             ..RewardConfig::default()
         };
-        // 2.6 + 4·0.3·100/60 = 4.6; an empty slot (no time) adds no efficiency.
-        assert!((high_level(0.3, 60.0, 0.2, &with_efficiency) - 4.6).abs() < 1e-12);
+        // 0.8 + 4·0.3·100/60 = 2.8; an empty slot (no time) adds no efficiency.
+        assert!((high_level(0.3, 60.0, 0.2, &with_efficiency) - 2.8).abs() < 1e-12);
         assert!((high_level(0.0, 0.0, 0.0, &with_efficiency)).abs() < 1e-12);
     }
 }

@@ -372,7 +372,7 @@ impl Default for Reward {
             deficit_per_kj: 1.0,
             energy_price_per_kj: 0.3,
             coverage_weight: 10.0,
-            task_time_weight: -1.0,
+            task_time_weight: -4.0,
             task_time_scale_s: 100.0,
             low_reward_weight: 1.0,
             efficiency_weight: 0.0,
