@@ -46,9 +46,9 @@ pub struct PpoConfig {
     pub mean_reg: f64,
     /// The AUVs' level only: the regularizer's weight on the raw power (the Gaussian's first
     /// dimension) in place of `mean_reg`, which then weighs the thrust alone; absent:
-    /// `mean_reg` on every dimension. The learned powers pay for breaching under the training
-    /// noise, and a residual free to follow that lowers the evaluated (mean) power below the
-    /// heuristic's (see `docs/ALGORITHMS.md`).
+    /// `mean_reg` on every dimension. Measured: a free power residual uploads slower than the
+    /// heuristic and costs η; held at 10, it does not (see `docs/ALGORITHMS.md`, "The power's
+    /// residual").
     #[serde(skip_serializing_if = "Option::is_none")]
     pub power_mean_reg: Option<f64>,
     /// Largest global gradient norm of each network (10, as the official MAPPO code).
