@@ -70,7 +70,7 @@ impl Default for MaddpgConfig {
             noise_anneal_episodes: 1_500,
             slot_noise_scale: 3.0,
             max_grad_norm: 0.5,
-            action_reg: 10.0,
+            action_reg: 100.0,
         }
     }
 }
