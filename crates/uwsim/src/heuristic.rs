@@ -1,8 +1,9 @@
 //! The heuristic, a hand-written rule for both decisions of the task: the team (every AUV whose
-//! battery covers the trip to the target area at a cruising speed against the current), the flight (straight at the
-//! sub-target at that speed over the ground) and the powers (the uploaders share the covert
-//! budget at Eve). It is a baseline of the learners and the prior they learn residuals on, and
-//! the Python binding exposes it; `docs/ALGORITHMS.md` ("Baselines") describes it.
+//! battery covers the trip to the target area at a cruising speed against the current), the
+//! flight (straight at the sub-target at that speed over the ground) and the powers (the
+//! uploaders share the covert budget at Eve). It is a baseline of the learners and the prior
+//! they learn residuals on, and the Python binding exposes it; `docs/ALGORITHMS.md`
+//! ("Baselines") describes it.
 
 use nalgebra::Vector3;
 
