@@ -94,6 +94,11 @@ pub struct TrainConfig {
     /// as an update period: 16); 0 trains it once, after the episodes of each round. Measured
     /// on the paper scenario, 0 learns better (see `docs/ALGORITHMS.md`).
     pub high_update_slots: usize,
+    /// Where the learner's learning rates end (both PPO levels of H-MAPPO, or MADDPG's actors
+    /// and critics): they fall linearly from their configured values at episode 0 to this
+    /// fraction of them at the last of `episodes` (1: constant, as Table II gives them). A
+    /// resumed run continues the same schedule.
+    pub lr_end_fraction: f64,
     /// PPO of the central AUV; its minibatch is Table II's batch size (c), 16 slots.
     pub high: PpoConfig,
     /// MAPPO of the AUVs; its minibatch is Table II's batch size (AUV), 512 slices.
@@ -122,6 +127,7 @@ impl Default for TrainConfig {
             power_log_std_init: -1.0,
             checkpoint_every: 100,
             high_update_slots: 0,
+            lr_end_fraction: 0.0,
             high: PpoConfig {
                 minibatch: 16,
                 epochs: 5,
@@ -133,7 +139,7 @@ impl Default for TrainConfig {
                 minibatch: 512,
                 epochs: 5,
                 entropy_coef: 0.0,
-                mean_reg: 1.0,
+                mean_reg: 3.0,
                 power_mean_reg: Some(10.0),
                 ..PpoConfig::default()
             },
@@ -177,6 +183,14 @@ impl TrainConfig {
         }
     }
 
+    /// The factor on the learner's learning rates for an update at `episode`: 1 at episode
+    /// 0, falling linearly to `lr_end_fraction` at the last episode.
+    pub fn lr_scale(&self, episode: usize) -> f64 {
+        let last = self.episodes.saturating_sub(1).max(1) as f64;
+        let progress = (episode as f64 / last).min(1.0);
+        1.0 - (1.0 - self.lr_end_fraction) * progress
+    }
+
     fn check(&self, c: &mut Checker) {
         c.count_at_least("episodes", self.episodes, 1);
         c.count_within("num_envs", self.num_envs, 1, 1024);
@@ -197,6 +211,7 @@ impl TrainConfig {
         c.within("power_log_std_init", self.power_log_std_init, -10.0, 2.0);
         c.within("high_prior_logit", self.high_prior_logit, 0.0, 20.0);
         c.count_at_least("checkpoint_every", self.checkpoint_every, 1);
+        c.within("lr_end_fraction", self.lr_end_fraction, 0.0, 1.0);
         if self.high_credit == HighCredit::PerAuv && self.high_update_slots > 0 {
             c.fail(
                 "high_credit",
@@ -242,6 +257,24 @@ mod tests {
     }
 
     #[test]
+    fn the_learning_rates_fall_linearly_to_the_end_fraction() {
+        let c = TrainConfig {
+            episodes: 101,
+            lr_end_fraction: 0.2,
+            ..TrainConfig::default()
+        };
+        let scales = [0, 50, 100, 200].map(|e| c.lr_scale(e));
+        for (got, want) in scales.iter().zip([1.0, 0.6, 0.2, 0.2]) {
+            assert!((got - want).abs() < 1e-12, "{scales:?}");
+        }
+        let constant = TrainConfig {
+            lr_end_fraction: 1.0,
+            ..TrainConfig::default()
+        };
+        assert_eq!(constant.lr_scale(1999), 1.0);
+    }
+
+    #[test]
     fn bad_fields_are_named() {
         let mut c = TrainConfig::default();
         c.low.lr_actor = f64::NAN;
@@ -268,6 +301,12 @@ mod tests {
         };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("high_credit"), "{e}");
+        let c = TrainConfig {
+            lr_end_fraction: 1.5,
+            ..TrainConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("lr_end_fraction"), "{e}");
         let mut c = TrainConfig::default();
         c.low.power_mean_reg = Some(-1.0);
         c.high.power_mean_reg = Some(1.0);

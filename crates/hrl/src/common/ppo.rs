@@ -80,6 +80,18 @@ impl Default for PpoConfig {
     }
 }
 
+impl PpoConfig {
+    /// This configuration with both learning rates multiplied by `scale` (the schedule of
+    /// `TrainConfig::lr_scale`).
+    pub fn with_lr_scale(&self, scale: f64) -> Self {
+        Self {
+            lr_actor: self.lr_actor * scale,
+            lr_critic: self.lr_critic * scale,
+            ..self.clone()
+        }
+    }
+}
+
 /// The tensors of one minibatch's losses: those to minimize and the detached diagnostics.
 struct Losses {
     actor: Tensor<1>,

@@ -206,12 +206,10 @@ impl Trainer {
                 }
             }
             let s = &low_buf.samples;
-            updates.low.push(
-                self.agent
-                    .low
-                    .ac
-                    .train(s, &self.run.cfg.low, &mut rng, first)?,
-            );
+            let low_cfg = self.run.cfg.low.with_lr_scale(self.run.cfg.lr_scale(first));
+            updates
+                .low
+                .push(self.agent.low.ac.train(s, &low_cfg, &mut rng, first)?);
             low_buf.clear();
             let last = slot + 1 == slots;
             let period = self.run.cfg.high_update_slots;
@@ -267,9 +265,14 @@ impl Trainer {
             }
         }
         let s = &buf.samples;
+        let high_cfg = self
+            .run
+            .cfg
+            .high
+            .with_lr_scale(self.run.cfg.lr_scale(episode));
         updates
             .high
-            .push(self.agent.high.train(s, &self.run.cfg.high, rng, episode)?);
+            .push(self.agent.high.train(s, &high_cfg, rng, episode)?);
         buf.clear();
         high.flipped.clear();
         Ok(())

@@ -76,6 +76,16 @@ impl Default for MaddpgConfig {
 }
 
 impl MaddpgConfig {
+    /// This configuration with the actors' and critics' step sizes multiplied by `scale` (the
+    /// schedule of `TrainConfig::lr_scale`).
+    pub fn with_lr_scale(&self, scale: f64) -> Self {
+        Self {
+            lr_actor: self.lr_actor * scale,
+            lr_critic: self.lr_critic * scale,
+            ..self.clone()
+        }
+    }
+
     /// The exploration noise's standard deviation during `episode`.
     pub fn noise_std(&self, episode: usize) -> f64 {
         let progress = if self.noise_anneal_episodes == 0 {

@@ -152,7 +152,11 @@ impl MaddpgTrainer {
         slot_stats: &mut Vec<UpdateStats>,
         slice_stats: &mut Vec<UpdateStats>,
     ) -> Result<()> {
-        let m = &self.run.cfg.maddpg;
+        let m = &self
+            .run
+            .cfg
+            .maddpg
+            .with_lr_scale(self.run.cfg.lr_scale(episode));
         if self.slice_replay.len() >= m.warmup_slices.max(m.batch) {
             for _ in 0..m.updates_per_slot {
                 self.slice_replay.sample(m.batch, rng, batch);
