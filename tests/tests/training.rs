@@ -54,12 +54,40 @@ fn bits(stats: &[EpisodeStats]) -> Vec<u64> {
 fn run(algo: Algo, seed: u64) -> Vec<EpisodeStats> {
     let (s, mut c) = tiny(algo);
     c.seed = seed;
-    let mut t = new_learner(&s, &c).unwrap();
+    train_all(&s, &c)
+}
+
+/// Every round of a fresh run of `c`.
+fn train_all(s: &Scenario, c: &TrainConfig) -> Vec<EpisodeStats> {
+    let mut t = new_learner(s, c).unwrap();
     let mut all = Vec::new();
     while !t.finished() {
         all.extend(t.train_round().unwrap());
     }
     all
+}
+
+/// Both learners follow `train.lr_end_fraction`: the first round trains at the configured
+/// rates whatever the schedule, the second (from episode 2 of 4) at a third of them when they
+/// fall to 0.
+fn the_schedule_changes_only_the_later_rounds(algo: Algo) {
+    let (s, mut c) = tiny(algo);
+    c.lr_end_fraction = 1.0;
+    let constant = train_all(&s, &c);
+    c.lr_end_fraction = 0.0;
+    let falling = train_all(&s, &c);
+    assert_eq!(bits(&constant[..2]), bits(&falling[..2]));
+    assert_ne!(bits(&constant[2..]), bits(&falling[2..]));
+}
+
+#[test]
+fn hmappo_learning_rates_follow_the_schedule() {
+    the_schedule_changes_only_the_later_rounds(Algo::Hmappo);
+}
+
+#[test]
+fn maddpg_learning_rates_follow_the_schedule() {
+    the_schedule_changes_only_the_later_rounds(Algo::Maddpg);
 }
 
 fn same_seed_same_bits(algo: Algo) {
