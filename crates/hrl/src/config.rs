@@ -132,7 +132,6 @@ impl Default for TrainConfig {
                 minibatch: 16,
                 epochs: 5,
                 entropy_coef: 0.01,
-                mean_reg: 10.0,
                 ..PpoConfig::default()
             },
             low: PpoConfig {

@@ -124,15 +124,23 @@ mod tests {
 
     #[test]
     fn high_level_terms_add_up() {
-        let w = RewardConfig::default();
-        // 10·0.3 − 4·60/100 + 1·0.2 = 0.8
-        assert!((high_level(0.3, 60.0, 0.2, &w) - 0.8).abs() < 1e-12);
+        let linear = RewardConfig {
+            coverage_weight: 10.0,
+            task_time_weight: -4.0,
+            efficiency_weight: 0.0,
+            ..RewardConfig::default()
+        };
+        // The paper's linear form: 10·0.3 − 4·60/100 + 1·0.2 = 0.8.
+        assert!((high_level(0.3, 60.0, 0.2, &linear) - 0.8).abs() < 1e-12);
         let with_efficiency = RewardConfig {
             efficiency_weight: 4.0,
-            ..RewardConfig::default()
+            ..linear
         };
         // 0.8 + 4·0.3·100/60 = 2.8; an empty slot (no time) adds no efficiency.
         assert!((high_level(0.3, 60.0, 0.2, &with_efficiency) - 2.8).abs() < 1e-12);
         assert!((high_level(0.0, 0.0, 0.0, &with_efficiency)).abs() < 1e-12);
+        // The default: η's term alone with the mean low-level reward, 10·0.3·100/60 + 0.2 = 5.2.
+        let w = RewardConfig::default();
+        assert!((high_level(0.3, 60.0, 0.2, &w) - 5.2).abs() < 1e-12);
     }
 }

@@ -347,16 +347,19 @@ pub struct Reward {
     /// w_s: price per kJ spent, charged every slice (an addition; 0.45; 0 leaves energy
     /// unpriced until the battery is empty).
     pub energy_price_per_kj: f64,
-    /// Δ1: weight of the coverage ς in the high-level reward.
+    /// Δ1: weight of the coverage ς in the high-level reward (0 by default: η's term replaces
+    /// the paper's linear pair Δ1 ς + Δ2 T_task; docs/ALGORITHMS.md).
     pub coverage_weight: f64,
-    /// Δ2: weight of T_task in the high-level reward, per `task_time_scale_s` (negative).
+    /// Δ2: weight of T_task in the high-level reward, per `task_time_scale_s` (negative; 0 by
+    /// default, as Δ1).
     pub task_time_weight: f64,
     /// Time unit of the T_task term, s (100).
     pub task_time_scale_s: f64,
     /// Δ3: weight of the mean low-level reward per agent-slice in the high-level reward.
     pub low_reward_weight: f64,
     /// Δη: weight of the slot's efficiency η = ς/T_task, counted per `task_time_scale_s`
-    /// (an addition, 0 by default: a term that ranks teams as η does).
+    /// (an addition, 10 by default: a term that ranks teams as η does; 0 with Δ1 = 10 and
+    /// Δ2 = −4 gives the paper's linear R_global).
     pub efficiency_weight: f64,
 }
 
@@ -371,11 +374,11 @@ impl Default for Reward {
             upload_bonus: 5.0,
             deficit_per_kj: 1.0,
             energy_price_per_kj: 0.45,
-            coverage_weight: 10.0,
-            task_time_weight: -4.0,
+            coverage_weight: 0.0,
+            task_time_weight: 0.0,
             task_time_scale_s: 100.0,
             low_reward_weight: 1.0,
-            efficiency_weight: 0.0,
+            efficiency_weight: 10.0,
         }
     }
 }
