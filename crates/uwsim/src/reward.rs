@@ -62,9 +62,10 @@ pub fn individual(events: &SliceEvents, w: &RewardConfig) -> f64 {
 /// High-level reward R_global = Δ1 ς + Δ2 T_task/scale + Δ3 avg(R) + Δη ς·scale/T_task, with
 /// avg(R) the mean low-level reward per agent-slice of the slot.
 ///
-/// The first three terms are the paper's. The last (Δη, 0 by default) is an addition: the slot's
-/// efficiency η = ς/T_task counted per `scale`, so that the reward ranks teams as η does; a slot
-/// whose task took no time (nobody selected) adds nothing.
+/// The first three terms are the paper's. The last (Δη) is an addition: the slot's efficiency
+/// η = ς/T_task counted per `scale`, so that the reward ranks teams as η does; a slot whose task
+/// took no time (nobody selected) adds nothing. The default (`configs/paper.toml`'s) uses it in
+/// place of the first two (Δη = 10, Δ1 = Δ2 = 0).
 pub fn high_level(coverage: f64, task_time_s: f64, mean_low_reward: f64, w: &RewardConfig) -> f64 {
     let efficiency = crate::task::efficiency_per_s(coverage, task_time_s) * w.task_time_scale_s;
     w.coverage_weight * coverage
