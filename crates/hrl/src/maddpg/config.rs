@@ -30,7 +30,8 @@ pub struct MaddpgConfig {
     pub buffer_slots: usize,
     /// Slice transitions collected before the first gradient step.
     pub warmup_slices: usize,
-    /// Gradient steps of the slice-level learner after each slot (of all environments).
+    /// Gradient steps of the slice-level learner after each slot (of all environments): per
+    /// transition, the steps scale as this over `num_envs`.
     pub updates_per_slot: usize,
     /// Gradient steps of the slot-level learner after each slot.
     pub slot_updates_per_slot: usize,
@@ -63,8 +64,8 @@ impl Default for MaddpgConfig {
             buffer_slices: 50_000,
             buffer_slots: 5_000,
             warmup_slices: 20_000,
-            updates_per_slot: 2,
-            slot_updates_per_slot: 2,
+            updates_per_slot: 4,
+            slot_updates_per_slot: 4,
             noise_start: 0.1,
             noise_end: 0.02,
             noise_anneal_episodes: 1_500,
