@@ -8,13 +8,18 @@
         per run and level (high_reward, low_reward): the change of the 200-episode moving
         average over the last 400 episodes (its value at the end minus its value 400 episodes
         earlier), as a share of its rise since the first 200 episodes (its value at the end
-        minus that of episodes 0-199).
+        minus that of episodes 0-199). Also the check's noise floor: the spread of the
+        per-episode rewards over the last 400 episodes, and the probability that a learner
+        which no longer changed, with that spread, would pass the 10 % check (the normal
+        approximation of the difference of two independent 200-episode means); the last
+        line is the product over every check printed, the chance of passing them all.
 
 Only the standard library is used.
 """
 
 import csv
 import json
+import math
 import re
 import statistics
 import sys
@@ -54,8 +59,18 @@ def moving_average(xs, window):
     return [statistics.fmean(xs[i - window:i]) for i in range(window, len(xs) + 1)]
 
 
+def pass_probability_if_stopped(xs, rise, window, tail):
+    """P(|A - B| < 0.1 |rise|) for two independent means of `window` episodes with the spread
+    of the last `tail` episodes: the chance that a learner which no longer changed passes."""
+    spread = statistics.pstdev(xs[-tail:])
+    sd_diff = spread * math.sqrt(2.0 / window)
+    return spread, math.erf(0.1 * abs(rise) / (sd_diff * math.sqrt(2.0)))
+
+
 def convergence(runs, window=200, tail=400):
-    print("run level first_200 change_last_400 rise_since_first_200 share")
+    print("run level first_200 change_last_400 rise_since_first_200 share spread_last_400 "
+          "p_pass_if_stopped")
+    p_all = 1.0
     for run in runs:
         rows = list(csv.DictReader(open(Path(run) / "metrics.csv")))
         for level in ["high_reward", "low_reward"]:
@@ -64,7 +79,11 @@ def convergence(runs, window=200, tail=400):
             change = ma[-1] - ma[-1 - tail]
             rise = ma[-1] - ma[0]
             share = abs(change) / abs(rise) if rise != 0 else float("inf")
-            print(f"{run} {level} {ma[0]:.4g} {change:.4g} {rise:.4g} {share:.3f}")
+            spread, p_pass = pass_probability_if_stopped(xs, rise, window, tail)
+            p_all *= p_pass
+            print(f"{run} {level} {ma[0]:.4g} {change:.4g} {rise:.4g} {share:.3f} "
+                  f"{spread:.3f} {p_pass:.3f}")
+    print(f"all checks: p_pass_if_stopped {p_all:.3g}")
 
 
 if __name__ == "__main__":
