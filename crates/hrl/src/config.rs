@@ -113,7 +113,7 @@ impl Default for TrainConfig {
             algo: Algo::Hmappo,
             episodes: 2000,
             seed: 1,
-            num_envs: 16,
+            num_envs: 32,
             gamma: 0.99,
             gae_lambda: 0.95,
             backend: Backend::Flex,
