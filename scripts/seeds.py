@@ -64,6 +64,9 @@ def pass_probability_if_stopped(xs, rise, window, tail):
     of the last `tail` episodes: the chance that a learner which no longer changed passes."""
     spread = statistics.pstdev(xs[-tail:])
     sd_diff = spread * math.sqrt(2.0 / window)
+    if sd_diff == 0.0:
+        # Noiseless: a stopped learner changes by exactly 0, which passes unless nothing rose.
+        return spread, 1.0 if rise != 0 else 0.0
     return spread, math.erf(0.1 * abs(rise) / (sd_diff * math.sqrt(2.0)))
 
 
