@@ -59,9 +59,10 @@ def moving_average(xs, window):
     return [statistics.fmean(xs[i - window:i]) for i in range(window, len(xs) + 1)]
 
 
-def pass_probability_if_stopped(xs, rise, window, tail):
-    """P(|A - B| < 0.1 |rise|) for two independent means of `window` episodes with the spread
-    of the last `tail` episodes: the chance that a learner which no longer changed passes."""
+def noise_floor(xs, rise, window, tail):
+    """The check's noise floor: the spread of the last `tail` per-episode rewards, and
+    P(|A - B| < 0.1 |rise|) for two independent means of `window` episodes with that spread,
+    the chance that a learner which no longer changed passes."""
     spread = statistics.pstdev(xs[-tail:])
     sd_diff = spread * math.sqrt(2.0 / window)
     if sd_diff == 0.0:
@@ -82,7 +83,7 @@ def convergence(runs, window=200, tail=400):
             change = ma[-1] - ma[-1 - tail]
             rise = ma[-1] - ma[0]
             share = abs(change) / abs(rise) if rise != 0 else float("inf")
-            spread, p_pass = pass_probability_if_stopped(xs, rise, window, tail)
+            spread, p_pass = noise_floor(xs, rise, window, tail)
             p_all *= p_pass
             print(f"{run} {level} {ma[0]:.4g} {change:.4g} {rise:.4g} {share:.3f} "
                   f"{spread:.3f} {p_pass:.3f}")
