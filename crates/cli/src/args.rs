@@ -37,6 +37,27 @@ pub enum Command {
     Link(LinkArgs),
     /// Measure the environment and learner hot paths on this machine.
     Bench(BenchArgs),
+    /// Write docs/RESULTS.md and the README's headline table from the documents in
+    /// docs/results/ (run from the repository's root); --check only compares.
+    Results(ResultsArgs),
+}
+
+/// `hmappo results`.
+#[derive(Debug, Args)]
+pub struct ResultsArgs {
+    /// Folder of the documents (eval.json, sweep.csv, tradeoff.json files).
+    #[arg(long, value_name = "DIR", default_value = "docs/results")]
+    pub results: PathBuf,
+    /// The results page to write.
+    #[arg(long, value_name = "FILE", default_value = "docs/RESULTS.md")]
+    pub page: PathBuf,
+    /// The README whose headline table (between its two markers) is replaced.
+    #[arg(long, value_name = "FILE", default_value = "README.md")]
+    pub readme: PathBuf,
+    /// Write nothing; exit 1 when the page or the README's table differs from what would be
+    /// written.
+    #[arg(long)]
+    pub check: bool,
 }
 
 /// `hmappo bench`.
@@ -55,6 +76,10 @@ pub struct BenchArgs {
     /// Timed repetitions per measurement (the median is reported), after a warm-up.
     #[arg(long, value_name = "N", default_value_t = 7, value_parser = clap::value_parser!(u64).range(1..=1000))]
     pub repetitions: u64,
+    /// Also time checkpoint writes of both learners at the paper's sizes, and the share of
+    /// their checksums (writes about 130 MB at a time to the system's temporary folder).
+    #[arg(long)]
+    pub checkpoint: bool,
 }
 
 /// `hmappo sweep`.
@@ -110,6 +135,9 @@ pub struct SweepArgs {
     /// nothing.
     #[arg(long, value_name = "DIR", conflicts_with_all = ["config", "epsilon"])]
     pub collect: Option<PathBuf>,
+    /// Config overrides (--set KEY=VALUE).
+    #[command(flatten)]
+    pub overrides: Overrides,
 }
 
 /// A shard `I/N` of a sweep: the points whose index modulo N is I.
@@ -141,6 +169,16 @@ impl std::str::FromStr for Shard {
     }
 }
 
+/// `--set KEY=VALUE`, shared by every command that reads a config.
+#[derive(Debug, Clone, Default, Args)]
+pub struct Overrides {
+    /// Override one config field by its dotted TOML path, after the config file; repeatable,
+    /// applied in order. VALUE is a TOML value (0.02, true, [64, 64], "none") or a bare word.
+    /// E.g. --set scenario.covert.epsilon=0.02 --set train.num_envs=16
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+}
+
 /// `hmappo eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
@@ -167,6 +205,9 @@ pub struct EvalArgs {
     /// Print the eval document on stdout and nothing else there.
     #[arg(long)]
     pub json: bool,
+    /// Config overrides (--set KEY=VALUE).
+    #[command(flatten)]
+    pub overrides: Overrides,
 }
 
 /// `hmappo train`.
@@ -200,6 +241,9 @@ pub struct TrainArgs {
     /// Start afresh even if --out already holds a run (its files are replaced).
     #[arg(long)]
     pub force: bool,
+    /// Config overrides (--set KEY=VALUE).
+    #[command(flatten)]
+    pub overrides: Overrides,
 }
 
 /// `hmappo tradeoff`.
@@ -229,6 +273,9 @@ pub struct TradeoffArgs {
     /// Print the tradeoff document on stdout and nothing else there.
     #[arg(long)]
     pub json: bool,
+    /// Config overrides (--set KEY=VALUE).
+    #[command(flatten)]
+    pub overrides: Overrides,
 }
 
 /// `hmappo link`.
@@ -262,6 +309,9 @@ pub struct LinkArgs {
     /// Print one JSON object on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Config overrides (--set KEY=VALUE).
+    #[command(flatten)]
+    pub overrides: Overrides,
 }
 
 /// Prints a clap error: help and version as usual, anything else as one line. Exit code 2.

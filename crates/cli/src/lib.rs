@@ -9,6 +9,7 @@ pub mod metrics;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod results;
 pub mod run_lock;
 pub mod runs;
 pub mod settings;

@@ -24,15 +24,16 @@ pub struct Run {
     pub agent: Agent,
 }
 
-/// Loads a checkpoint with the settings of the run it belongs to (`config.toml` beside it);
-/// `dir` is the run folder or its `checkpoint/`.
-pub fn load_run(dir: &Path) -> Result<(Settings, Agent)> {
+/// Loads a checkpoint with the settings of the run it belongs to (`config.toml` beside it, with
+/// the `--set` overrides `sets` applied); `dir` is the run folder or its `checkpoint/`.
+pub fn load_run(dir: &Path, sets: &[String]) -> Result<(Settings, Agent)> {
     let (run, ckpt) = run_and_checkpoint(dir);
     let cfg = run.join("config.toml");
-    let settings = Settings::load(Some(&cfg))
+    let settings = Settings::load(Some(&cfg), sets)
         .with_context(|| format!("--checkpoint {}: the run's config", dir.display()))?;
-    let (agent, _) = checkpoint::load_agent(&ckpt, &settings.scenario, &settings.train)
+    let (agent, opened) = checkpoint::load_agent(&ckpt, &settings.scenario, &settings.train)
         .map_err(|e| InputError(format!("--checkpoint {}: {e}", dir.display())))?;
+    opened.warnings.iter().for_each(|w| eprintln!("{w}"));
     Ok((settings, agent))
 }
 

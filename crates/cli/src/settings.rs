@@ -1,4 +1,5 @@
-//! Settings: the TOML config file, parsed strictly and validated, every error naming its field.
+//! Settings: the TOML config file (with the files it extends, see [`uwsim::config`]) and the
+//! `--set KEY=VALUE` overrides, parsed strictly and validated, every error naming its field.
 
 use std::path::Path;
 
@@ -6,9 +7,8 @@ use anyhow::{Context, Result};
 use hrl::config::TrainConfig;
 use serde::{Deserialize, Serialize};
 use uwsim::Scenario;
-
-/// The paper's configuration, built into the binary (`configs/paper.toml`).
-pub const PAPER_TOML: &str = include_str!("../../../configs/paper.toml");
+use uwsim::config::ConfigDoc;
+pub use uwsim::config::PAPER_TOML;
 
 /// An error in what the user gave us (a flag or a config); the binary exits with code 2.
 #[derive(Debug, thiserror::Error)]
@@ -34,41 +34,34 @@ pub fn create_out(out: &Path) -> Result<()> {
         .map_err(|e| InputError(format!("--out {}: cannot create: {e}", out.display())).into())
 }
 
-/// Parses TOML into settings; a value of the wrong type is reported with its TOML path.
-fn parse(text: &str) -> std::result::Result<Settings, String> {
-    let de = toml::Deserializer::parse(text).map_err(|e| one_line(&e.to_string()))?;
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        let reason = one_line(&e.inner().to_string());
-        if path.is_empty() || path == "." {
-            reason
-        } else {
-            format!("{path}: {reason}")
-        }
-    })
-}
-
 impl Settings {
-    /// Parses and validates TOML text; `origin` names the source in messages.
+    /// Parses and validates TOML text (which cannot extend a file); `origin` names the source
+    /// in messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
-        if text.trim().is_empty() {
-            return Err(InputError(format!("{origin}: the config is empty")).into());
-        }
-        let settings = parse(text).map_err(|e| InputError(format!("{origin}: {e}")))?;
-        settings.validate(origin)?;
-        Ok(settings)
+        let doc = ConfigDoc::from_text(text, origin, None).map_err(InputError)?;
+        Self::from_doc(&doc)
     }
 
-    /// Loads `path`, or the built-in paper config when `None`.
-    pub fn load(path: Option<&Path>) -> Result<Self> {
-        match path {
-            None => Self::from_toml(PAPER_TOML, "built-in paper config"),
-            Some(p) => {
-                let text = std::fs::read_to_string(p)
-                    .map_err(|e| InputError(format!("{}: cannot read config: {e}", p.display())))?;
-                Self::from_toml(&text, &p.display().to_string())
-            }
+    /// Loads `path` (the built-in paper config when `None`), applies the `--set KEY=VALUE`
+    /// overrides `sets` in order, and validates the result.
+    pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Self> {
+        let mut doc = ConfigDoc::load(path).map_err(InputError)?;
+        for assignment in sets {
+            doc.set_assignment(assignment).map_err(InputError)?;
         }
+        Self::from_doc(&doc)
+    }
+
+    /// The typed, validated settings of a document.
+    fn from_doc(doc: &ConfigDoc) -> Result<Self> {
+        let settings: Settings = doc.typed("").map_err(InputError)?;
+        let origin = if doc.has_overrides() {
+            format!("{} with --set", doc.origin())
+        } else {
+            doc.origin().to_owned()
+        };
+        settings.validate(&origin)?;
+        Ok(settings)
     }
 
     /// Validates every section and reports every bad field at once, each by its TOML path.
@@ -87,30 +80,45 @@ impl Settings {
     }
 }
 
-/// Folds a multi-line parser message (with its source excerpt) into one line.
-fn one_line(s: &str) -> String {
-    s.lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.chars().all(|c| c == '|' || c == '^' || c == ' '))
-        .collect::<Vec<_>>()
-        .join(" ")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
     fn paper_config_is_the_default_scenario_and_table_ii() {
-        let s = Settings::load(None).unwrap();
+        let s = Settings::load(None, &[]).unwrap();
         assert_eq!(s.scenario, Scenario::default());
         assert_eq!(s.train, TrainConfig::default());
     }
 
+    /// The defaults live in `configs/paper.toml` (the test above holds the Rust defaults to
+    /// it); every other config names only what it changes.
+    #[test]
+    fn every_other_config_extends_the_paper_config() {
+        let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs"));
+        let mut others = 0;
+        for entry in std::fs::read_dir(dir).unwrap() {
+            let p = entry.unwrap().path();
+            if p.extension().is_none_or(|e| e != "toml") || p.ends_with("paper.toml") {
+                continue;
+            }
+            let text = std::fs::read_to_string(&p).unwrap();
+            let table: toml::Table = text.parse().unwrap();
+            assert!(
+                table.get("extends").and_then(|v| v.as_str()) == Some("paper.toml"),
+                "{} does not extend paper.toml",
+                p.display()
+            );
+            Settings::load(Some(&p), &[]).unwrap();
+            others += 1;
+        }
+        assert!(others >= 1, "no config besides paper.toml");
+    }
+
     #[test]
     fn smoke_config_parses() {
-        let text = include_str!("../../../configs/smoke.toml");
-        Settings::from_toml(text, "smoke").unwrap();
+        let smoke = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/smoke.toml");
+        Settings::load(Some(Path::new(smoke)), &[]).unwrap();
     }
 
     #[test]

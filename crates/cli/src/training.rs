@@ -101,10 +101,14 @@ fn interrupt_flag() -> Arc<AtomicBool> {
     .clone()
 }
 
-/// Loads the last checkpoint of the run in `out`, checks it belongs to these settings, and drops
-/// the metrics rows written after it.
+/// Loads the last verified checkpoint of the run in `out`, checks it belongs to these settings,
+/// and drops the metrics rows written after it. A checkpoint that cannot be used is bad input
+/// (exit 2), named by the file at fault.
 fn resume(ckpt: &Path, out: &Path, settings: &Settings) -> Result<Box<dyn Learner>> {
-    let (learner, meta) = resume_learner(ckpt, &settings.scenario, &settings.train)?;
+    let (learner, opened) = resume_learner(ckpt, &settings.scenario, &settings.train)
+        .map_err(|e| InputError(format!("--resume: {e}")))?;
+    opened.warnings.iter().for_each(|w| eprintln!("{w}"));
+    let meta = opened.meta;
     let want = checkpoint::config_hash(&settings.scenario, &settings.train);
     if meta.config_hash != want {
         bail!(InputError(format!(

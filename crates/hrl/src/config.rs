@@ -5,7 +5,6 @@ use serde::{Deserialize, Serialize};
 
 use crate::action::FlightPrior;
 use crate::backend::Backend;
-use crate::credit::HighCredit;
 use crate::team_prior::TeamPrior;
 use uwsim::validate::Checker;
 
@@ -78,9 +77,6 @@ pub struct TrainConfig {
     /// heuristic's team, which the selector sees and its logits are offset towards (see
     /// `docs/ALGORITHMS.md`).
     pub high_prior: TeamPrior,
-    /// How the central AUV's PPO credits its N choices: one advantage for the team (the
-    /// paper's) or one per AUV from a critic of the team (see `crate::credit`).
-    pub high_credit: HighCredit,
     /// The logit offset of the team prior (σ(2) ≈ 0.88: an untrained selector keeps each of the
     /// heuristic's choices with that probability).
     pub high_prior_logit: f64,
@@ -90,10 +86,6 @@ pub struct TrainConfig {
     pub power_log_std_init: f64,
     /// Write a checkpoint every this many episodes (and at the end).
     pub checkpoint_every: usize,
-    /// Train the central AUV every this many collected slots (Table II's batch size (c) read
-    /// as an update period: 16); 0 trains it once, after the episodes of each round. Measured
-    /// on the paper scenario, 0 learns better (see `docs/ALGORITHMS.md`).
-    pub high_update_slots: usize,
     /// Where the learner's learning rates end (both PPO levels of H-MAPPO, or MADDPG's actors
     /// and critics): they fall linearly from their configured values at episode 0 to this
     /// fraction of them at the last of `episodes` (1: constant, as Table II gives them). A
@@ -122,11 +114,9 @@ impl Default for TrainConfig {
             low_prior: FlightPrior::Heuristic,
             high_prior: TeamPrior::Heuristic,
             high_prior_logit: 2.0,
-            high_credit: HighCredit::Team,
             log_std_init: -2.5,
             power_log_std_init: -1.0,
             checkpoint_every: 100,
-            high_update_slots: 0,
             lr_end_fraction: 0.0,
             high: PpoConfig {
                 minibatch: 16,
@@ -168,6 +158,14 @@ fn check_ppo(c: &mut Checker, prefix: &str, p: &PpoConfig) {
 }
 
 impl TrainConfig {
+    /// The initial log σ of each raw action dimension: power first, then the three thrust
+    /// components.
+    pub fn log_std_per_action(&self) -> Vec<f64> {
+        let mut per = vec![self.log_std_init; crate::action::ACTION_DIM];
+        per[0] = self.power_log_std_init;
+        per
+    }
+
     /// Checks every field and reports every bad one at once, by its path inside the `train`
     /// table.
     pub fn validate(&self) -> Result<()> {
@@ -211,17 +209,6 @@ impl TrainConfig {
         c.within("high_prior_logit", self.high_prior_logit, 0.0, 20.0);
         c.count_at_least("checkpoint_every", self.checkpoint_every, 1);
         c.within("lr_end_fraction", self.lr_end_fraction, 0.0, 1.0);
-        if self.high_credit == HighCredit::PerAuv && self.high_update_slots > 0 {
-            c.fail(
-                "high_credit",
-                format!(
-                    "per_auv needs high_update_slots = 0 (its critic values a state with the team \
-                     dispatched, so a slot cut before its team is chosen cannot bootstrap), got \
-                     high_update_slots = {}",
-                    self.high_update_slots
-                ),
-            );
-        }
         check_ppo(c, "high", &self.high);
         check_ppo(c, "low", &self.low);
         if let Some(w) = self.low.power_mean_reg {
@@ -293,13 +280,6 @@ mod tests {
             e.contains("num_envs") && e.contains("episodes"),
             "all at once: {e}"
         );
-        let c = TrainConfig {
-            high_credit: HighCredit::PerAuv,
-            high_update_slots: 16,
-            ..TrainConfig::default()
-        };
-        let e = c.validate().unwrap_err().to_string();
-        assert!(e.contains("high_credit"), "{e}");
         let c = TrainConfig {
             lr_end_fraction: 1.5,
             ..TrainConfig::default()

@@ -25,8 +25,7 @@ pub mod stats;
 pub mod workload;
 
 pub use common::{
-    action, buffer, credit, dist, gae, grad, minibatch, nets, policy, ppo, team_prior, tensor_io,
-    valuenorm,
+    action, buffer, dist, gae, grad, minibatch, nets, policy, ppo, team_prior, tensor_io, valuenorm,
 };
 pub use eval::{baseline, evaluate};
 pub use hmappo::mappo;

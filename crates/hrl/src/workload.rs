@@ -55,7 +55,6 @@ impl LearnerWorkload {
             actor_obs: random(MINIBATCH * mappo.actor_dim(), &mut rng),
             critic_obs: random(MINIBATCH * mappo.critic_dim(), &mut rng),
             actions: random(MINIBATCH * ACTION_DIM, &mut rng),
-            credit_dim: 1,
             old_log_prob: random(MINIBATCH, &mut rng)
                 .iter()
                 .map(|x| x - 4.0)

@@ -18,7 +18,7 @@ import numpy as np
 
 import hmappo_env
 
-# Low-level observation layout (crates/uwsim/src/observation.rs).
+# Low-level observation layout (crates/uwsim/src/env/observation.rs).
 DIST_TO_SUBTARGET = 1  # / 100 m
 CURRENT = slice(9, 12)  # / 1 m/s
 TO_SUBTARGET = slice(12, 15)  # / 100 m

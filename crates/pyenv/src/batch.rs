@@ -14,7 +14,7 @@
 //! that ends is reset at once when `autoreset` is on (its next seed is its last plus K), so the
 //! observations returned with `done` are those of the next episode's start.
 
-use uwsim::action::{ACTION_DIM, ActionMap};
+use uwsim::vehicle::action::{ACTION_DIM, ActionMap};
 use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario, SlotOutcome, high_obs_dim};
 
 /// Columns of a slot-outcome row, in order (see [`SlotRow`]).

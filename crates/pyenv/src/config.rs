@@ -1,57 +1,34 @@
-//! The scenario of a Python environment: a config file's `[scenario]` tables (the built-in paper
-//! config when no file is given), then keyword overrides, then the scenario's own validation, so
-//! that a Python environment runs exactly what `hmappo train --config` would.
+//! The scenario of a Python environment: a config file (the built-in paper config when no file
+//! is given, and the files it extends), then keyword overrides, then the scenario's own
+//! validation, all through the loader `hmappo train --config … --set …` uses
+//! ([`uwsim::config::ConfigDoc`]), so that a Python environment runs exactly what the command
+//! line would.
 //!
-//! An override names a field by its key (`num_auvs`, `epsilon`) when exactly one scenario table
-//! holds that key, or by `table__key` (`fleet__num_auvs`) always. Every problem is reported with
-//! the field's TOML path (`scenario.fleet.num_auvs: …`).
+//! A keyword names a field by its key (`num_auvs`, `epsilon`) when exactly one scenario table
+//! holds that key, or by `table__key` (`fleet__num_auvs`) always; either becomes the dotted
+//! override `scenario.fleet.num_auvs`. Every problem is reported with the field's TOML path
+//! (`scenario.fleet.num_auvs: …`).
 
-use serde::de::DeserializeOwned;
+use std::path::Path;
+
 use toml::{Table, Value};
 use uwsim::Scenario;
-
-/// The paper's configuration, built in (`configs/paper.toml`).
-pub const PAPER_TOML: &str = include_str!("../../../configs/paper.toml");
-
-/// Tables a config file may hold: the scenario (read here) and the learners' settings (ignored).
-const TOP_LEVEL: [&str; 2] = ["scenario", "train"];
+use uwsim::config::ConfigDoc;
 
 /// Loads the scenario of `path` (the built-in paper config when `None`) with `overrides` applied
 /// and validated. The error names the field and the reason.
 pub fn load(path: Option<&str>, overrides: &[(String, Value)]) -> Result<Scenario, String> {
-    let (text, origin) = match path {
-        None => (PAPER_TOML.to_owned(), "built-in paper config".to_owned()),
-        Some(p) => (
-            std::fs::read_to_string(p).map_err(|e| format!("config {p}: cannot read: {e}"))?,
-            p.to_owned(),
-        ),
-    };
-    let mut scenario_table = scenario_table(&text).map_err(|e| format!("{origin}: {e}"))?;
+    let mut doc = ConfigDoc::load(path.map(Path::new))?;
+    let defaults = default_tables()?;
     for (key, value) in overrides {
-        apply_override(&mut scenario_table, key, value.clone())?;
+        let (table, field) = resolve(&defaults, key)?;
+        doc.set(&format!("scenario.{table}.{field}"), value.clone())?;
     }
-    let scenario: Scenario = typed(scenario_table).map_err(|e| format!("{origin}: {e}"))?;
+    let scenario: Scenario = doc.typed("scenario")?;
     scenario
         .validate()
         .map_err(|e| e.with_field_prefix("scenario."))?;
     Ok(scenario)
-}
-
-/// The `[scenario]` table of a config text (empty when the file has none).
-fn scenario_table(text: &str) -> Result<Table, String> {
-    let mut top: Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| one_line(&e.to_string()))?;
-    if let Some(other) = top.keys().find(|k| !TOP_LEVEL.contains(&k.as_str())) {
-        return Err(format!(
-            "{other}: unknown table (expected scenario or train)"
-        ));
-    }
-    match top.remove("scenario") {
-        None => Ok(Table::new()),
-        Some(Value::Table(t)) => Ok(t),
-        Some(_) => Err("scenario: must be a table".to_owned()),
-    }
 }
 
 /// The scenario's tables and their keys, from the defaults (every field is serialized).
@@ -59,28 +36,7 @@ fn default_tables() -> Result<Table, String> {
     Table::try_from(Scenario::default()).map_err(|e| format!("the default scenario: {e}"))
 }
 
-/// Sets the field that `key` names in `scenario` to `value`.
-fn apply_override(scenario: &mut Table, key: &str, value: Value) -> Result<(), String> {
-    let defaults = default_tables()?;
-    let (table, field) = resolve(&defaults, key)?;
-    let value = match (&defaults[&table][&field], value) {
-        // A Python int given for a float field, such as `epsilon=1`.
-        (Value::Float(_), Value::Integer(i)) => Value::Float(i as f64),
-        (_, v) => v,
-    };
-    let entry = scenario
-        .entry(table.clone())
-        .or_insert_with(|| Value::Table(Table::new()));
-    match entry {
-        Value::Table(t) => {
-            t.insert(field, value);
-            Ok(())
-        }
-        _ => Err(format!("scenario.{table}: must be a table")),
-    }
-}
-
-/// The (table, field) that an override key names.
+/// The (table, field) that a keyword names.
 fn resolve(defaults: &Table, key: &str) -> Result<(String, String), String> {
     if let Some((table, field)) = key.split_once("__") {
         let known = defaults
@@ -115,22 +71,6 @@ fn resolve(defaults: &Table, key: &str) -> Result<(String, String), String> {
     }
 }
 
-/// Deserializes a table into `T`, a value of the wrong type reported with its TOML path.
-fn typed<T: DeserializeOwned>(table: Table) -> Result<T, String> {
-    serde_path_to_error::deserialize(Value::Table(table)).map_err(|e| {
-        let reason = one_line(&e.inner().to_string());
-        match e.path().to_string().as_str() {
-            "" | "." => format!("scenario: {reason}"),
-            path => format!("scenario.{path}: {reason}"),
-        }
-    })
-}
-
-/// Folds a multi-line parser message into one line.
-fn one_line(s: &str) -> String {
-    s.split_whitespace().collect::<Vec<_>>().join(" ")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -154,6 +94,12 @@ mod tests {
         assert_eq!(s.fleet.v_max_mps, 4.0);
         let e = load(None, &o("covert__epsilon", Value::Integer(1))).unwrap_err();
         assert!(e.contains("scenario.covert.epsilon"), "{e}");
+    }
+
+    #[test]
+    fn a_config_that_extends_the_paper_loads_through_the_shared_loader() {
+        let smoke = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/smoke.toml");
+        assert_eq!(load(Some(smoke), &[]).unwrap(), Scenario::default());
     }
 
     #[test]

@@ -19,7 +19,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<py::Core>()?;
     m.add_function(wrap_pyfunction!(py::reference_episode, m)?)?;
     m.add("LOW_OBS_DIM", uwsim::LOW_OBS_DIM)?;
-    m.add("ACTION_DIM", uwsim::action::ACTION_DIM)?;
+    m.add("ACTION_DIM", uwsim::vehicle::action::ACTION_DIM)?;
     m.add("SLOT_FIELDS", batch::SLOT_FIELDS.to_vec())?;
     Ok(())
 }

@@ -7,7 +7,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use toml::Value;
-use uwsim::action::ACTION_DIM;
+use uwsim::vehicle::action::ACTION_DIM;
 use uwsim::{LOW_OBS_DIM, high_obs_dim};
 
 use crate::batch::{Batch, Out, SLOT_FIELDS};

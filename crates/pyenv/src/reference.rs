@@ -1,7 +1,7 @@
 //! One episode driven straight through [`uwsim::Env`], written apart from [`crate::batch`] on
 //! purpose: the Python tests compare the Python environments with it bit for bit.
 
-use uwsim::action::{ACTION_DIM, ActionMap};
+use uwsim::vehicle::action::{ACTION_DIM, ActionMap};
 use uwsim::{AuvAction, Env, Scenario};
 
 /// What [`episode`] records, one row per step of the Python timeline.

@@ -21,7 +21,7 @@ impl fmt::Display for FieldIssue {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum UwsimError {
     /// The scenario failed validation; every issue names its field.
-    #[error("invalid scenario: {}", crate::validate::describe(.0, ""))]
+    #[error("invalid scenario: {}", describe(.0, ""))]
     InvalidScenario(Vec<FieldIssue>),
     /// An action carried a NaN or infinite component.
     #[error("action of AUV {auv}: {what} is not finite ({value})")]
@@ -56,7 +56,7 @@ impl UwsimError {
     /// table the scenario sits in, such as `scenario.`); other errors as they display.
     pub fn with_field_prefix(&self, prefix: &str) -> String {
         match self {
-            UwsimError::InvalidScenario(issues) => crate::validate::describe(issues, prefix),
+            UwsimError::InvalidScenario(issues) => describe(issues, prefix),
             other => other.to_string(),
         }
     }
@@ -64,3 +64,13 @@ impl UwsimError {
 
 /// Result alias for the simulator.
 pub type Result<T> = std::result::Result<T, UwsimError>;
+
+/// Every issue as `prefix` + `field: reason`, joined by `; ` (`prefix` is the TOML table the
+/// checked value sits in, such as `scenario.`).
+pub fn describe(issues: &[FieldIssue], prefix: &str) -> String {
+    issues
+        .iter()
+        .map(|i| format!("{prefix}{i}"))
+        .collect::<Vec<_>>()
+        .join("; ")
+}

@@ -44,7 +44,11 @@ pub fn trip_energy_j(env: &Env, n: usize) -> Option<f64> {
     let dt = s.episode.slice_s;
     let goal = env.target_area().centre_m;
     let thrust_energy_j = |ground: Vector3<f64>, p: &Vector3<f64>| {
-        crate::energy::mobility_energy_j(&(ground - env.current().velocity_mps(p)), dt, &s.energy)
+        crate::vehicle::energy::mobility_energy_j(
+            &(ground - env.current().velocity_mps(p)),
+            dt,
+            &s.energy,
+        )
     };
     let mut p = env.position_m(n);
     let mut energy_j = 0.0;
@@ -183,7 +187,8 @@ mod tests {
         let mut env = Env::new(s.clone()).unwrap();
         env.reset(5);
         let dt = s.episode.slice_s;
-        let per_slice = |v: Vector3<f64>| crate::energy::mobility_energy_j(&v, dt, &s.energy);
+        let per_slice =
+            |v: Vector3<f64>| crate::vehicle::energy::mobility_energy_j(&v, dt, &s.energy);
         for n in 0..env.num_auvs() {
             let to = env.target_area().centre_m - env.position_m(n);
             let d = to.norm();

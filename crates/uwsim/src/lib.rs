@@ -6,34 +6,27 @@
 //! MARDL Approach*, with the paper's typos corrected and its missing constants calibrated (see
 //! `docs/MODEL.md`).
 //!
-//! One topic per module: [`action`] (raw policy actions to physical ones), [`acoustics`] (Thorp absorption, path loss), [`budget`] (one link's budget), [`noise`] (ambient noise),
-//! [`link`] (SNR, rates), [`covert`] (KL divergence and the covert bounds), [`current`]
-//! (Lamb–Oseen vortices), [`kinematics`], [`energy`], [`task`] (sub-targets, coverage, delays, the phases of a slot and the upload),
-//! [`reward`], [`observation`], [`env`](mod@env) (the dual-timescale environment), [`scenario`]
-//! (every parameter) and [`validate`] (every bad field reported at once).
+//! By domain: [`acoustics`] (propagation, noise, rates, covertness, the link budget), [`ocean`]
+//! (currents), [`vehicle`] (actions, kinematics, energy), [`task`] (sub-targets, coverage, the
+//! phases of a slot and the upload), [`env`](mod@env) (the dual-timescale environment, its
+//! observations and rewards), [`heuristic`] (the hand-written baseline), and the settings:
+//! [`scenario`] (every parameter), [`config`] (config files and overrides) and [`validate`]
+//! (every bad field reported at once). The types most callers need are re-exported here.
 
 pub mod acoustics;
-pub mod action;
-mod auv;
-pub mod budget;
-pub mod covert;
-pub mod current;
-pub mod energy;
+pub mod config;
 pub mod env;
 pub mod error;
 pub mod heuristic;
-pub mod kinematics;
-pub mod link;
-pub mod noise;
-pub mod observation;
-pub mod reward;
+pub mod ocean;
 pub mod scenario;
 pub mod task;
 pub mod validate;
+pub mod vehicle;
 pub mod workload;
 
+pub use env::observation::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, high_obs_dim};
 pub use env::{AuvAction, AuvSlotRecord, Env, SliceInfo, SlotOutcome, StepResult};
 pub use error::{FieldIssue, Result, UwsimError};
-pub use observation::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, high_obs_dim};
 pub use scenario::Scenario;
 pub use task::TaskPhase;

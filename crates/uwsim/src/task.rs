@@ -337,11 +337,11 @@ mod tests {
     // Model notes §3.4: T^d = 0.077 s at 100 m with 8 kbit at 1 W.
     #[test]
     fn delays() {
-        let rate = crate::link::shannon_rate_bps(
+        let rate = crate::acoustics::link::shannon_rate_bps(
             1e7,
-            crate::link::snr(
+            crate::acoustics::link::snr(
                 1.0,
-                crate::acoustics::path_loss(100.0, 30.0, 1.5),
+                crate::acoustics::propagation::path_loss(100.0, 30.0, 1.5),
                 0.015_397_5,
             ),
         );

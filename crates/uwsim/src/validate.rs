@@ -5,15 +5,7 @@
 use crate::error::{FieldIssue, Result, UwsimError};
 use crate::scenario::Vec3;
 
-/// Every issue as `prefix` + `field: reason`, joined by `; ` (`prefix` is the TOML table the
-/// checked value sits in, such as `scenario.`).
-pub fn describe(issues: &[FieldIssue], prefix: &str) -> String {
-    issues
-        .iter()
-        .map(|i| format!("{prefix}{i}"))
-        .collect::<Vec<_>>()
-        .join("; ")
-}
+pub use crate::error::describe;
 
 /// Collects `field: reason` issues during validation.
 #[derive(Debug, Default)]

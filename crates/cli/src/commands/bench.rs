@@ -3,7 +3,9 @@
 
 use std::time::{Duration, Instant};
 
-use anyhow::{Result, anyhow};
+use anyhow::{Context, Result, anyhow};
+use hrl::checkpoint::workload::CheckpointWorkload;
+use hrl::config::Algo;
 use hrl::workload::{AGENTS, ENVS, LearnerWorkload, MINIBATCH};
 use serde::Serialize;
 use uwsim::Scenario;
@@ -25,6 +27,16 @@ pub struct BenchDoc {
     pub policy_step_us: f64,
     /// One PPO minibatch update of actor 64-64 and centralized critic 64-64, 512 rows, µs.
     pub ppo_update_us: f64,
+    /// With `--checkpoint`: writing an H-MAPPO checkpoint of the paper's sizes, checksums
+    /// included, ms (null without it).
+    pub checkpoint_save_ms_hmappo: Option<f64>,
+    /// Of which computing the checksums of its files (reading them back), ms.
+    pub checkpoint_checksums_ms_hmappo: Option<f64>,
+    /// With `--checkpoint`: writing a MADDPG checkpoint of the paper's sizes with full replay
+    /// buffers, ms.
+    pub checkpoint_save_ms_maddpg: Option<f64>,
+    /// Of which computing the checksums of its files, ms.
+    pub checkpoint_checksums_ms_maddpg: Option<f64>,
     /// burn backend of the learner measurements.
     pub backend: &'static str,
     /// Threads of the all-cores measurement.
@@ -105,6 +117,28 @@ fn env_rate(threads: usize, reps: u64) -> Result<f64> {
     Ok(median(rates))
 }
 
+/// Median milliseconds of a whole checkpoint save of `algo`, and of its checksum part alone
+/// (the replay buffers hashed from memory, every other file read back and hashed), in a scratch
+/// folder.
+fn checkpoint_ms(w: &CheckpointWorkload, algo: Algo, reps: u64) -> Result<(f64, f64)> {
+    let scratch = std::env::temp_dir().join(format!("hmappo-bench-{}", std::process::id()));
+    let dir = scratch.join("checkpoint");
+    let bytes = w.buffer_bytes();
+    let save = seconds_per_call(reps, || w.save(algo, &dir).map_err(Into::into));
+    let sums = save.and_then(|save| {
+        let sums = seconds_per_call(reps, || {
+            std::hint::black_box(w.checksum_work(algo, &dir, &bytes)?);
+            Ok(())
+        })?;
+        Ok((save * 1e3, sums * 1e3))
+    });
+    let cleaned = std::fs::remove_dir_all(&scratch)
+        .with_context(|| format!("cannot remove {}", scratch.display()));
+    let sums = sums?;
+    cleaned?;
+    Ok(sums)
+}
+
 /// Runs `hmappo bench`.
 pub fn run(args: &BenchArgs) -> Result<()> {
     let threads = args
@@ -129,7 +163,18 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     })?;
     say("the PPO minibatch update");
     let update = seconds_per_call(reps, || w.ppo_update().map(|_| ()).map_err(Into::into))?;
+    let (mut hmappo_ms, mut maddpg_ms) = (None, None);
+    if args.checkpoint {
+        say("checkpoint writes");
+        let ckpt = CheckpointWorkload::new();
+        hmappo_ms = Some(checkpoint_ms(&ckpt, Algo::Hmappo, reps)?);
+        maddpg_ms = Some(checkpoint_ms(&ckpt, Algo::Maddpg, reps)?);
+    }
     let doc = BenchDoc {
+        checkpoint_save_ms_hmappo: hmappo_ms.map(|m| m.0),
+        checkpoint_checksums_ms_hmappo: hmappo_ms.map(|m| m.1),
+        checkpoint_save_ms_maddpg: maddpg_ms.map(|m| m.0),
+        checkpoint_checksums_ms_maddpg: maddpg_ms.map(|m| m.1),
         env_agent_slices_per_s: env_one,
         env_agent_slices_per_s_all_cores: env_all,
         policy_step_us: policy * 1e6,
@@ -161,6 +206,13 @@ pub fn run(args: &BenchArgs) -> Result<()> {
             "PPO update ({MINIBATCH} rows):        {:>8.1} µs",
             doc.ppo_update_us
         );
+        for (name, ms) in [("H-MAPPO", hmappo_ms), ("MADDPG", maddpg_ms)] {
+            let Some((save, sums)) = ms else { continue };
+            println!(
+                "{name} checkpoint write:  {save:>8.1} ms, of which checksums {sums:.1} ms ({:.1} %)",
+                100.0 * sums / save
+            );
+        }
     }
     Ok(())
 }

@@ -1,7 +1,7 @@
 //! `hmappo link`: the link budget of one acoustic link.
 
 use anyhow::Result;
-use uwsim::budget::{LinkBudget, link_budget};
+use uwsim::acoustics::budget::{LinkBudget, link_budget};
 
 use crate::args::LinkArgs;
 use crate::settings::{InputError, Settings};
@@ -9,7 +9,7 @@ use crate::settings::{InputError, Settings};
 /// Runs `hmappo link`.
 pub fn run(args: &LinkArgs) -> Result<()> {
     check_flags(args)?;
-    let mut scenario = Settings::load(args.config.as_deref())?.scenario;
+    let mut scenario = Settings::load(args.config.as_deref(), &args.overrides.set)?.scenario;
     let a = &mut scenario.acoustics;
     a.freq_khz = args.freq_khz.unwrap_or(a.freq_khz);
     a.shipping = args.shipping.unwrap_or(a.shipping);

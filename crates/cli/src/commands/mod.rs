@@ -3,6 +3,7 @@
 mod bench;
 mod eval;
 mod link;
+mod results;
 mod sweep;
 mod tradeoff;
 mod train;
@@ -20,5 +21,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Tradeoff(a) => tradeoff::run(&a),
         Command::Link(a) => link::run(&a),
         Command::Bench(a) => bench::run(&a),
+        Command::Results(a) => results::run(&a),
     }
 }

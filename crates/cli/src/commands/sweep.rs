@@ -64,7 +64,7 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .config
         .as_deref()
         .ok_or_else(|| InputError("--config: required".into()))?;
-    let base = Settings::load(Some(config))?;
+    let base = Settings::load(Some(config), &args.overrides.set)?;
     let points = points(args, &base)?;
     let out = args
         .out
@@ -168,11 +168,11 @@ fn run_point(out: &Path, base: &Settings, args: &SweepArgs, p: &Point) -> Result
         ))
         .into());
     }
-    let resume = dir.join("checkpoint").exists();
+    let resume = hrl::checkpoint::exists(&dir.join("checkpoint"));
     if train_in(&dir, &settings, resume)? == Outcome::Interrupted {
         return Ok(Outcome::Interrupted);
     }
-    let (settings, agent) = load_run(&dir.join("checkpoint"))?;
+    let (settings, agent) = load_run(&dir.join("checkpoint"), &[])?;
     let runs = [Run {
         name: p.algo.name().to_string(),
         settings,

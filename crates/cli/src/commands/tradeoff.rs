@@ -51,7 +51,7 @@ pub struct TradeoffDoc {
 /// Runs `hmappo tradeoff`.
 pub fn run(args: &TradeoffArgs) -> Result<()> {
     check_epsilons(&args.epsilon)?;
-    let settings = Settings::load(Some(&args.config))?;
+    let settings = Settings::load(Some(&args.config), &args.overrides.set)?;
     let n = settings.scenario.fleet.num_auvs;
     if n > hrl::baseline::ORACLE_MAX_AUVS {
         return Err(InputError(format!(

@@ -3,6 +3,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
+use hrl::checkpoint;
 use hrl::config::Algo;
 
 use crate::args::TrainArgs;
@@ -25,7 +26,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
 
 /// The config with the command line's overrides applied, validated.
 fn resolve_settings(args: &TrainArgs) -> Result<Settings> {
-    let mut s = Settings::load(Some(&args.config))?;
+    let mut s = Settings::load(Some(&args.config), &args.overrides.set)?;
     if let Some(seed) = args.seed {
         s.train.seed = seed;
     }
@@ -68,9 +69,10 @@ fn refuse_non_folder(out: &Path) -> Result<()> {
 }
 
 /// Refuses a run folder (locked by the caller) that cannot take this run, before any work
-/// starts; with `--force`, clears the old run's checkpoint.
+/// starts; with `--force`, clears the old run's checkpoints (the newest and the one before it).
 fn prepare_out(out: &Path, args: &TrainArgs) -> Result<()> {
-    let holds_run = out.join("metrics.csv").exists() || out.join("checkpoint").exists();
+    let ckpt = out.join("checkpoint");
+    let holds_run = out.join("metrics.csv").exists() || checkpoint::exists(&ckpt);
     if args.resume && !holds_run {
         return Err(InputError(format!(
             "--resume: {} holds no run to resume",
@@ -85,8 +87,8 @@ fn prepare_out(out: &Path, args: &TrainArgs) -> Result<()> {
         ))
         .into());
     }
-    if args.force && out.join("checkpoint").exists() {
-        std::fs::remove_dir_all(out.join("checkpoint"))?;
+    if args.force {
+        checkpoint::remove(&ckpt)?;
     }
     Ok(())
 }

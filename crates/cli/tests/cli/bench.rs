@@ -17,4 +17,19 @@ fn bench_json_has_the_documented_keys() {
     }
     assert_eq!(doc["backend"], "flex");
     assert_eq!(doc["threads"], 2);
+    assert!(doc["checkpoint_save_ms_maddpg"].is_null(), "{doc}");
+}
+
+#[test]
+fn bench_checkpoint_times_both_learners_writes_and_their_checksums() {
+    let out = ok(&["bench", "--json", "--repetitions", "1", "--checkpoint"]);
+    let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for algo in ["hmappo", "maddpg"] {
+        let save = doc[format!("checkpoint_save_ms_{algo}")].as_f64();
+        let sums = doc[format!("checkpoint_checksums_ms_{algo}")].as_f64();
+        assert!(
+            save.zip(sums).is_some_and(|(a, b)| a > 0.0 && b > 0.0),
+            "{algo}: {doc}"
+        );
+    }
 }

@@ -2,7 +2,9 @@
 //! and plotters anew, so one binary saves most of a fresh build's link time).
 
 mod bench;
+mod checkpoint;
 mod link;
+mod results;
 mod sweep;
 mod tradeoff;
 mod train;

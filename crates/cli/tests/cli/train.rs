@@ -6,7 +6,7 @@ use std::process::Command;
 use crate::util::{SMOKE, hmappo, ok};
 
 /// metrics.csv without its last column (wall_s).
-fn metrics_without_wall(run: &Path) -> Vec<String> {
+pub fn metrics_without_wall(run: &Path) -> Vec<String> {
     let text = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
     text.lines()
         .map(|l| l.rsplit_once(',').unwrap().0.to_string())
@@ -288,7 +288,8 @@ fn maddpg_trains_and_evaluates_next_to_hmappo() {
 }
 
 /// A checkpoint's JSON files by name with their text, and its network files by name only
-/// (network records embed parameter ids, which differ between processes).
+/// (network records embed parameter ids, which differ between processes, and so do the
+/// checksums of them that `meta.json` records).
 fn checkpoint_summary(dir: &Path) -> Vec<(String, String)> {
     let mut files: Vec<(String, String)> = std::fs::read_dir(dir)
         .unwrap()
@@ -296,7 +297,13 @@ fn checkpoint_summary(dir: &Path) -> Vec<(String, String)> {
             let p = e.unwrap().path();
             let name = p.file_name().unwrap().to_string_lossy().into_owned();
             let content = if name.ends_with(".json") {
-                std::fs::read_to_string(&p).unwrap()
+                let mut v: serde_json::Value =
+                    serde_json::from_str(&std::fs::read_to_string(&p).unwrap()).unwrap();
+                if let Some(obj) = v.as_object_mut() {
+                    obj.remove("checksums");
+                    obj.remove("meta_checksum");
+                }
+                v.to_string()
             } else {
                 String::new()
             };
@@ -379,6 +386,15 @@ fn a_numerical_fault_stops_training_and_keeps_the_last_checkpoint() {
     doc["low"]["mean"] = 1e300.into();
     doc["low"]["debias"] = 1e-300.into();
     std::fs::write(&norms, doc.to_string()).unwrap();
+    // A changed file no longer matches its checksum and would be refused before training; drop
+    // the checksums, so that the poisoned checkpoint loads as one written before them.
+    let meta_path = run.join("checkpoint/meta.json");
+    let mut meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&meta_path).unwrap()).unwrap();
+    let obj = meta.as_object_mut().unwrap();
+    obj.remove("checksums");
+    obj.remove("meta_checksum");
+    std::fs::write(&meta_path, serde_json::to_string_pretty(&meta).unwrap()).unwrap();
     let before = std::fs::read_to_string(&norms).unwrap();
     let out = hmappo(&[
         "train",

@@ -6,7 +6,9 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 use uwsim::Scenario;
 
-use super::{Meta, checked_meta, load_network, read_json, save_module, save_with, write_json};
+use super::{
+    Meta, Opened, load_network, open_checked, read_json, save_module, save_with, write_json,
+};
 use crate::config::TrainConfig;
 use crate::error::Result;
 use crate::hmappo::Hmappo;
@@ -21,7 +23,7 @@ struct ValueNorms {
 
 /// Writes `agent` with `meta` to `dir` atomically.
 pub fn save(dir: &Path, agent: &Hmappo, meta: &Meta) -> Result<()> {
-    save_with(dir, meta, |tmp| {
+    save_with(dir, meta, |tmp, _| {
         let norms = ValueNorms {
             high: agent.high.value_norm.clone(),
             low: agent.low.ac.value_norm.clone(),
@@ -35,10 +37,11 @@ pub fn save(dir: &Path, agent: &Hmappo, meta: &Meta) -> Result<()> {
     })
 }
 
-/// Loads the checkpoint in `dir` into networks built for `scenario` and `cfg`, after checking
-/// that its shapes fit. Returns the agent and the checkpoint's metadata.
-pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Hmappo, Meta)> {
-    let (meta, dir) = checked_meta(dir, scenario, cfg)?;
+/// Loads the checkpoint in `dir` into networks built for `scenario` and `cfg`, after verifying
+/// its files and checking that its shapes fit. Returns the agent and what the load found.
+pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Hmappo, Opened)> {
+    let opened = open_checked(dir, scenario, cfg)?;
+    let dir = opened.dir.clone();
     let mut agent = Hmappo::new(scenario, cfg);
     let norms: ValueNorms = read_json(&dir, "value_norms.json")?;
     agent.high.value_norm = norms.high;
@@ -51,5 +54,5 @@ pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Hmapp
     load_network(&dir, "low_actor", &mut l.actor, Some(&mut l.actor_opt))?;
     load_network(&dir, "low_critic", &mut l.critic, Some(&mut l.critic_opt))?;
     l.sync_inference();
-    Ok((agent, meta))
+    Ok((agent, opened))
 }

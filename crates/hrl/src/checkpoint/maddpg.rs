@@ -6,7 +6,7 @@ use std::path::Path;
 
 use uwsim::Scenario;
 
-use super::{Meta, checked_meta, err, load_network, save_module, save_with};
+use super::{Meta, Opened, checksum, err, load_network, open_checked, save_module, save_with};
 use crate::config::TrainConfig;
 use crate::error::Result;
 use crate::maddpg::Maddpg;
@@ -20,13 +20,12 @@ pub fn save(
     buffers: (&ReplayBuffer, &ReplayBuffer),
     meta: &Meta,
 ) -> Result<()> {
-    save_with(dir, meta, |tmp| {
+    save_with(dir, meta, |tmp, known| {
         save_group(tmp, "slot", &agent.slot)?;
         save_group(tmp, "slice", &agent.slice)?;
         for (name, buf) in [("slot", buffers.0), ("slice", buffers.1)] {
-            let p = tmp.join(format!("{name}_replay.bin"));
-            buf.save(&p)
-                .map_err(|e| err(&p, format!("cannot write: {e}")))?;
+            let file = format!("{name}_replay.bin");
+            checksum::write_hashed(tmp, &file, &buf.to_bytes(), known)?;
         }
         Ok(())
     })
@@ -93,22 +92,23 @@ fn load_group(dir: &Path, name: &str, g: &mut AgentGroup) -> Result<()> {
     Ok(())
 }
 
-/// Loads the networks of the checkpoint in `dir` (built for `scenario` and `cfg`, shapes
-/// checked). Returns the agent and the checkpoint's metadata.
-pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Maddpg, Meta)> {
-    let (meta, dir) = checked_meta(dir, scenario, cfg)?;
-    Ok((load_networks(&dir, scenario, cfg)?, meta))
+/// Loads the networks of the checkpoint in `dir` (built for `scenario` and `cfg`, files
+/// verified, shapes checked). Returns the agent and what the load found.
+pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Maddpg, Opened)> {
+    let opened = open_checked(dir, scenario, cfg)?;
+    Ok((load_networks(&opened.dir, scenario, cfg)?, opened))
 }
 
 /// Loads the networks and the replay buffers (slot, slice) of the checkpoint in `dir`, all from
-/// the one folder its metadata resolves to, to continue training.
+/// the one verified folder it resolves to, to continue training.
 pub fn load_for_training(
     dir: &Path,
     scenario: &Scenario,
     cfg: &TrainConfig,
-) -> Result<(Maddpg, (ReplayBuffer, ReplayBuffer), Meta)> {
-    let (meta, dir) = checked_meta(dir, scenario, cfg)?;
-    let agent = load_networks(&dir, scenario, cfg)?;
+) -> Result<(Maddpg, (ReplayBuffer, ReplayBuffer), Opened)> {
+    let opened = open_checked(dir, scenario, cfg)?;
+    let dir = &opened.dir;
+    let agent = load_networks(dir, scenario, cfg)?;
     let one = |name: &str, shape, capacity| {
         let p = dir.join(format!("{name}_replay.bin"));
         ReplayBuffer::load(&p, shape, capacity).map_err(|e| err(&p, e))
@@ -118,7 +118,7 @@ pub fn load_for_training(
         one("slot", agent.slot.shape().transition, m.buffer_slots)?,
         one("slice", agent.slice.shape().transition, m.buffer_slices)?,
     );
-    Ok((agent, buffers, meta))
+    Ok((agent, buffers, opened))
 }
 
 /// The networks in the resolved checkpoint folder `dir`.

@@ -3,10 +3,19 @@
 //! folder written atomically.
 //!
 //! Layout of `DIR/`: `meta.json`, then per learner ([`hmappo`], [`maddpg`]) a burnpack module
-//! record per network (`NAME.bpk`) and its Adam state (`NAME.adam.bpk`). A save writes a sibling `DIR.tmp`, syncs it, moves the old `DIR`
-//! aside to `DIR.old`, renames `DIR.tmp` to `DIR` and removes `DIR.old`. A process killed at any
-//! moment leaves either `DIR` or `DIR.old` complete; `load` falls back to `DIR.old`.
+//! record per network (`NAME.bpk`) and its Adam state (`NAME.adam.bpk`). `meta.json` is written
+//! last and records the BLAKE3 hash of every other file and of its own content ([`checksum`]).
+//!
+//! A save writes a sibling `DIR.tmp`, syncs it, replaces `DIR.old` by the current `DIR` and
+//! renames `DIR.tmp` to `DIR`: the newest checkpoint is `DIR`, the one before it `DIR.old`. A
+//! process killed at any moment leaves `DIR` or `DIR.old` complete. A load verifies every file of
+//! `DIR` against its checksums before reading any; when `DIR` is missing or fails, it takes
+//! `DIR.old` if that verifies (and says so in [`Opened::warnings`]), and otherwise fails naming
+//! the first file of `DIR` that does not match. Nothing is trained or evaluated from bytes that
+//! were not verified, except those of a checkpoint written before checksums existed, which load
+//! with a warning.
 
+use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -22,8 +31,12 @@ use crate::error::{HrlError, Result};
 use crate::hmappo::Hmappo;
 use crate::maddpg::Maddpg;
 
+pub mod checksum;
 pub mod hmappo;
 pub mod maddpg;
+pub mod workload;
+
+use checksum::META_FILE;
 
 /// Version of the folder layout; bumped on incompatible changes.
 pub const FORMAT_VERSION: u32 = 1;
@@ -54,6 +67,25 @@ pub struct Meta {
     pub actor_hidden: Vec<usize>,
     /// Critic hidden widths.
     pub critic_hidden: Vec<usize>,
+    /// BLAKE3 hash of every other file of the checkpoint, by file name (hex); absent in
+    /// checkpoints written before checksums existed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub checksums: Option<BTreeMap<String, String>>,
+    /// BLAKE3 hash of this metadata's own content ([`checksum::meta_digest`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub meta_checksum: Option<String>,
+}
+
+/// A checkpoint folder as a load found it: its metadata, the folder actually read (`DIR` or
+/// `DIR.old`), and what the caller should tell the user (a fallback, missing checksums).
+#[derive(Debug, Clone)]
+pub struct Opened {
+    /// The checkpoint's metadata.
+    pub meta: Meta,
+    /// The folder the files were read from.
+    pub dir: PathBuf,
+    /// One line each, for stderr.
+    pub warnings: Vec<String>,
 }
 
 /// FNV-1a, 64 bits: a stable hash of bytes (unlike `std`'s, it never changes between builds).
@@ -88,6 +120,8 @@ pub fn meta_for(scenario: &Scenario, cfg: &TrainConfig, episodes_done: usize) ->
         action_dim: ACTION_DIM,
         actor_hidden: cfg.actor_hidden.clone(),
         critic_hidden: cfg.critic_hidden.clone(),
+        checksums: None,
+        meta_checksum: None,
     }
 }
 
@@ -108,16 +142,25 @@ fn sibling(dir: &Path, suffix: &str) -> PathBuf {
 }
 
 /// Writes a checkpoint with `meta` to `dir` atomically (see the module documentation); `write`
-/// fills the temporary folder with the learner's files.
-fn save_with(dir: &Path, meta: &Meta, write: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+/// fills the temporary folder with the learner's files (recording the checksums of those it
+/// hashed as it wrote them), and `meta.json`, with every file's checksum, is written after them.
+fn save_with(
+    dir: &Path,
+    meta: &Meta,
+    write: impl FnOnce(&Path, &mut checksum::Checksums) -> Result<()>,
+) -> Result<()> {
     let tmp = sibling(dir, ".tmp");
     let old = sibling(dir, ".old");
     if tmp.exists() {
         fs::remove_dir_all(&tmp).map_err(|e| err(&tmp, format!("cannot clear: {e}")))?;
     }
     fs::create_dir_all(&tmp).map_err(|e| err(&tmp, format!("cannot create: {e}")))?;
-    write_json(&tmp, "meta.json", meta)?;
-    write(&tmp)?;
+    let mut known = checksum::Checksums::new();
+    write(&tmp, &mut known)?;
+    let mut meta = meta.clone();
+    meta.checksums = Some(checksum::digest_files(&tmp, &known)?);
+    meta.meta_checksum = Some(checksum::meta_digest(&meta));
+    write_json(&tmp, META_FILE, &meta)?;
     sync_dir(&tmp)?;
     if dir.exists() {
         if old.exists() {
@@ -129,8 +172,24 @@ fn save_with(dir: &Path, meta: &Meta, write: impl FnOnce(&Path) -> Result<()>) -
     if let Some(parent) = dir.parent() {
         let _ = fs::File::open(parent).and_then(|f| f.sync_all());
     }
-    if old.exists() {
-        fs::remove_dir_all(&old).map_err(|e| err(&old, format!("cannot remove: {e}")))?;
+    Ok(())
+}
+
+/// Whether a checkpoint is in `dir` or its `.old` twin (complete or not: a load tells).
+pub fn exists(dir: &Path) -> bool {
+    dir.exists() || sibling(dir, ".old").exists()
+}
+
+/// Removes the checkpoint in `dir` with its `.old` and `.tmp` twins, to start a run afresh.
+pub fn remove(dir: &Path) -> Result<()> {
+    for d in [
+        dir.to_path_buf(),
+        sibling(dir, ".old"),
+        sibling(dir, ".tmp"),
+    ] {
+        if d.exists() {
+            fs::remove_dir_all(&d).map_err(|e| err(&d, format!("cannot remove: {e}")))?;
+        }
     }
     Ok(())
 }
@@ -181,13 +240,44 @@ fn sync_dir(dir: &Path) -> Result<()> {
         .map_err(|e| err(dir, format!("cannot sync: {e}")))
 }
 
-/// Reads the metadata of the checkpoint in `dir` (or its `.old` twin when a save was cut short).
-pub fn read_meta(dir: &Path) -> Result<(Meta, PathBuf)> {
-    let dir = resolve(dir)?;
-    let p = dir.join("meta.json");
+/// Opens the checkpoint in `dir`: its metadata, with every file verified against its checksums,
+/// or, when `dir` is missing or fails, its `.old` twin if that verifies (see the module
+/// documentation). On failure the error names the first file of `dir` that does not match.
+pub fn open(dir: &Path) -> Result<Opened> {
+    let old = sibling(dir, ".old");
+    if !dir.join(META_FILE).exists() {
+        if old.join(META_FILE).exists() {
+            return open_one(&old);
+        }
+        return Err(err(dir, "no checkpoint here (meta.json missing)"));
+    }
+    let newest = open_one(dir);
+    let Err(why) = newest else {
+        return newest;
+    };
+    if !old.join(META_FILE).exists() {
+        return Err(why);
+    }
+    let Ok(mut opened) = open_one(&old) else {
+        return Err(why);
+    };
+    opened.warnings.insert(
+        0,
+        format!(
+            "warning: {why}; using the previous checkpoint {} (episode {}) instead",
+            old.display(),
+            opened.meta.episodes_done
+        ),
+    );
+    Ok(opened)
+}
+
+/// Reads and verifies the checkpoint in exactly the folder `dir`.
+fn open_one(dir: &Path) -> Result<Opened> {
+    let p = dir.join(META_FILE);
     let text = fs::read_to_string(&p).map_err(|e| err(&p, format!("cannot read: {e}")))?;
     let meta: Meta = serde_json::from_str(&text)
-        .map_err(|e| err(&p, format!("not a checkpoint's metadata: {e}")))?;
+        .map_err(|e| err(&p, format!("not a checkpoint's metadata (corrupt?): {e}")))?;
     if meta.format_version != FORMAT_VERSION {
         return Err(err(
             &p,
@@ -197,24 +287,19 @@ pub fn read_meta(dir: &Path) -> Result<(Meta, PathBuf)> {
             ),
         ));
     }
-    Ok((meta, dir))
+    let warnings = checksum::verify(dir, &meta)?.into_iter().collect();
+    Ok(Opened {
+        meta,
+        dir: dir.to_path_buf(),
+        warnings,
+    })
 }
 
-fn resolve(dir: &Path) -> Result<PathBuf> {
-    if dir.join("meta.json").exists() {
-        return Ok(dir.to_path_buf());
-    }
-    let old = sibling(dir, ".old");
-    if old.join("meta.json").exists() {
-        return Ok(old);
-    }
-    Err(err(dir, "no checkpoint here (meta.json missing)"))
-}
-
-/// Reads the metadata in `dir` and checks that the checkpoint fits `scenario` and `cfg` (the
-/// learner and every shape); returns the metadata and the folder actually used.
-fn checked_meta(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Meta, PathBuf)> {
-    let (meta, dir) = read_meta(dir)?;
+/// Opens the checkpoint in `dir` ([`open`]) and checks that it fits `scenario` and `cfg` (the
+/// learner and every shape).
+fn open_checked(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<Opened> {
+    let opened = open(dir)?;
+    let (meta, dir) = (&opened.meta, &opened.dir);
     let want = meta_for(scenario, cfg, meta.episodes_done);
     let fits = [
         ("algo", meta.algo == want.algo),
@@ -227,13 +312,13 @@ fn checked_meta(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(M
     ];
     if let Some((field, _)) = fits.iter().find(|(_, ok)| !ok) {
         return Err(err(
-            &dir,
+            dir,
             format!(
                 "trained for another learner, scenario or network: {field} differs (checkpoint {meta:?}, config {want:?})"
             ),
         ));
     }
-    Ok((meta, dir))
+    Ok(opened)
 }
 
 /// A trained learner, of either kind.
@@ -246,9 +331,9 @@ pub enum Agent {
 }
 
 /// Loads the networks of the checkpoint in `dir`, of the learner `cfg.algo` names, after
-/// checking that it fits `scenario` and `cfg` (for evaluation: optimizer states load too, replay
-/// buffers do not).
-pub fn load_agent(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Agent, Meta)> {
+/// checking that it fits `scenario` and `cfg` and verifying every file (for evaluation:
+/// optimizer states load too, replay buffers do not).
+pub fn load_agent(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Agent, Opened)> {
     Ok(match cfg.algo {
         Algo::Hmappo => {
             let (a, m) = hmappo::load(dir, scenario, cfg)?;

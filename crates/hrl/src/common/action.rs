@@ -6,19 +6,9 @@
 use serde::{Deserialize, Serialize};
 use uwsim::{AuvAction, Env};
 
-pub use uwsim::action::{ACTION_DIM, ActionMap};
+pub use uwsim::vehicle::action::{ACTION_DIM, ActionMap};
 
 use crate::baseline;
-
-/// The initial log σ of each raw action dimension: power first, then the three thrust components.
-pub fn log_std_init(cfg: &crate::config::TrainConfig) -> Vec<f64> {
-    vec![
-        cfg.power_log_std_init,
-        cfg.log_std_init,
-        cfg.log_std_init,
-        cfg.log_std_init,
-    ]
-}
 
 /// What a learned low-level action is added to before it is mapped to physical units.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]

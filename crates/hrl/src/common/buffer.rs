@@ -17,21 +17,17 @@ pub struct Samples {
     pub critic_dim: usize,
     /// Action width.
     pub action_dim: usize,
-    /// Log-probabilities and advantages per row: 1 (one for the whole action) or `action_dim`
-    /// (one per action dimension, for per-choice credit; see `crate::credit`).
-    pub credit_dim: usize,
     /// Actor inputs.
     pub actor_obs: Vec<f32>,
     /// Critic inputs.
     pub critic_obs: Vec<f32>,
     /// Raw sampled actions.
     pub actions: Vec<f32>,
-    /// Log-probabilities of the actions when sampled, `credit_dim` per row.
+    /// Log-probabilities of the actions when sampled.
     pub log_prob: Vec<f32>,
     /// Critic values when sampled, de-normalized.
     pub value: Vec<f64>,
-    /// Advantages, `credit_dim` per row: GAE's (valid once the row's trajectory closed, the
-    /// same in each of a row's entries) unless the learner sets per-choice ones.
+    /// GAE advantages (valid once the row's trajectory closed).
     pub advantage: Vec<f64>,
     /// GAE returns, advantage + value.
     pub returns: Vec<f64>,
@@ -44,7 +40,6 @@ impl Samples {
             actor_dim: widths.actor,
             critic_dim: widths.critic,
             action_dim: widths.action,
-            credit_dim: widths.credit,
             ..Self::default()
         }
     }
@@ -80,20 +75,6 @@ pub struct Widths {
     pub critic: usize,
     /// Raw action.
     pub action: usize,
-    /// Log-probabilities and advantages: 1, or `action` for per-choice credit.
-    pub credit: usize,
-}
-
-impl Widths {
-    /// Widths of rows with one log-probability and one advantage each.
-    pub fn joint(actor: usize, critic: usize, action: usize) -> Self {
-        Self {
-            actor,
-            critic,
-            action,
-            credit: 1,
-        }
-    }
 }
 
 /// One row to record.
@@ -105,8 +86,8 @@ pub struct Row<'a> {
     pub critic_obs: &'a [f32],
     /// Raw action (`action_dim` values).
     pub action: &'a [f32],
-    /// Its log-probability: of the whole action, or of each dimension (`credit_dim` values).
-    pub log_prob: &'a [f64],
+    /// Its log-probability when sampled.
+    pub log_prob: f64,
     /// The critic's value of the state, de-normalized.
     pub value: f64,
 }
@@ -134,14 +115,13 @@ impl TrajectoryBuffer {
         debug_assert_eq!(row.actor_obs.len(), s.actor_dim);
         debug_assert_eq!(row.critic_obs.len(), s.critic_dim);
         debug_assert_eq!(row.action.len(), s.action_dim);
-        debug_assert_eq!(row.log_prob.len(), s.credit_dim);
         let index = s.len();
         s.actor_obs.extend_from_slice(row.actor_obs);
         s.critic_obs.extend_from_slice(row.critic_obs);
         s.actions.extend_from_slice(row.action);
-        s.log_prob.extend(row.log_prob.iter().map(|&l| l as f32));
+        s.log_prob.push(row.log_prob as f32);
         s.value.push(row.value);
-        s.advantage.extend(std::iter::repeat_n(0.0, s.credit_dim));
+        s.advantage.push(0.0);
         s.returns.push(0.0);
         self.open[key].push((index, 0.0));
     }
@@ -188,9 +168,8 @@ impl TrajectoryBuffer {
             })
             .collect();
         let (adv, ret) = gae(&steps, gamma, lambda);
-        let d = self.samples.credit_dim;
         for (t, &(i, _)) in rows.iter().enumerate() {
-            self.samples.advantage[i * d..(i + 1) * d].fill(adv[t]);
+            self.samples.advantage[i] = adv[t];
             self.samples.returns[i] = ret[t];
         }
     }
@@ -211,7 +190,7 @@ mod tests {
             actor_obs: &[0.0],
             critic_obs: &[0.0],
             action: &[0.0],
-            log_prob: &[0.0],
+            log_prob: 0.0,
             value: v,
         }
     }
@@ -219,7 +198,14 @@ mod tests {
     // Two interleaved trajectories give the same advantages as each alone.
     #[test]
     fn interleaved_trajectories_are_independent() {
-        let mut b = TrajectoryBuffer::new(2, Widths::joint(1, 1, 1));
+        let mut b = TrajectoryBuffer::new(
+            2,
+            Widths {
+                actor: 1,
+                critic: 1,
+                action: 1,
+            },
+        );
         for t in 0..3 {
             b.record(0, row(t as f64));
             b.reward(0, 1.0);
@@ -228,7 +214,14 @@ mod tests {
         }
         b.finish(0, true, 0.0, 0.9, 0.95);
         b.finish(1, false, 2.0, 0.9, 0.95);
-        let mut alone = TrajectoryBuffer::new(1, Widths::joint(1, 1, 1));
+        let mut alone = TrajectoryBuffer::new(
+            1,
+            Widths {
+                actor: 1,
+                critic: 1,
+                action: 1,
+            },
+        );
         for t in 0..3 {
             alone.record(0, row(t as f64));
             alone.reward(0, 1.0);

@@ -15,12 +15,9 @@ pub struct Minibatch {
     pub critic_obs: Vec<f32>,
     /// Actions as sampled (before any mapping to physical bounds), `rows × action_dim`.
     pub actions: Vec<f32>,
-    /// Log-probabilities and advantages per row: 1, or one per action dimension (per-choice
-    /// credit; see `crate::credit`). 0 reads as 1.
-    pub credit_dim: usize,
-    /// Log-probabilities under the policy that sampled them, `rows × credit_dim`.
+    /// Log-probabilities under the policy that sampled them.
     pub old_log_prob: Vec<f32>,
-    /// Advantages, normalized, `rows × credit_dim`.
+    /// Advantages, normalized.
     pub advantages: Vec<f32>,
     /// Returns, normalized by the value normalizer.
     pub returns: Vec<f32>,
@@ -30,8 +27,8 @@ pub struct Minibatch {
     pub mask: Vec<f32>,
 }
 
-/// Copies the rows `idx` of `s` into `mb` (all active); `adv` holds `s.credit_dim` advantages
-/// per row, `returns` and `old_values` one.
+/// Copies the rows `idx` of `s` into `mb` (all active), with their advantages `adv`, `returns`
+/// and `old_values`.
 pub fn fill_minibatch(
     mb: &mut Minibatch,
     s: &Samples,
@@ -47,19 +44,14 @@ pub fn fill_minibatch(
         }
     };
     mb.rows = idx.len();
-    mb.credit_dim = s.credit_dim;
     gather(&mut mb.actor_obs, &s.actor_obs, s.actor_dim);
     gather(&mut mb.critic_obs, &s.critic_obs, s.critic_dim);
     gather(&mut mb.actions, &s.actions, s.action_dim);
-    gather(&mut mb.old_log_prob, &s.log_prob, s.credit_dim);
+    gather(&mut mb.old_log_prob, &s.log_prob, 1);
     gather(&mut mb.returns, returns, 1);
     gather(&mut mb.old_values, old_values, 1);
-    let d = s.credit_dim;
     mb.advantages.clear();
-    for &i in idx {
-        mb.advantages
-            .extend(adv[i * d..(i + 1) * d].iter().map(|&a| a as f32));
-    }
+    mb.advantages.extend(idx.iter().map(|&i| adv[i] as f32));
     mb.mask.clear();
     mb.mask.resize(idx.len(), 1.0);
 }

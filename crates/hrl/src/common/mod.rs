@@ -1,10 +1,9 @@
 //! The parts every learner is built of: networks and distributions, the PPO loss and update
 //! with its minibatches, GAE, value normalization, the trajectory buffer, gradient tools, tensor
-//! reads, the raw-action map, and the priors and credit of the central AUV's choices.
+//! reads, the raw-action map, and the team prior of the central AUV's choices.
 
 pub mod action;
 pub mod buffer;
-pub mod credit;
 pub mod dist;
 pub mod gae;
 pub mod grad;

@@ -9,8 +9,7 @@ use crate::nets::{BernoulliActor, GaussianActor};
 
 /// What a policy network says about a minibatch's actions.
 pub struct Scores {
-    /// Log-probabilities of the actions: `[B]` of whole actions, or, when scored per choice,
-    /// `[B·A]` of each of the A dimensions (row-major: row b's dimension a at b·A + a).
+    /// Log-probabilities of the actions, `[B]`.
     pub log_prob: Tensor<1>,
     /// The mean entropy over the rows where the mask is 1, `[1]`.
     pub entropy: Tensor<1>,
@@ -24,8 +23,7 @@ pub struct Scores {
 }
 
 /// A minibatch to score: `obs` and `actions` row by row, `mask` marking the real rows (`active`
-/// of them). With `per_choice` each action dimension is scored on its own (the dimensions are
-/// independent under both distributions), for PPO with one advantage per dimension.
+/// of them).
 pub struct ScoreBatch {
     /// Policy inputs, `[B, obs]`.
     pub obs: Tensor<2>,
@@ -35,8 +33,6 @@ pub struct ScoreBatch {
     pub mask: Tensor<1>,
     /// The number of real rows.
     pub active: f64,
-    /// Log-probabilities per action dimension instead of per action.
-    pub per_choice: bool,
 }
 
 /// A policy network PPO can train: it scores given actions.
@@ -55,7 +51,7 @@ impl PolicyNet for GaussianActor {
         let mean_square = masked_square(mean.clone(), b.mask, b.active);
         let parts = dist::gaussian_dim_log_probs(mean, log_std.clone(), b.actions);
         Scores {
-            log_prob: joint_or_per_choice(parts, b.per_choice),
+            log_prob: joint(parts),
             entropy: dist::gaussian_entropy(log_std),
             mean_square: Some(mean_square),
             first_square: Some(first_square),
@@ -71,7 +67,7 @@ impl PolicyNet for BernoulliActor {
             .sum()
             .div_scalar(b.active);
         Scores {
-            log_prob: joint_or_per_choice(parts, b.per_choice),
+            log_prob: joint(parts),
             entropy,
             mean_square: Some(masked_square(residual, b.mask, b.active)),
             first_square: None,
@@ -79,15 +75,11 @@ impl PolicyNet for BernoulliActor {
     }
 }
 
-/// Per-dimension log-probabilities `[B, A]` as [`Scores::log_prob`] wants them: summed per row
-/// (`[B]`, the whole action's), or flattened row-major (`[B·A]`) when `per_choice`.
-fn joint_or_per_choice(parts: Tensor<2>, per_choice: bool) -> Tensor<1> {
-    let [rows, dims] = parts.dims();
-    if per_choice {
-        parts.reshape([rows * dims])
-    } else {
-        parts.sum_dim(1).reshape([rows])
-    }
+/// The whole action's log-probability `[B]` from the per-dimension ones `[B, A]` (the
+/// dimensions are independent under both distributions).
+fn joint(parts: Tensor<2>) -> Tensor<1> {
+    let [rows, _] = parts.dims();
+    parts.sum_dim(1).reshape([rows])
 }
 
 /// `x`'s squares summed over its columns and averaged over the rows where `mask` is 1
@@ -125,7 +117,6 @@ mod tests {
                 actions: actions(),
                 mask: mask(),
                 active: 2.0,
-                per_choice: false,
             });
             s.mean_square
                 .unwrap()

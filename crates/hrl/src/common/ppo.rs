@@ -206,7 +206,7 @@ impl<P: PolicyNet> ActorCritic<P> {
             critic_loss: critic_loss_v,
             entropy: Some(entropy_v),
             approx_kl: Some(kl_sum / active),
-            clip_frac: Some(clipped_sum / (active * mb.credit_dim.max(1) as f64)),
+            clip_frac: Some(clipped_sum / active),
             actor_grad_norm: actor_norm,
             critic_grad_norm: critic_norm,
             // A property of the whole batch: `train` sets it.
@@ -225,33 +225,20 @@ impl<P: PolicyNet> ActorCritic<P> {
             Tensor::<2>::from_data(TensorData::new(v.to_vec(), [rows, cols]), d)
         };
         let t1 = |v: &[f32]| Tensor::<1>::from_data(TensorData::new(v.to_vec(), [rows]), d);
-        // One ratio and advantage per row, or per row and action dimension (per-choice credit).
-        let per_row = mb.credit_dim.max(1);
-        let per_choice = per_row > 1;
-        let tc =
-            |v: &[f32]| Tensor::<1>::from_data(TensorData::new(v.to_vec(), [rows * per_row]), d);
         let mask = t1(&mb.mask);
-        let choice_mask = if per_choice {
-            let m: Vec<f32> = mb.mask.iter().flat_map(|&m| [m].repeat(per_row)).collect();
-            tc(&m)
-        } else {
-            mask.clone()
-        };
         let scores = self.actor.score(ScoreBatch {
             obs: t2(&mb.actor_obs),
             actions: t2(&mb.actions),
             mask: mask.clone(),
             active,
-            per_choice,
         });
         let (log_prob, entropy) = (scores.log_prob, scores.entropy);
-        let adv = tc(&mb.advantages);
-        let log_ratio = log_prob - tc(&mb.old_log_prob);
+        let adv = t1(&mb.advantages);
+        let log_ratio = log_prob - t1(&mb.old_log_prob);
         let ratio = log_ratio.clone().exp();
         let surr1 = ratio.clone() * adv.clone();
         let surr2 = ratio.clone().clamp(1.0 - cfg.clip, 1.0 + cfg.clip) * adv;
-        // Summed over a row's choices, averaged over rows.
-        let actor = (surr1.min_pair(surr2) * choice_mask.clone())
+        let actor = (surr1.min_pair(surr2) * mask.clone())
             .sum()
             .div_scalar(-active);
         let values = self.critic.value(t2(&mb.critic_obs));
@@ -273,9 +260,8 @@ impl<P: PolicyNet> ActorCritic<P> {
             total = total + m.mul_scalar(w - cfg.mean_reg);
         }
         let ratio_d = ratio.detach();
-        let kl = ((ratio_d.clone() - 1.0) - log_ratio.detach()) * choice_mask.clone();
-        let clipped_rows =
-            (ratio_d.sub_scalar(1.0).abs().greater_elem(cfg.clip).float()) * choice_mask;
+        let kl = ((ratio_d.clone() - 1.0) - log_ratio.detach()) * mask.clone();
+        let clipped_rows = (ratio_d.sub_scalar(1.0).abs().greater_elem(cfg.clip).float()) * mask;
         Losses {
             actor,
             critic,
@@ -455,7 +441,6 @@ mod tests {
             actor_obs: obs.clone(),
             critic_obs: obs,
             actions: action,
-            credit_dim: 1,
             old_log_prob: vec![(lp - log_ratio) as f32],
             advantages: vec![advantage],
             returns: vec![0.0],
@@ -492,49 +477,6 @@ mod tests {
         let mb = one_row(&ac, 0.05, 1.0);
         ac.update_minibatch(&mb, &cfg, 0).unwrap();
         assert_ne!(params(&ac.actor), before);
-    }
-
-    // Per-choice credit: one row with both choices taken and advantages +1 and −1 raises the
-    // first logit and lowers the second; one joint advantage moves both the same way.
-    #[test]
-    fn per_choice_advantages_move_each_choice_its_own_way() {
-        let logits_after = |credit_dim: usize, advantages: Vec<f32>| {
-            let device = Backend::Flex.device();
-            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
-            let actor = BernoulliActor::new(1, &[8], 2, 0.0, &mut rng, &device);
-            let critic = Critic::new(1, &[8], &mut rng, &device);
-            let mut ac = ActorCritic::new(actor, critic, &actor_only(), device, "test");
-            let before = ac.logits(&[1.0], 1).unwrap();
-            let lp: Vec<f32> = dist::bernoulli_choice_log_probs_cpu(&before, &[true, true])
-                .into_iter()
-                .map(|l| l as f32)
-                .collect();
-            let old_log_prob = if credit_dim == 1 {
-                vec![lp.iter().sum()]
-            } else {
-                lp
-            };
-            let mb = Minibatch {
-                rows: 1,
-                actor_obs: vec![1.0],
-                critic_obs: vec![1.0],
-                actions: vec![1.0, 1.0],
-                credit_dim,
-                old_log_prob,
-                advantages,
-                returns: vec![0.0],
-                old_values: vec![0.0],
-                mask: vec![1.0],
-            };
-            ac.update_minibatch(&mb, &actor_only(), 0).unwrap();
-            ac.sync_inference();
-            let after = ac.logits(&[1.0], 1).unwrap();
-            [after[0] - before[0], after[1] - before[1]]
-        };
-        let [up, down] = logits_after(2, vec![1.0, -1.0]);
-        assert!(up > 0.0 && down < 0.0, "{up} {down}");
-        let [a, b] = logits_after(1, vec![1.0]);
-        assert!(a > 0.0 && b > 0.0, "{a} {b}");
     }
 
     // Rows with mask 0 (here with wild values) leave the update unchanged.

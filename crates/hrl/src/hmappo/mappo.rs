@@ -94,7 +94,11 @@ impl Mappo {
 
     /// A trajectory buffer keyed by `env × agents + agent`.
     pub fn buffer(&self, envs: usize) -> TrajectoryBuffer {
-        let widths = Widths::joint(self.actor_dim(), self.critic_dim(), self.shape.action_dim);
+        let widths = Widths {
+            actor: self.actor_dim(),
+            critic: self.critic_dim(),
+            action: self.shape.action_dim,
+        };
         TrajectoryBuffer::new(envs * self.shape.agents, widths)
     }
 
@@ -160,7 +164,7 @@ impl Mappo {
                 actor_obs: &self.actor_in[row * ad..(row + 1) * ad],
                 critic_obs: &self.critic_in[row * cd..(row + 1) * cd],
                 action: &out.actions[row * acd..(row + 1) * acd],
-                log_prob: std::slice::from_ref(&out.log_probs[row]),
+                log_prob: out.log_probs[row],
                 value: out.values[row],
             },
         );

@@ -16,10 +16,8 @@ use rand::Rng;
 use crate::error::Result;
 use crate::grad::Faults;
 use crate::nets::{Mlp, POLICY_HEAD_GAIN, VALUE_HEAD_GAIN, offset_towards_prior};
-use crate::stats::UpdateStats;
 use crate::tensor_io::read_f32;
 
-use super::config::MaddpgConfig;
 use super::replay::{Batch, TransitionShape};
 
 /// The sizes of one group.
@@ -104,6 +102,11 @@ impl AgentGroup {
         &self.shape
     }
 
+    /// The autodiff device the networks live on.
+    pub(super) fn device(&self) -> &Device {
+        &self.device
+    }
+
     /// The inference device.
     fn inner(&self) -> Device {
         self.device.clone().inner()
@@ -176,41 +179,6 @@ impl AgentGroup {
         read_f32(r + q_next * not_done.mul_scalar(gamma), "MADDPG TD targets")
     }
 
-    /// One gradient step of every critic and then every actor on `b`, then the soft update of
-    /// the targets. `episode` goes into error messages.
-    pub fn update(&mut self, b: &Batch, cfg: &MaddpgConfig, episode: usize) -> Result<UpdateStats> {
-        let y = self.targets(b, cfg.gamma)?;
-        let t = self.shape.transition;
-        let (n, rows) = (t.agents, b.rows);
-        let d = self.device.clone();
-        let t2 = |v: &[f32], cols: usize| {
-            Tensor::<2>::from_data(TensorData::new(v.to_vec(), [rows, cols]), &d)
-        };
-        let data = super::step::UpdateData {
-            obs: t2(&b.obs, n * t.obs_dim),
-            actions: t2(&b.actions, n * t.action_dim),
-            mask: t2(&b.mask, n),
-            active: (0..n)
-                .map(|i| (0..rows).map(|r| b.mask[r * n + i]).sum::<f32>())
-                .collect(),
-        };
-        let Some(critic) = self.critic_step(&data, t2(&y, n), cfg, episode)? else {
-            return Ok(UpdateStats::default());
-        };
-        let (actor_loss, actor_norm) = self.actor_step(&data, cfg, episode)?;
-        self.check_parameters(episode)?;
-        self.soft_update(cfg.tau);
-        self.sync_inference();
-        Ok(UpdateStats {
-            actor_loss,
-            critic_loss: critic.loss,
-            actor_grad_norm: actor_norm,
-            critic_grad_norm: critic.norm,
-            q_mean: critic.q_mean,
-            ..UpdateStats::default()
-        })
-    }
-
     /// Reads a scalar loss back, failing on NaN or infinity.
     pub(super) fn read_loss(
         &self,
@@ -222,7 +190,7 @@ impl AgentGroup {
         self.faults().loss(v, network, episode)
     }
 
-    fn check_parameters(&self, episode: usize) -> Result<()> {
+    pub(super) fn check_parameters(&self, episode: usize) -> Result<()> {
         let faults = self.faults();
         for actor in &self.actors {
             faults.parameters(actor, "actor", episode)?;

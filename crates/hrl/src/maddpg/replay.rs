@@ -160,23 +160,32 @@ impl ReplayBuffer {
         }
     }
 
-    /// Writes the buffer to `path`: a one-line JSON header, then the columns as little-endian
-    /// f32.
-    pub fn save(&self, path: &Path) -> std::io::Result<()> {
+    /// The buffer as [`save`](Self::save) writes it: a one-line JSON header, then the columns
+    /// as little-endian f32.
+    pub fn to_bytes(&self) -> Vec<u8> {
         let header = Header {
             shape: self.shape,
             capacity: self.capacity,
             len: self.len,
             next: self.next,
         };
-        let mut f = std::io::BufWriter::new(fs::File::create(path)?);
-        writeln!(f, "{}", serde_json::to_string(&header)?)?;
+        let mut bytes = serde_json::to_vec(&header).unwrap_or_default();
+        bytes.push(b'\n');
+        let values: usize = self.columns.iter().map(Vec::len).sum();
+        bytes.reserve(4 * values);
         for col in &self.columns {
             for x in col {
-                f.write_all(&x.to_le_bytes())?;
+                bytes.extend_from_slice(&x.to_le_bytes());
             }
         }
-        f.into_inner().map_err(|e| e.into_error())?.sync_all()
+        bytes
+    }
+
+    /// Writes the buffer to `path` ([`to_bytes`](Self::to_bytes)) and syncs it.
+    pub fn save(&self, path: &Path) -> std::io::Result<()> {
+        let mut f = fs::File::create(path)?;
+        f.write_all(&self.to_bytes())?;
+        f.sync_all()
     }
 
     /// Reads a buffer written by [`save`](Self::save) and checks that it fits `shape` and

@@ -1,13 +1,15 @@
 //! The gradient steps of an agent group: the critics on their TD targets, then the actors on
-//! their critics (`AgentGroup::update` runs both, then the soft update).
+//! their critics ([`AgentGroup::update`] runs both, then the soft update).
 
 use burn::optim::GradientsParams;
-use burn::tensor::Tensor;
+use burn::tensor::{Tensor, TensorData};
 
 use super::config::MaddpgConfig;
 use super::group::AgentGroup;
+use super::replay::Batch;
 use crate::error::Result;
 use crate::grad::clip_global_norm;
+use crate::stats::UpdateStats;
 
 /// One update's batch as tensors, with each agent's count of active rows.
 pub(super) struct UpdateData {
@@ -32,6 +34,41 @@ pub(super) struct CriticStep {
 }
 
 impl AgentGroup {
+    /// One gradient step of every critic and then every actor on `b`, then the soft update of
+    /// the targets. `episode` goes into error messages.
+    pub fn update(&mut self, b: &Batch, cfg: &MaddpgConfig, episode: usize) -> Result<UpdateStats> {
+        let y = self.targets(b, cfg.gamma)?;
+        let t = self.shape().transition;
+        let (n, rows) = (t.agents, b.rows);
+        let d = self.device().clone();
+        let t2 = |v: &[f32], cols: usize| {
+            Tensor::<2>::from_data(TensorData::new(v.to_vec(), [rows, cols]), &d)
+        };
+        let data = UpdateData {
+            obs: t2(&b.obs, n * t.obs_dim),
+            actions: t2(&b.actions, n * t.action_dim),
+            mask: t2(&b.mask, n),
+            active: (0..n)
+                .map(|i| (0..rows).map(|r| b.mask[r * n + i]).sum::<f32>())
+                .collect(),
+        };
+        let Some(critic) = self.critic_step(&data, t2(&y, n), cfg, episode)? else {
+            return Ok(UpdateStats::default());
+        };
+        let (actor_loss, actor_norm) = self.actor_step(&data, cfg, episode)?;
+        self.check_parameters(episode)?;
+        self.soft_update(cfg.tau);
+        self.sync_inference();
+        Ok(UpdateStats {
+            actor_loss,
+            critic_loss: critic.loss,
+            actor_grad_norm: actor_norm,
+            critic_grad_norm: critic.norm,
+            q_mean: critic.q_mean,
+            ..UpdateStats::default()
+        })
+    }
+
     /// Critics: masked mean squared TD error against `y`, one backward pass for all (disjoint
     /// parameters). `None` when no agent is active in the batch.
     pub(super) fn critic_step(

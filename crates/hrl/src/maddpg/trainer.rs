@@ -7,10 +7,9 @@ use uwsim::{Env, Scenario, StepResult};
 
 use crate::config::TrainConfig;
 use crate::error::Result;
-use crate::lockstep::{Lockstep, Round, episode_rows};
+use crate::lockstep::{LevelUpdates, Lockstep, RoundCtx, RoundSteps};
 use crate::slices::{SlicePolicy, run_slices};
-use crate::stats::UpdateStats;
-use crate::stats::{EpisodeAccumulator, EpisodeStats};
+use crate::stats::EpisodeStats;
 
 use super::Maddpg;
 use super::replay::{Batch, ReplayBuffer, Transition};
@@ -66,63 +65,85 @@ impl MaddpgTrainer {
     /// Runs one round: up to K episodes in lockstep with their updates. Returns one statistics
     /// row per episode, in episode order.
     pub fn train_round(&mut self) -> Result<Vec<EpisodeStats>> {
-        let Round {
-            envs: k_envs,
-            first,
-            mut rng,
-        } = self.run.begin_round();
-        let noise = self.run.cfg.maddpg.noise_std(first);
-        let mut acc = vec![EpisodeAccumulator::default(); k_envs];
-        let mut pending: Vec<Option<PendingSlot>> = (0..k_envs).map(|_| None).collect();
-        let (mut slot_stats, mut slice_stats) = (Vec::new(), Vec::new());
-        let mut batch = Batch::default();
-        for _ in 0..self.run.scenario.episode.slots_per_episode {
-            let views = self.slot_views(k_envs);
-            self.close_slots(&mut pending, &views, false);
-            let slot_noise = noise * self.run.cfg.maddpg.slot_noise_scale;
-            let teams = self
-                .agent
-                .teams(&views, k_envs, Some((slot_noise, &mut rng)))?;
-            for (k, (team, _)) in teams.iter().enumerate() {
-                self.run.envs[k].begin_slot(team)?;
-            }
-            self.run_slot(k_envs, noise, &mut rng)?;
-            let width = self.agent.num_auvs() * self.agent.slot_obs_dim();
-            for (k, (_, taken)) in teams.into_iter().enumerate() {
-                if let Some(o) = self.run.envs[k].slot_outcome() {
-                    acc[k].add(o);
-                    pending[k] = Some(PendingSlot {
-                        views: views[k * width..(k + 1) * width].to_vec(),
-                        taken,
-                        reward: o.high_reward as f32,
-                    });
-                }
-            }
-            self.update(
-                &mut rng,
-                &mut batch,
-                first,
-                &mut slot_stats,
-                &mut slice_stats,
-            )?;
-        }
-        let views = self.slot_views(k_envs);
-        self.close_slots(&mut pending, &views, true);
-        self.run.episodes_done += k_envs;
-        for s in slice_stats.iter_mut().chain(&mut slot_stats) {
-            s.noise_std = Some(noise);
-        }
-        Ok(episode_rows(&acc, first, &slice_stats, &slot_stats))
+        let mut steps = MaddpgSteps {
+            agent: &mut self.agent,
+            slot_replay: &mut self.slot_replay,
+            slice_replay: &mut self.slice_replay,
+        };
+        self.run.play_round(&mut steps)
+    }
+}
+
+/// MADDPG's steps in a round: the networks and both replay buffers, borrowed from the trainer.
+struct MaddpgSteps<'a> {
+    agent: &'a mut Maddpg,
+    slot_replay: &'a mut ReplayBuffer,
+    slice_replay: &'a mut ReplayBuffer,
+}
+
+/// What MADDPG keeps during a round.
+struct MaddpgRound {
+    /// The exploration noise of the round's slice outputs.
+    noise: f64,
+    /// Each environment's last slot, waiting for the next slot's views as its next state.
+    pending: Vec<Option<PendingSlot>>,
+    /// A reused minibatch.
+    batch: Batch,
+    updates: LevelUpdates,
+}
+
+impl RoundSteps for MaddpgSteps<'_> {
+    type Round = MaddpgRound;
+
+    fn begin(&mut self, ctx: &mut RoundCtx) -> Result<MaddpgRound> {
+        Ok(MaddpgRound {
+            noise: ctx.cfg.maddpg.noise_std(ctx.first),
+            pending: (0..ctx.envs.len()).map(|_| None).collect(),
+            batch: Batch::default(),
+            updates: LevelUpdates::default(),
+        })
     }
 
-    /// The slot views of the first `k_envs` environments, concatenated.
-    fn slot_views(&self, k_envs: usize) -> Vec<f32> {
-        self.run
-            .envs
-            .iter()
-            .take(k_envs)
-            .flat_map(|e| self.agent.slot_views(e))
-            .collect()
+    fn slot(&mut self, round: &mut MaddpgRound, ctx: &mut RoundCtx, _slot: usize) -> Result<()> {
+        let k_envs = ctx.envs.len();
+        let views = self.slot_views(ctx.envs);
+        self.close_slots(&mut round.pending, &views, false);
+        let slot_noise = round.noise * ctx.cfg.maddpg.slot_noise_scale;
+        let teams = self
+            .agent
+            .teams(&views, k_envs, Some((slot_noise, &mut *ctx.rng)))?;
+        for (k, (team, _)) in teams.iter().enumerate() {
+            ctx.envs[k].begin_slot(team)?;
+        }
+        self.run_slot(ctx, round.noise)?;
+        let width = self.agent.num_auvs() * self.agent.slot_obs_dim();
+        for (k, (_, taken)) in teams.into_iter().enumerate() {
+            if let Some(o) = ctx.envs[k].slot_outcome() {
+                round.pending[k] = Some(PendingSlot {
+                    views: views[k * width..(k + 1) * width].to_vec(),
+                    taken,
+                    reward: o.high_reward as f32,
+                });
+            }
+        }
+        self.update(ctx, &mut round.batch, &mut round.updates)
+    }
+
+    fn end(&mut self, mut round: MaddpgRound, ctx: &mut RoundCtx) -> Result<LevelUpdates> {
+        let views = self.slot_views(ctx.envs);
+        self.close_slots(&mut round.pending, &views, true);
+        let u = &mut round.updates;
+        for s in u.low.iter_mut().chain(&mut u.high) {
+            s.noise_std = Some(round.noise);
+        }
+        Ok(round.updates)
+    }
+}
+
+impl MaddpgSteps<'_> {
+    /// The slot views of `envs`, concatenated.
+    fn slot_views(&self, envs: &[Env]) -> Vec<f32> {
+        envs.iter().flat_map(|e| self.agent.slot_views(e)).collect()
     }
 
     /// Stores each environment's pending slot transition with `next_views` as its next state.
@@ -143,30 +164,30 @@ impl MaddpgTrainer {
         }
     }
 
-    /// Gradient steps of both learners once their buffers hold enough transitions.
+    /// Gradient steps of both learners once their buffers hold enough transitions: the slice
+    /// learner's statistics go to `updates.low`, the slot learner's to `updates.high`.
     fn update(
         &mut self,
-        rng: &mut ChaCha8Rng,
+        ctx: &mut RoundCtx,
         batch: &mut Batch,
-        episode: usize,
-        slot_stats: &mut Vec<UpdateStats>,
-        slice_stats: &mut Vec<UpdateStats>,
+        updates: &mut LevelUpdates,
     ) -> Result<()> {
-        let m = &self
-            .run
-            .cfg
-            .maddpg
-            .with_lr_scale(self.run.cfg.lr_scale(episode));
+        let m = &ctx.cfg.maddpg.with_lr_scale(ctx.lr_scale);
+        let episode = ctx.first;
         if self.slice_replay.len() >= m.warmup_slices.max(m.batch) {
             for _ in 0..m.updates_per_slot {
-                self.slice_replay.sample(m.batch, rng, batch);
-                slice_stats.push(self.agent.slice.update(batch, m, episode)?);
+                self.slice_replay.sample(m.batch, ctx.rng, batch);
+                updates
+                    .low
+                    .push(self.agent.slice.update(batch, m, episode)?);
             }
         }
         if self.slot_replay.len() >= m.slot_batch {
             for _ in 0..m.slot_updates_per_slot {
-                self.slot_replay.sample(m.slot_batch, rng, batch);
-                slot_stats.push(self.agent.slot.update(batch, m, episode)?);
+                self.slot_replay.sample(m.slot_batch, ctx.rng, batch);
+                updates
+                    .high
+                    .push(self.agent.slot.update(batch, m, episode)?);
             }
         }
         Ok(())
@@ -174,9 +195,10 @@ impl MaddpgTrainer {
 
     /// Runs the slices of one slot in every environment until all slots ended, storing every
     /// environment's joint transition of each slice.
-    fn run_slot(&mut self, k_envs: usize, noise: f64, rng: &mut ChaCha8Rng) -> Result<()> {
+    fn run_slot(&mut self, ctx: &mut RoundCtx, noise: f64) -> Result<()> {
         // The teams are fixed for the slot.
-        let selected: Vec<bool> = self.run.envs[..k_envs]
+        let selected: Vec<bool> = ctx
+            .envs
             .iter()
             .flat_map(|e| e.selection().iter().copied())
             .collect();
@@ -185,21 +207,16 @@ impl MaddpgTrainer {
             .map(|&s| if s { 1.0 } else { 0.0 })
             .collect();
         let mut policy = SliceLevel {
-            agent: &self.agent,
-            replay: &mut self.slice_replay,
+            agent: &*self.agent,
+            replay: &mut *self.slice_replay,
             selected,
             mask,
             rewards: vec![0.0f32; self.agent.num_auvs()],
             noise,
-            rng,
+            rng: &mut *ctx.rng,
             raw: Vec::new(),
         };
-        run_slices(
-            &mut self.run.envs,
-            k_envs,
-            &self.agent.actuator,
-            &mut policy,
-        )?;
+        run_slices(ctx.envs, &self.agent.actuator, &mut policy)?;
         Ok(())
     }
 }

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use uwsim::Scenario;
 
-use crate::checkpoint::{self, Meta};
+use crate::checkpoint::{self, Meta, Opened};
 use crate::config::{Algo, TrainConfig};
 use crate::error::Result;
 use crate::hmappo::Trainer;
@@ -70,25 +70,26 @@ pub fn new_learner(scenario: &Scenario, cfg: &TrainConfig) -> Result<Box<dyn Lea
     })
 }
 
-/// The learner saved in the checkpoint `dir`, ready to continue; fails when the checkpoint
-/// does not fit `scenario` and `cfg`.
+/// The learner saved in the checkpoint `dir` (or its verified `.old` twin), ready to continue;
+/// fails when no verified checkpoint is there or it does not fit `scenario` and `cfg`.
 pub fn resume_learner(
     dir: &Path,
     scenario: &Scenario,
     cfg: &TrainConfig,
-) -> Result<(Box<dyn Learner>, Meta)> {
+) -> Result<(Box<dyn Learner>, Opened)> {
     let (s, c) = (scenario.clone(), cfg.clone());
     Ok(match cfg.algo {
         Algo::Hmappo => {
-            let (agent, meta) = checkpoint::hmappo::load(dir, scenario, cfg)?;
-            let done = meta.episodes_done;
-            (Box::new(Trainer::resume(s, c, agent, done)?), meta)
+            let (agent, opened) = checkpoint::hmappo::load(dir, scenario, cfg)?;
+            let done = opened.meta.episodes_done;
+            (Box::new(Trainer::resume(s, c, agent, done)?), opened)
         }
         Algo::Maddpg => {
-            let (agent, buffers, meta) = checkpoint::maddpg::load_for_training(dir, scenario, cfg)?;
-            let done = meta.episodes_done;
+            let (agent, buffers, opened) =
+                checkpoint::maddpg::load_for_training(dir, scenario, cfg)?;
+            let done = opened.meta.episodes_done;
             let t = MaddpgTrainer::resume(s, c, agent, buffers, done)?;
-            (Box::new(t), meta)
+            (Box::new(t), opened)
         }
     })
 }

@@ -1,5 +1,8 @@
-//! The round bookkeeping both trainers share: K environments run side by side, each round plays
-//! the next K episodes (fewer at the end), each seeded from the run's seed and its index.
+//! The round both trainers share: K environments run side by side, each round plays the next K
+//! episodes (fewer at the end), each seeded from the run's seed and its index. The lockstep owns
+//! the round ([`Lockstep::play_round`]): its environments, its random stream, the learning-rate
+//! scale of its first episode and the episode statistics; a learner plugs in what it does in
+//! each slot and at the end of the round ([`RoundSteps`]).
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -12,13 +15,50 @@ use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
 
 /// One round's size and random source.
-pub struct Round {
+struct Round {
     /// Environments playing this round.
-    pub envs: usize,
+    envs: usize,
+    /// Index of the round's first episode.
+    first: usize,
+    /// Sampling and shuffling of the round.
+    rng: ChaCha8Rng,
+}
+
+/// A round in progress, as a learner's steps see it.
+pub struct RoundCtx<'a> {
+    /// The round's environments (the first K of the lockstep, fewer in the last round).
+    pub envs: &'a mut [Env],
+    /// The run's settings.
+    pub cfg: &'a TrainConfig,
+    /// The round's random stream: every draw of the round comes from it, in order.
+    pub rng: &'a mut ChaCha8Rng,
     /// Index of the round's first episode.
     pub first: usize,
-    /// Sampling and shuffling of the round.
-    pub rng: ChaCha8Rng,
+    /// The factor on every learning rate this round (`TrainConfig::lr_scale` of `first`).
+    pub lr_scale: f64,
+}
+
+/// The round's update statistics, per decision level.
+#[derive(Debug, Clone, Default)]
+pub struct LevelUpdates {
+    /// The low level's (the AUVs' slices), one per update.
+    pub low: Vec<UpdateStats>,
+    /// The high level's (the slots), one per update.
+    pub high: Vec<UpdateStats>,
+}
+
+/// What a learner does in a round that [`Lockstep::play_round`] drives.
+pub trait RoundSteps {
+    /// What the learner keeps during one round (its buffers).
+    type Round;
+    /// Starts a round whose environments have been reset to their episodes.
+    fn begin(&mut self, ctx: &mut RoundCtx) -> Result<Self::Round>;
+    /// Slot `slot` in every environment: chooses the teams, begins the slots, plays them to
+    /// their end, and learns what the learner learns per slot.
+    fn slot(&mut self, round: &mut Self::Round, ctx: &mut RoundCtx, slot: usize) -> Result<()>;
+    /// After the last slot: what the learner learns per round; returns every update's
+    /// statistics.
+    fn end(&mut self, round: Self::Round, ctx: &mut RoundCtx) -> Result<LevelUpdates>;
 }
 
 /// A run's scenario, settings, environments and progress.
@@ -53,8 +93,38 @@ impl Lockstep {
         self.episodes_done >= self.cfg.episodes
     }
 
+    /// Plays the next round with `steps`: resets its environments, runs its slots, and returns
+    /// one statistics row per episode, in episode order.
+    pub fn play_round<S: RoundSteps>(&mut self, steps: &mut S) -> Result<Vec<EpisodeStats>> {
+        let Round {
+            envs: k,
+            first,
+            mut rng,
+        } = self.begin_round();
+        let mut ctx = RoundCtx {
+            envs: &mut self.envs[..k],
+            cfg: &self.cfg,
+            rng: &mut rng,
+            first,
+            lr_scale: self.cfg.lr_scale(first),
+        };
+        let mut acc = vec![EpisodeAccumulator::default(); k];
+        let mut round = steps.begin(&mut ctx)?;
+        for slot in 0..self.scenario.episode.slots_per_episode {
+            steps.slot(&mut round, &mut ctx, slot)?;
+            for (a, env) in acc.iter_mut().zip(ctx.envs.iter()) {
+                if let Some(o) = env.slot_outcome() {
+                    a.add(o);
+                }
+            }
+        }
+        let updates = steps.end(round, &mut ctx)?;
+        self.episodes_done += k;
+        Ok(episode_rows(&acc, first, &updates.low, &updates.high))
+    }
+
     /// Starts the next round: resets the environments it uses to their episodes' seeds.
-    pub fn begin_round(&mut self) -> Round {
+    fn begin_round(&mut self) -> Round {
         let (cfg, done) = (&self.cfg, self.episodes_done);
         let k = cfg.num_envs.min(cfg.episodes - done);
         let round = (done / cfg.num_envs) as u64;
@@ -72,7 +142,7 @@ impl Lockstep {
 
 /// The round's episode statistics, in order, each with the round's mean update statistics of
 /// the low (`low`) and high (`high`) decision levels.
-pub fn episode_rows(
+fn episode_rows(
     acc: &[EpisodeAccumulator],
     first: usize,
     low: &[UpdateStats],

@@ -30,13 +30,13 @@ pub struct SlotEnds {
     pub final_obs: Vec<f32>,
 }
 
-/// Runs the slices of the slot that the first `k_envs` environments have begun, with `policy`.
+/// Runs the slices of the slot that every environment of `envs` has begun, with `policy`.
 pub fn run_slices(
     envs: &mut [Env],
-    k_envs: usize,
     actuator: &Actuator,
     policy: &mut impl SlicePolicy,
 ) -> Result<SlotEnds> {
+    let k_envs = envs.len();
     let n = envs.first().map_or(0, Env::num_auvs);
     let width = n * LOW_OBS_DIM;
     let mut obs = vec![0.0f32; k_envs * width];
@@ -45,11 +45,11 @@ pub fn run_slices(
     let mut ended: Vec<Option<bool>> = vec![None; k_envs];
     let mut final_obs = vec![0.0f32; k_envs * width];
     while ended.iter().any(Option::is_none) {
-        for (k, env) in envs.iter().take(k_envs).enumerate() {
+        for (k, env) in envs.iter().enumerate() {
             obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
         }
         let raw = policy.act(&obs, k_envs)?.to_vec();
-        for (k, env) in envs.iter_mut().take(k_envs).enumerate() {
+        for (k, env) in envs.iter_mut().enumerate() {
             if ended[k].is_some() {
                 continue;
             }

@@ -3,7 +3,6 @@
 
 use hrl::backend::Backend;
 use hrl::buffer::{Row, TrajectoryBuffer, Widths};
-use hrl::credit;
 use hrl::dist;
 use hrl::mappo::{ActOutput, Mappo, MappoShape};
 use hrl::nets::{BernoulliActor, Critic, GaussianActor};
@@ -74,7 +73,14 @@ fn train_reach(advantages: Advantages) -> (f64, f64) {
     let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test");
     let before = reach_eval(&ac);
     let envs = 32;
-    let mut buf = TrajectoryBuffer::new(envs, Widths::joint(2, 2, 2));
+    let mut buf = TrajectoryBuffer::new(
+        envs,
+        Widths {
+            actor: 2,
+            critic: 2,
+            action: 2,
+        },
+    );
     let (mut actions, mut logp) = (Vec::new(), Vec::new());
     for iter in 0..40 {
         buf.clear();
@@ -95,7 +101,7 @@ fn train_reach(advantages: Advantages) -> (f64, f64) {
                         actor_obs: o,
                         critic_obs: o,
                         action: a,
-                        log_prob: &logp[k..k + 1],
+                        log_prob: logp[k],
                         value: values[k],
                     },
                 );
@@ -160,7 +166,14 @@ fn train_bandit(advantages: Advantages) -> f64 {
     let critic = Critic::new(1, &[16], &mut rng, &device);
     let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test");
     let batch = 128;
-    let mut buf = TrajectoryBuffer::new(batch, Widths::joint(1, 1, 5));
+    let mut buf = TrajectoryBuffer::new(
+        batch,
+        Widths {
+            actor: 1,
+            critic: 1,
+            action: 5,
+        },
+    );
     let obs = vec![1.0f32; batch];
     let mut bits = vec![false; 5];
     for iter in 0..30 {
@@ -178,7 +191,7 @@ fn train_bandit(advantages: Advantages) -> f64 {
                     actor_obs: &obs[..1],
                     critic_obs: &obs[..1],
                     action: &a,
-                    log_prob: &[lp],
+                    log_prob: lp,
                     value: values[k],
                 },
             );
@@ -211,81 +224,6 @@ fn learn_bernoulli_selector_finds_the_best_subset() {
 fn learn_bernoulli_selector_fails_with_a_broken_advantage_sign() {
     let p = train_bandit(Advantages::Negated);
     // Uniform choice gives 1/32.
-    assert!(p < 0.05, "P(best subset) = {p:.3}");
-}
-
-/// The bandit of (b) learned with per-AUV credit (`hrl::credit`): a critic of the chosen subset,
-/// Q(s, G), and one counterfactual advantage per choice.
-fn train_bandit_per_choice(advantages: Advantages) -> f64 {
-    let device = Backend::Flex.device();
-    let mut rng = ChaCha8Rng::seed_from_u64(2);
-    let cfg = test_cfg(128, 4);
-    let actor = BernoulliActor::new(1, &[16], 5, 0.0, &mut rng, &device);
-    let critic = Critic::new(1 + 5, &[16], &mut rng, &device);
-    let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test");
-    let batch = 128;
-    let widths = Widths {
-        actor: 1,
-        critic: 6,
-        action: 5,
-        credit: 5,
-    };
-    let mut buf = TrajectoryBuffer::new(batch, widths);
-    let obs = vec![1.0f32; batch];
-    let mut bits = vec![false; 5];
-    for iter in 0..30 {
-        buf.clear();
-        let logits = ac.logits(&obs, batch).unwrap();
-        let mut teams = Vec::new();
-        let mut inputs = Vec::new();
-        for k in 0..batch {
-            dist::sample_bernoulli(&logits[5 * k..5 * k + 5], &mut rng, &mut bits);
-            credit::counterfactual_inputs(&obs[..1], &bits, &mut inputs);
-            teams.push(bits.clone());
-        }
-        let q = ac.values(&inputs, batch * 6).unwrap();
-        for (k, team) in teams.iter().enumerate() {
-            let l = &logits[5 * k..5 * k + 5];
-            let a: Vec<f32> = team.iter().map(|&b| b as u8 as f32).collect();
-            let lp = dist::bernoulli_choice_log_probs_cpu(l, team);
-            buf.record(
-                k,
-                Row {
-                    actor_obs: &obs[..1],
-                    critic_obs: &inputs[6 * k * 6..6 * k * 6 + 6],
-                    action: &a,
-                    log_prob: &lp,
-                    value: q[6 * k],
-                },
-            );
-            buf.reward(k, subset_reward(team));
-            buf.finish(k, true, 0.0, 0.99, 0.95);
-        }
-        let s = &mut buf.samples;
-        for k in 0..batch {
-            let span = 5 * k..5 * k + 5;
-            credit::counterfactual_advantages(
-                q[6 * k],
-                &q[6 * k + 1..6 * k + 6],
-                &s.log_prob[span.clone()],
-                &mut s.advantage[span],
-            );
-        }
-        advantages.apply(&mut s.advantage);
-        ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
-    }
-    best_subset_probability(&ac)
-}
-
-#[test]
-fn learn_per_choice_credit_finds_the_best_subset() {
-    let p = train_bandit_per_choice(Advantages::True);
-    assert!(p > 0.8, "P(best subset) = {p:.3}");
-}
-
-#[test]
-fn learn_per_choice_credit_fails_with_a_broken_advantage_sign() {
-    let p = train_bandit_per_choice(Advantages::Negated);
     assert!(p < 0.05, "P(best subset) = {p:.3}");
 }
 

@@ -21,7 +21,7 @@ slot's T slices ran out, bootstrap; ``"passed"``). The episode (a fixed number o
 with every agent terminated; nothing is truncated.
 
 Observations: the central AUV sees ``6N + 6`` features, each AUV ``LOW_OBS_DIM`` (zeros while
-not selected); the layout is documented in ``crates/uwsim/src/observation.rs``. ``state()`` is
+not selected); the layout is documented in ``crates/uwsim/src/env/observation.rs``. ``state()`` is
 the AUVs' observations side by side, the centralized critic's input.
 """
 

@@ -5,9 +5,9 @@
 use nalgebra::Vector3;
 
 use super::{Env, Phase};
-use crate::covert::is_covert;
-use crate::current::OceanCurrent;
+use crate::acoustics::covert::is_covert;
 use crate::env::SlotOutcome;
+use crate::ocean::current::OceanCurrent;
 use crate::task::{TargetArea, TaskPhase};
 
 impl Env {

@@ -11,21 +11,22 @@ use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::acoustics::{path_loss_with_alpha, thorp_absorption_db_per_km};
-use crate::auv::{AuvState, Derived, SliceContext};
-use crate::covert::{kl_divergence, kl_limit, max_covert_snr};
-use crate::current::OceanCurrent;
-use crate::energy::Battery;
+use crate::acoustics::covert::{kl_divergence, kl_limit, max_covert_snr};
+use crate::acoustics::link::{shannon_rate_bps, snr};
+use crate::acoustics::propagation::{path_loss_with_alpha, thorp_absorption_db_per_km};
+use crate::env::observation::{LOW_OBS_DIM, PositionScale, high_obs_dim};
 use crate::error::{Result, UwsimError};
-use crate::link::{shannon_rate_bps, snr};
-use crate::observation::{LOW_OBS_DIM, PositionScale, high_obs_dim};
-use crate::reward;
+use crate::ocean::current::OceanCurrent;
 use crate::scenario::Scenario;
 use crate::task::{self, TargetArea, TaskPhase};
+use crate::vehicle::auv::{AuvState, Derived, SliceContext};
+use crate::vehicle::energy::Battery;
 
 mod inspect;
+pub mod observation;
 mod observe;
-mod outcome;
+pub(crate) mod outcome;
+pub mod reward;
 
 pub use outcome::{AuvAction, AuvSlotRecord, SliceInfo, SlotOutcome, StepResult};
 

@@ -1,8 +1,10 @@
 //! The environment's observation buffers: the low-level features of every selected AUV and the
-//! central AUV's view of the fleet and the task (layouts in `crate::observation`).
+//! central AUV's view of the fleet and the task (layouts in `crate::env::observation`).
 
 use super::Env;
-use crate::observation::{DISTANCE_SCALE_M, HIGH_OBS_PER_AUV, LOW_OBS_DIM, LowFeatures, write_low};
+use crate::env::observation::{
+    DISTANCE_SCALE_M, HIGH_OBS_PER_AUV, LOW_OBS_DIM, LowFeatures, write_low,
+};
 use crate::task::TaskPhase;
 
 impl Env {

@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::noise;
+use crate::acoustics::noise;
 
 mod check;
 

@@ -2,7 +2,7 @@
 //! slice, concurrent uploads summed at Eve, failed AUVs and delivered-only coverage.
 
 use nalgebra::Vector3;
-use uwsim::link::{shannon_rate_bps, snr};
+use uwsim::acoustics::link::{shannon_rate_bps, snr};
 use uwsim::task::collected_bits;
 use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario, TaskPhase};
 

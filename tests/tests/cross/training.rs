@@ -1,71 +1,10 @@
 //! Both learners across crates: determinism per seed, and checkpoints that resume bit for bit.
 
 use hrl::checkpoint;
-use hrl::config::{Algo, TrainConfig};
+use hrl::config::Algo;
 use hrl::learner::{new_learner, resume_learner};
-use hrl::stats::EpisodeStats;
-use uwsim::Scenario;
 
-/// A tiny scenario and budget: 2 slots of at most 15 slices, 2 environments.
-fn tiny(algo: Algo) -> (Scenario, TrainConfig) {
-    let mut s = Scenario::default();
-    s.episode.slots_per_episode = 2;
-    s.episode.slices_per_slot = 15;
-    let mut c = TrainConfig {
-        algo,
-        episodes: 4,
-        num_envs: 2,
-        ..TrainConfig::default()
-    };
-    c.low.minibatch = 64;
-    c.low.epochs = 2;
-    c.high.minibatch = 2;
-    // Train the central AUV mid-episode too, so the cut-and-bootstrap path is exercised.
-    c.high_update_slots = 2;
-    c.high.epochs = 2;
-    c.actor_hidden = vec![16, 16];
-    c.critic_hidden = vec![16, 16];
-    // MADDPG: update from the first slot on, with small batches.
-    c.maddpg.warmup_slices = 16;
-    c.maddpg.batch = 16;
-    c.maddpg.slot_batch = 2;
-    c.maddpg.updates_per_slot = 2;
-    (s, c)
-}
-
-fn bits(stats: &[EpisodeStats]) -> Vec<u64> {
-    stats
-        .iter()
-        .flat_map(|s| {
-            [
-                s.high_reward,
-                s.low_reward,
-                s.energy_j,
-                s.kl_mean,
-                s.low_update.actor_loss,
-                s.low_update.critic_loss,
-                s.high_update.actor_loss,
-            ]
-            .map(f64::to_bits)
-        })
-        .collect()
-}
-
-fn run(algo: Algo, seed: u64) -> Vec<EpisodeStats> {
-    let (s, mut c) = tiny(algo);
-    c.seed = seed;
-    train_all(&s, &c)
-}
-
-/// Every round of a fresh run of `c`.
-fn train_all(s: &Scenario, c: &TrainConfig) -> Vec<EpisodeStats> {
-    let mut t = new_learner(s, c).unwrap();
-    let mut all = Vec::new();
-    while !t.finished() {
-        all.extend(t.train_round().unwrap());
-    }
-    all
-}
+use crate::tiny::{bits, run, tiny, train_all};
 
 /// Both learners follow `train.lr_end_fraction`: the first round trains at the configured
 /// rates whatever the schedule, the second (from episode 2 of 4) at a third of them when they
@@ -120,7 +59,9 @@ fn resumed_equals_uninterrupted(algo: Algo) {
     let mut first = t.train_round().unwrap();
     t.save_checkpoint(&ckpt).unwrap();
     drop(t);
-    let (mut t, meta) = resume_learner(&ckpt, &s, &c).unwrap();
+    let (mut t, opened) = resume_learner(&ckpt, &s, &c).unwrap();
+    assert!(opened.warnings.is_empty(), "{:?}", opened.warnings);
+    let meta = opened.meta;
     assert_eq!(meta.episodes_done, 2);
     assert_eq!(meta.algo, algo.name());
     assert_eq!(meta.config_hash, checkpoint::config_hash(&s, &c));
@@ -213,19 +154,25 @@ fn a_save_cut_short_at_any_step_leaves_the_last_checkpoint_loadable() {
         // Killed while writing DIR.tmp: a partial folder beside the complete DIR.
         std::fs::create_dir_all(&tmp).unwrap();
         std::fs::write(tmp.join("meta.json"), "{ half").unwrap();
-        let (_, meta) = resume_learner(&ckpt, &s, &c).unwrap();
-        assert_eq!(meta.episodes_done, 2);
+        let (_, opened) = resume_learner(&ckpt, &s, &c).unwrap();
+        assert_eq!(opened.meta.episodes_done, 2);
         // Killed between moving DIR aside and renaming DIR.tmp: only DIR.old is complete.
         std::fs::rename(&ckpt, &old).unwrap();
-        let (mut resumed, meta) = resume_learner(&ckpt, &s, &c).unwrap();
+        let (mut resumed, opened) = resume_learner(&ckpt, &s, &c).unwrap();
         assert_eq!(
-            meta.episodes_done, 2,
+            opened.meta.episodes_done, 2,
             "{algo:?} must fall back to checkpoint.old"
         );
-        // The next save completes and cleans up after the cut-short one.
+        // The next save completes and cleans up after the cut-short one; the checkpoint it
+        // replaced stays as DIR.old.
         resumed.train_round().unwrap();
         resumed.save_checkpoint(&ckpt).unwrap();
-        assert!(!tmp.exists() && !old.exists());
-        assert_eq!(resume_learner(&ckpt, &s, &c).unwrap().1.episodes_done, 4);
+        assert!(!tmp.exists());
+        assert_eq!(
+            resume_learner(&ckpt, &s, &c).unwrap().1.meta.episodes_done,
+            4
+        );
+        let (_, previous) = resume_learner(&old, &s, &c).unwrap();
+        assert_eq!(previous.meta.episodes_done, 2);
     }
 }

@@ -3,13 +3,13 @@
 
 use serde::Serialize;
 
-use crate::acoustics::{path_loss, path_loss_db, thorp_absorption_db_per_km, to_db};
-use crate::covert::{
+use crate::acoustics::covert::{
     covert_radius_m, is_covert, kl_divergence, kl_limit, max_covert_power_w, max_covert_snr,
 };
+use crate::acoustics::link::{shannon_rate_bps, snr};
+use crate::acoustics::noise;
+use crate::acoustics::propagation::{path_loss, path_loss_db, thorp_absorption_db_per_km, to_db};
 use crate::error::{Result, UwsimError};
-use crate::link::{shannon_rate_bps, snr};
-use crate::noise;
 use crate::scenario::Scenario;
 
 /// Every quantity of one link budget. Linear values unless the name says dB.

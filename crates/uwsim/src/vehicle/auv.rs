@@ -4,16 +4,16 @@
 
 use nalgebra::Vector3;
 
-use crate::acoustics::path_loss_with_alpha;
-use crate::current::OceanCurrent;
-use crate::energy::{self, Battery};
-use crate::env::{AuvAction, AuvSlotRecord};
-use crate::kinematics::{advance, limit_speed};
-use crate::link::{shannon_rate_bps, snr};
-use crate::observation::PositionScale;
-use crate::reward::SliceEvents;
+use crate::acoustics::link::{shannon_rate_bps, snr};
+use crate::acoustics::propagation::path_loss_with_alpha;
+use crate::env::observation::PositionScale;
+use crate::env::outcome::{AuvAction, AuvSlotRecord};
+use crate::env::reward::SliceEvents;
+use crate::ocean::current::OceanCurrent;
 use crate::scenario::Scenario;
 use crate::task::{self, TaskPhase};
+use crate::vehicle::energy::{self, Battery};
+use crate::vehicle::kinematics::{advance, limit_speed};
 
 /// Constants derived once from the scenario.
 #[derive(Debug, Clone)]

@@ -115,7 +115,7 @@ pub fn covert_radius_m(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::acoustics::path_loss;
+    use crate::acoustics::propagation::path_loss;
     use proptest::prelude::*;
 
     const SIGMA2: f64 = 0.015_397_5;

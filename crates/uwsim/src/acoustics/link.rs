@@ -31,7 +31,7 @@ pub fn shannon_rate_bps(bandwidth_hz: f64, snr: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::acoustics::path_loss;
+    use crate::acoustics::propagation::path_loss;
 
     // Hand-worked: γ = 2/(1210.05·0.0153975) = 0.107344; log₂(1.107344) = 0.147103;
     // ×10⁷ → 1.4710 Mbit/s.

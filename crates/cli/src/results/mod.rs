@@ -1,0 +1,66 @@
+//! The results pages, generated: `docs/RESULTS.md` and the README's headline table, made from
+//! the documents in `docs/results/` that `hmappo eval`, `sweep` and `tradeoff` wrote, each
+//! table with the command that made its document. `hmappo results` writes them;
+//! `hmappo results --check` fails when the committed pages differ from what it would write.
+
+mod documents;
+mod sections;
+mod table;
+
+use std::path::Path;
+
+use anyhow::{Result, bail};
+
+pub use sections::headline;
+
+/// The README's lines between these two markers are the headline table.
+pub const HEADLINE_START: &str =
+    "<!-- results:headline (made by `hmappo results`; edit docs/results/, not this) -->";
+/// The end marker of the README's headline table.
+pub const HEADLINE_END: &str = "<!-- /results:headline -->";
+
+/// The whole of `docs/RESULTS.md` from the documents in `results`.
+pub fn results_page(results: &Path) -> Result<String> {
+    let mut page = String::from(sections::INTRO);
+    page += &sections::paper(results)?;
+    page += &sections::levels(results)?;
+    page += &sections::tradeoff(results)?;
+    page += &sections::sweep(results)?;
+    Ok(page)
+}
+
+/// `readme` with the text between its headline markers replaced by `table`.
+pub fn splice_headline(readme: &str, table: &str) -> Result<String> {
+    let (Some(start), Some(end)) = (readme.find(HEADLINE_START), readme.find(HEADLINE_END)) else {
+        bail!(
+            "README: the markers of the headline table are missing ({HEADLINE_START} … {HEADLINE_END})"
+        );
+    };
+    if end < start {
+        bail!("README: the headline table's end marker comes before its start");
+    }
+    let body_start = start + HEADLINE_START.len();
+    Ok(format!(
+        "{}\n{}{}",
+        &readme[..body_start],
+        table,
+        &readme[end..]
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn splicing_replaces_only_what_lies_between_the_markers() {
+        let readme = format!("a\n{HEADLINE_START}\nold\n{HEADLINE_END}\nb\n");
+        let new = splice_headline(&readme, "new\n").unwrap();
+        assert_eq!(
+            new,
+            format!("a\n{HEADLINE_START}\nnew\n{HEADLINE_END}\nb\n")
+        );
+        assert_eq!(splice_headline(&new, "new\n").unwrap(), new);
+        assert!(splice_headline("no markers", "x").is_err());
+    }
+}

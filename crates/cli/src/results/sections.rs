@@ -1,0 +1,381 @@
+//! The sections of `docs/RESULTS.md`, each a table made from one kind of document with the
+//! commands that made it, and the sentences whose numbers the documents give.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Result, anyhow};
+
+use super::documents::{EvalDoc, TradeoffDoc, read_sweep, sweep_over_seeds};
+use super::table::{Table, fixed_pm, percent, sci, sci_pm};
+
+/// The evaluation of every paper run and the baselines on the same episodes.
+const PAPER_SEEDS: &str = "paper-seeds-eval.json";
+/// `hmappo tradeoff` on the paper configuration.
+const TRADEOFF: &str = "tradeoff-paper.json";
+/// `hmappo sweep` of the paper configuration over ε.
+const SWEEP: &str = "sweep-paper.csv";
+/// The per-seed evaluations with one level swapped for the heuristic's.
+const MIXED_PREFIX: &str = "paper-mixed-seed";
+
+/// The page's opening.
+pub const INTRO: &str = "# Results
+
+Every table on this page is made by `hmappo results` from the documents in `docs/results/`, and
+each document by the commands written above its table; `cargo test --workspace` fails when this
+page or the README's headline table differs from what `hmappo results` makes of the committed
+documents. Below, `hmappo` stands for `target/release/hmappo` (or `cargo run --release --`).
+Intervals are 95 %: over episodes for a single run or a baseline, and Student-t over seeds for a
+learner trained on several seeds (the mean of its per-seed means). The metrics are defined in
+`docs/ALGORITHMS.md` (\"Evaluation and the metrics\").
+
+";
+
+/// The commands that train the paper runs and evaluate them on the same episodes.
+const PAPER_COMMANDS: &str = "```sh
+hmappo train --config configs/paper.toml --seed S                # S = 1..5: runs/paper-seedS
+hmappo train --config configs/paper.toml --algo maddpg --seed S  # S = 1..3: runs/paper-maddpg-seedS
+hmappo eval --checkpoint runs/paper-seed1 … --checkpoint runs/paper-seed5 \\
+            --checkpoint runs/paper-maddpg-seed1 … --checkpoint runs/paper-maddpg-seed3 \\
+            --episodes 200 --out runs/paper-seeds     # docs/results/paper-seeds-eval.json
+```
+";
+
+/// A learner's label with its seeds, or a baseline's name.
+fn label(doc: &EvalDoc, method: &str) -> String {
+    let seeds = doc.runs_of(method).len();
+    match method {
+        "hmappo" => format!("H-MAPPO, {seeds} seeds"),
+        "maddpg" => format!("MADDPG, {seeds} seeds"),
+        "random" => "random delegation".into(),
+        other => other.into(),
+    }
+}
+
+/// The headline table: every method of the paper runs' evaluation, the four metrics of the
+/// paper's radar and the team size.
+fn headline_table(doc: &EvalDoc) -> Result<String> {
+    let mut t = Table::new(&[
+        "method",
+        "cooperation efficiency η (1/s)",
+        "completion ratio",
+        "covert share of slices",
+        "task efficiency (ς per kJ)",
+        "team size",
+    ]);
+    for method in ["hmappo", "maddpg", "random", "heuristic", "oracle"] {
+        let learner = method == "hmappo" || method == "maddpg";
+        let get = |metric: &str| {
+            if learner {
+                doc.over_runs(method, metric)
+            } else {
+                doc.get(method, metric)
+            }
+        };
+        let (eta, done, covert, task, team) = (
+            get("efficiency")?,
+            get("completion_ratio")?,
+            get("covertness")?,
+            get("task_efficiency")?,
+            get("selected_mean")?,
+        );
+        t.row(vec![
+            label(doc, method),
+            sci_pm(eta.mean, eta.ci95, 2),
+            fixed_pm(done.mean, done.ci95, 3),
+            fixed_pm(covert.mean, covert.ci95, 4),
+            sci_pm(task.mean, task.ci95, 2),
+            format!("{:.2}", team.mean),
+        ]);
+    }
+    Ok(t.markdown())
+}
+
+/// The README's headline: the table and where it comes from.
+pub fn headline(results: &Path) -> Result<String> {
+    let doc = EvalDoc::read(&results.join(PAPER_SEEDS))?;
+    Ok(format!(
+        "{}\n(`configs/paper.toml`, ε = {}, 2000 episodes per run, all evaluated on the same {} \
+         episodes; intervals over seeds for the learners, over episodes for the baselines; \
+         `docs/RESULTS.md` has the commands and the rest.)\n",
+        headline_table(&doc)?,
+        doc.epsilon,
+        doc.episodes
+    ))
+}
+
+/// The paper configuration: the headline table, each seed's η, and how H-MAPPO stands against
+/// the references.
+pub fn paper(results: &Path) -> Result<String> {
+    let doc = EvalDoc::read(&results.join(PAPER_SEEDS))?;
+    let mut s = String::from("## The paper configuration\n\n");
+    s += PAPER_COMMANDS;
+    s += &format!(
+        "\nEvery run and baseline on the same {} episodes (evaluation seed {}, ε = {}); random \
+         delegation draws random teams and flies the AUV policy of H-MAPPO's first seed:\n\n",
+        doc.episodes, doc.seed, doc.epsilon
+    );
+    s += &headline_table(&doc)?;
+    s += "\nη of each seed:\n\n";
+    let (h, m) = (doc.runs_of("hmappo"), doc.runs_of("maddpg"));
+    let mut t = Table::new(&["seed", "H-MAPPO η (1/s)", "MADDPG η (1/s)"]);
+    for i in 0..h.len().max(m.len()) {
+        let cell = |runs: &[&str]| -> Result<String> {
+            runs.get(i)
+                .map(|r| doc.get(r, "efficiency").map(|e| sci(e.mean, 3)))
+                .unwrap_or(Ok("".into()))
+        };
+        t.row(vec![(i + 1).to_string(), cell(&h)?, cell(&m)?]);
+    }
+    s += &t.markdown();
+    let heuristic = doc.get("heuristic", "efficiency")?.mean;
+    let oracle = doc.get("oracle", "efficiency")?.mean;
+    let mean = doc.over_runs("hmappo", "efficiency")?.mean;
+    let beating = h
+        .iter()
+        .filter(|r| doc.get(r, "efficiency").is_ok_and(|e| e.mean > heuristic))
+        .count();
+    s += &format!(
+        "\nH-MAPPO's mean η is {} of the heuristic's and {} of the oracle's; {beating} of its {} \
+         seeds beat the heuristic on these episodes. The oracle flies every team of each slot \
+         with the heuristic's flight and keeps the slot's best: it bounds what a better choice of \
+         team alone can gain, not what a learned flight can.\n\n",
+        percent(mean / heuristic),
+        percent(mean / oracle),
+        h.len()
+    );
+    Ok(s)
+}
+
+/// The per-seed documents of one level swapped for the heuristic's, in seed order.
+fn mixed_documents(results: &Path) -> Result<Vec<(u64, PathBuf)>> {
+    let mut found = Vec::new();
+    for entry in std::fs::read_dir(results)? {
+        let p = entry?.path();
+        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        let seed = name
+            .strip_prefix(MIXED_PREFIX)
+            .and_then(|r| r.strip_suffix("-eval.json"))
+            .and_then(|n| n.parse::<u64>().ok());
+        if let Some(seed) = seed {
+            found.push((seed, p));
+        }
+    }
+    found.sort();
+    Ok(found)
+}
+
+/// Which level of H-MAPPO adds what: each seed's H-MAPPO with one level swapped for the
+/// heuristic's.
+pub fn levels(results: &Path) -> Result<String> {
+    let docs = mixed_documents(results)?;
+    if docs.is_empty() {
+        return Err(anyhow!(
+            "{}: no {MIXED_PREFIX}S-eval.json",
+            results.display()
+        ));
+    }
+    let mut s = String::from(
+        "## What each level of H-MAPPO adds\n\n```sh\n\
+         hmappo eval --checkpoint runs/paper-seedS --baselines heuristic,heuristic-teams,heuristic-flight \\\n\
+         \x20           --episodes 200 --out runs/paper-mixed-seedS   # docs/results/paper-mixed-seedS-eval.json\n```\n\n\
+         `heuristic-teams` sends the heuristic's teams and flies them with the learned AUV policy; \
+         `heuristic-flight` sends the learned teams and flies them as the heuristic does. η (1/s) \
+         on the same episodes:\n\n",
+    );
+    let mut t = Table::new(&[
+        "seed",
+        "H-MAPPO (both levels learned)",
+        "heuristic's teams, learned flight",
+        "learned teams, heuristic's flight",
+        "heuristic",
+    ]);
+    for (seed, path) in &docs {
+        let doc = EvalDoc::read(path)?;
+        let eta = |m: &str| doc.get(m, "efficiency").map(|e| sci(e.mean, 3));
+        t.row(vec![
+            seed.to_string(),
+            eta("hmappo")?,
+            eta("heuristic-teams")?,
+            eta("heuristic-flight")?,
+            eta("heuristic")?,
+        ]);
+    }
+    s += &t.markdown();
+    s += "\nWhere a column equals H-MAPPO's, the level it swaps made the same choices as the \
+          heuristic in every slot of the evaluation; where it equals the heuristic's, the other \
+          level did.\n\n";
+    Ok(s)
+}
+
+/// The model's trade-off with no learner: fixed team sizes, the heuristic and the oracle at
+/// each ε.
+pub fn tradeoff(results: &Path) -> Result<String> {
+    let doc = TradeoffDoc::read(&results.join(TRADEOFF))?;
+    let mut s = format!(
+        "## The model's trade-off, before any learning\n\n```sh\n\
+         hmappo tradeoff --config configs/paper.toml --epsilon 0.01,0.02,0.05,0.1 --episodes {} \
+         --out runs/tradeoff-paper   # docs/results/tradeoff-paper.json\n```\n\n\
+         Each policy on the same {} episodes (seed {}) at each ε: `team-k` sends the k nearest AUVs that can \
+         afford the trip and flies them as the heuristic does (the heuristic is the largest such \
+         team), and the oracle flies every team of each slot and keeps the best.\n\n",
+        doc.episodes, doc.episodes, doc.seed
+    );
+    let mut t = Table::new(&[
+        "ε",
+        "team-1 η (1/s)",
+        "heuristic η",
+        "best fixed team",
+        "oracle η",
+        "oracle / heuristic",
+        "slots whose best team is not the whole fleet",
+        "lowest covert share",
+    ]);
+    for eps in doc.epsilons() {
+        let fixed: Vec<_> = doc
+            .points
+            .iter()
+            .filter(|p| p.epsilon == eps && p.policy.starts_with("team-"))
+            .collect();
+        let best = fixed
+            .iter()
+            .max_by(|a, b| a.efficiency.mean.total_cmp(&b.efficiency.mean))
+            .ok_or_else(|| anyhow!("tradeoff document: no team-k at ε = {eps}"))?;
+        let (one, heur, oracle) = (
+            doc.point(eps, "team-1")?,
+            doc.point(eps, "heuristic")?,
+            doc.point(eps, "oracle")?,
+        );
+        let lowest = doc
+            .points
+            .iter()
+            .filter(|p| p.epsilon == eps)
+            .map(|p| p.covertness.mean)
+            .fold(f64::INFINITY, f64::min);
+        t.row(vec![
+            eps.to_string(),
+            sci_pm(one.efficiency.mean, one.efficiency.ci95, 2),
+            sci_pm(heur.efficiency.mean, heur.efficiency.ci95, 2),
+            format!(
+                "{}: {}",
+                best.policy,
+                sci_pm(best.efficiency.mean, best.efficiency.ci95, 2)
+            ),
+            sci_pm(oracle.efficiency.mean, oracle.efficiency.ci95, 2),
+            format!("{:.2}", oracle.efficiency.mean / heur.efficiency.mean),
+            oracle
+                .not_everyone_share
+                .map_or("".into(), |x| format!("{x:.2}")),
+            format!("{lowest:.4}"),
+        ]);
+    }
+    s += &t.markdown();
+    s += "\nAs ε tightens, the power the team may use at Eve falls and uploads take longer. The \
+          returns to team size shrink and then reverse, because concurrent uploads share one \
+          covert budget: where covertness binds, whom to send matters most, and the oracle's \
+          lead over the heuristic grows.\n\n";
+    Ok(s)
+}
+
+/// The learner across ε: H-MAPPO trained at each ε on several seeds, with the baselines on the
+/// same episodes.
+pub fn sweep(results: &Path) -> Result<String> {
+    let rows = read_sweep(&results.join(SWEEP))?;
+    let mut eps: Vec<f64> = Vec::new();
+    for r in &rows {
+        if !eps.contains(&r.epsilon) {
+            eps.push(r.epsilon);
+        }
+    }
+    eps.sort_by(f64::total_cmp);
+    let mut s = String::from(
+        "## The learner across ε\n\n```sh\n\
+         hmappo sweep --config configs/paper.toml --epsilon 0.01,0.02,0.05,0.1 --seeds 1,2,3 \
+         --eval-episodes 100   # its sweep.csv is docs/results/sweep-paper.csv\n```\n\n\
+         H-MAPPO trained at each ε on each seed, each run evaluated with the baselines on the same \
+         100 episodes; per ε, the mean over seeds with a Student-t 95 % interval over seeds (the \
+         heuristic and the oracle do not learn, so their rows do not vary with the seed; random \
+         delegation flies each seed's AUV policy):\n\n",
+    );
+    let mut t = Table::new(&[
+        "ε",
+        "H-MAPPO η (1/s)",
+        "H-MAPPO covert share",
+        "H-MAPPO team",
+        "random η",
+        "heuristic η",
+        "heuristic covert share",
+        "oracle η",
+    ]);
+    let get = |e: f64, method: &str, metric: &str| {
+        sweep_over_seeds(&rows, e, method, metric)
+            .map(|(est, _)| est)
+            .ok_or_else(|| anyhow!("sweep.csv: no {method} {metric} at ε = {e}"))
+    };
+    for &e in &eps {
+        let get = |method: &str, metric: &str| get(e, method, metric);
+        let (h, hc, ht) = (
+            get("hmappo", "efficiency")?,
+            get("hmappo", "covertness")?,
+            get("hmappo", "selected_mean")?,
+        );
+        let (r, heur, heur_c, o) = (
+            get("random", "efficiency")?,
+            get("heuristic", "efficiency")?,
+            get("heuristic", "covertness")?,
+            get("oracle", "efficiency")?,
+        );
+        t.row(vec![
+            e.to_string(),
+            sci_pm(h.mean, h.ci95, 2),
+            fixed_pm(hc.mean, hc.ci95, 4),
+            format!("{:.2}", ht.mean),
+            sci_pm(r.mean, r.ci95, 2),
+            sci(heur.mean, 2),
+            format!("{:.4}", heur_c.mean),
+            sci(o.mean, 2),
+        ]);
+    }
+    s += &t.markdown();
+    s += &sweep_summary(&eps, &get)?;
+    s += "\n![η and covertness against ε](figures/sweep.png)\n";
+    Ok(s)
+}
+
+/// What the sweep's table says of the trade-off, in numbers: how η falls as ε tightens, the
+/// lowest covert share, and where H-MAPPO stands against the heuristic.
+fn sweep_summary(
+    eps: &[f64],
+    get: &dyn Fn(f64, &str, &str) -> Result<crate::report::Estimate>,
+) -> Result<String> {
+    let eta = eps
+        .iter()
+        .map(|&e| get(e, "hmappo", "efficiency").map(|x| x.mean))
+        .collect::<Result<Vec<f64>>>()?;
+    let covert = eps
+        .iter()
+        .map(|&e| get(e, "hmappo", "covertness").map(|x| x.mean))
+        .collect::<Result<Vec<f64>>>()?;
+    let above = eps
+        .iter()
+        .zip(&eta)
+        .filter(|(e, h)| get(**e, "heuristic", "efficiency").is_ok_and(|x| **h > x.mean))
+        .count();
+    let (Some(first), Some(last)) = (eta.first(), eta.last()) else {
+        return Ok(String::new());
+    };
+    let monotone = eta.windows(2).all(|w| w[0] < w[1]);
+    Ok(format!(
+        "\nFrom ε = {} to ε = {}, H-MAPPO's η falls by {} ({}), its covert share is at least {:.5} \
+         at every ε, and it is above the heuristic's η at {above} of the {} values of ε.\n",
+        eps[eps.len() - 1],
+        eps[0],
+        percent(1.0 - first / last),
+        if monotone {
+            "monotonically"
+        } else {
+            "not monotonically"
+        },
+        covert.iter().copied().fold(f64::INFINITY, f64::min),
+        eps.len()
+    ))
+}

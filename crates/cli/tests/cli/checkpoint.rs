@@ -1,0 +1,67 @@
+//! Corrupt checkpoints from the command line: `eval` refuses one with exit 2 naming the file,
+//! and `--resume` takes the previous checkpoint when the newest is corrupt.
+
+use std::path::Path;
+
+use crate::train::metrics_without_wall;
+use crate::util::{SMOKE, hmappo, ok};
+
+/// Flips the 64 bytes in the middle of `path` (the weights, not the header).
+fn flip_64_middle_bytes(path: &Path) {
+    let mut bytes = std::fs::read(path).unwrap();
+    let mid = bytes.len() / 2;
+    for b in &mut bytes[mid - 32..mid + 32] {
+        *b ^= 0xff;
+    }
+    std::fs::write(path, bytes).unwrap();
+}
+
+#[test]
+fn eval_of_a_checkpoint_with_flipped_weights_exits_2_naming_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = dir.path().join("run");
+    ok(&["train", "--config", SMOKE, "--out", run.to_str().unwrap()]);
+    // The run's checkpoint replaced the one before it, which stays as checkpoint.old: corrupt
+    // both, so that nothing verified is left to fall back to.
+    flip_64_middle_bytes(&run.join("checkpoint/low_actor.bpk"));
+    flip_64_middle_bytes(&run.join("checkpoint.old/low_actor.bpk"));
+    let out = hmappo(&[
+        "eval",
+        "--checkpoint",
+        run.to_str().unwrap(),
+        "--baselines",
+        "heuristic",
+        "--episodes",
+        "5",
+        "--out",
+        dir.path().join("e").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("low_actor.bpk") && stderr.contains("checksum"),
+        "{stderr}"
+    );
+    assert!(!dir.path().join("e/eval.json").exists());
+}
+
+#[test]
+fn resume_from_a_corrupt_newest_checkpoint_takes_the_old_one_and_ends_as_a_whole_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let whole = dir.path().join("whole");
+    ok(&["train", "--config", SMOKE, "--out", whole.to_str().unwrap()]);
+    // Checkpoints at episodes 8 and 16; corrupt the one at 16.
+    let parts = dir.path().join("parts");
+    let p = parts.to_str().unwrap();
+    ok(&["train", "--config", SMOKE, "--out", p, "--episodes", "8"]);
+    ok(&["train", "--config", SMOKE, "--out", p, "--resume"]);
+    flip_64_middle_bytes(&parts.join("checkpoint/high_actor.adam.bpk"));
+    let out = ok(&["train", "--config", SMOKE, "--out", p, "--resume"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("high_actor.adam.bpk") && stderr.contains("checkpoint.old"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("trained episodes 8..16"), "{stderr}");
+    assert_eq!(metrics_without_wall(&whole), metrics_without_wall(&parts));
+}

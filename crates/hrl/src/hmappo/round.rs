@@ -1,0 +1,158 @@
+//! H-MAPPO's steps in a round (Algorithm 1), which [`Lockstep::play_round`] drives: in each slot
+//! the central AUV selects a team in every environment (one batched call), the selected AUVs of
+//! all environments act every slice (one batched call), and the AUVs' MAPPO trains on the slot's
+//! slices; after the last slot the central AUV's PPO trains on the round's slots.
+//!
+//! [`Lockstep::play_round`]: crate::lockstep::Lockstep::play_round
+
+use rand_chacha::ChaCha8Rng;
+use uwsim::{Env, StepResult, high_obs_dim};
+
+use super::Hmappo;
+use crate::buffer::{Row, TrajectoryBuffer, Widths};
+use crate::error::Result;
+use crate::lockstep::{LevelUpdates, RoundCtx, RoundSteps};
+use crate::mappo::{ActOutput, Mappo};
+use crate::slices::{SlicePolicy, run_slices};
+
+/// What H-MAPPO keeps during a round.
+pub struct HmappoRound {
+    /// The central AUV's slots: one trajectory per environment.
+    high: TrajectoryBuffer,
+    /// The AUVs' slices of the current slot: one trajectory per environment and AUV.
+    low: TrajectoryBuffer,
+    /// The AUVs' update statistics, one per slot.
+    low_updates: Vec<crate::stats::UpdateStats>,
+}
+
+impl RoundSteps for Hmappo {
+    type Round = HmappoRound;
+
+    fn begin(&mut self, ctx: &mut RoundCtx) -> Result<HmappoRound> {
+        let (k, n) = (ctx.envs.len(), self.num_auvs());
+        let widths = Widths {
+            actor: self.team_prior.actor_obs_dim(n),
+            critic: high_obs_dim(n),
+            action: n,
+        };
+        Ok(HmappoRound {
+            high: TrajectoryBuffer::new(k, widths),
+            low: self.low.buffer(k),
+            low_updates: Vec::new(),
+        })
+    }
+
+    fn slot(&mut self, round: &mut HmappoRound, ctx: &mut RoundCtx, _slot: usize) -> Result<()> {
+        self.select_teams(ctx, &mut round.high)?;
+        self.run_slot(ctx, &mut round.low)?;
+        for (k, env) in ctx.envs.iter().enumerate() {
+            if let Some(o) = env.slot_outcome() {
+                round.high.reward(k, o.high_reward);
+            }
+        }
+        let low_cfg = ctx.cfg.low.with_lr_scale(ctx.lr_scale);
+        let stats = self
+            .low
+            .ac
+            .train(&round.low.samples, &low_cfg, ctx.rng, ctx.first)?;
+        round.low_updates.push(stats);
+        round.low.clear();
+        Ok(())
+    }
+
+    fn end(&mut self, mut round: HmappoRound, ctx: &mut RoundCtx) -> Result<LevelUpdates> {
+        for k in 0..ctx.envs.len() {
+            round
+                .high
+                .finish(k, true, 0.0, ctx.cfg.gamma, ctx.cfg.gae_lambda);
+        }
+        let high_cfg = ctx.cfg.high.with_lr_scale(ctx.lr_scale);
+        let high = self
+            .high
+            .train(&round.high.samples, &high_cfg, ctx.rng, ctx.first)?;
+        Ok(LevelUpdates {
+            low: round.low_updates,
+            high: vec![high],
+        })
+    }
+}
+
+impl Hmappo {
+    /// The central AUV picks a team in every environment, records its choice into `high`, and
+    /// the slots begin.
+    fn select_teams(&self, ctx: &mut RoundCtx, high: &mut TrajectoryBuffer) -> Result<()> {
+        let k_envs = ctx.envs.len();
+        let obs: Vec<f32> = ctx
+            .envs
+            .iter()
+            .flat_map(|e| e.high_observation().iter().copied())
+            .collect();
+        let actor_obs = self.selector_obs(ctx.envs.iter());
+        let (ad, cd) = (actor_obs.len() / k_envs, obs.len() / k_envs);
+        let picks = self.select(&actor_obs, k_envs, ctx.rng, false)?;
+        let values = self.high.values(&obs, k_envs)?;
+        for (k, (bits, lp)) in picks.iter().enumerate() {
+            let action: Vec<f32> = bits.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
+            high.record(
+                k,
+                Row {
+                    actor_obs: &actor_obs[k * ad..(k + 1) * ad],
+                    critic_obs: &obs[k * cd..(k + 1) * cd],
+                    action: &action,
+                    log_prob: lp.iter().sum::<f64>(),
+                    value: values[k],
+                },
+            );
+            ctx.envs[k].begin_slot(bits)?;
+        }
+        Ok(())
+    }
+
+    /// Runs the slices of one slot in every environment until all slots ended, recording the
+    /// selected AUVs' transitions into `buf` and closing their trajectories.
+    fn run_slot(&mut self, ctx: &mut RoundCtx, buf: &mut TrajectoryBuffer) -> Result<()> {
+        let n = self.num_auvs();
+        let mut policy = LowLevel {
+            low: &mut self.low,
+            buf: &mut *buf,
+            rng: &mut *ctx.rng,
+            out: ActOutput::default(),
+        };
+        let ends = run_slices(ctx.envs, &self.actuator, &mut policy)?;
+        let bootstrap = self.low.values(&ends.final_obs, ctx.envs.len())?;
+        for (k, &terminated) in ends.terminated.iter().enumerate() {
+            for a in 0..n {
+                let key = k * n + a;
+                if buf.is_open(key) {
+                    let v = if terminated { 0.0 } else { bootstrap[key] };
+                    buf.finish(key, terminated, v, ctx.cfg.gamma, ctx.cfg.gae_lambda);
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The AUVs' MAPPO in the shared slice loop: one batched sample per slice, then each selected
+/// AUV's transition and reward into its trajectory.
+struct LowLevel<'a> {
+    low: &'a mut Mappo,
+    buf: &'a mut TrajectoryBuffer,
+    rng: &'a mut ChaCha8Rng,
+    out: ActOutput,
+}
+
+impl SlicePolicy for LowLevel<'_> {
+    fn act(&mut self, obs: &[f32], envs: usize) -> Result<&[f32]> {
+        self.low.act(obs, envs, self.rng, &mut self.out)?;
+        Ok(&self.out.actions)
+    }
+
+    fn record(&mut self, k: usize, _obs: &[f32], _raw: &[f32], env: &Env, _step: &StepResult) {
+        let n = env.num_auvs();
+        for a in (0..n).filter(|&a| env.selection()[a]) {
+            self.low.record(self.buf, k * n + a, k * n + a, &self.out);
+            self.buf.reward(k * n + a, env.rewards()[a]);
+        }
+    }
+}
