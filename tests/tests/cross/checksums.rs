@@ -27,54 +27,76 @@ fn saved_after_one_round(algo: Algo, dir: &Path) -> Box<dyn Learner> {
     t
 }
 
-/// For each file, a fresh checkpoint with that file's middle byte flipped is refused both for
-/// training and for evaluation, and the error names the file and its checksum.
-fn each_flipped_file_is_refused(algo: Algo, files: &[&str]) {
+/// Copies every file of the folder `from` into a fresh folder `to`.
+fn copy_folder(from: &Path, to: &Path) {
+    if to.exists() {
+        std::fs::remove_dir_all(to).unwrap();
+    }
+    std::fs::create_dir_all(to).unwrap();
+    for entry in std::fs::read_dir(from).unwrap() {
+        let p = entry.unwrap().path();
+        std::fs::copy(&p, to.join(p.file_name().unwrap())).unwrap();
+    }
+}
+
+/// Every file of a checkpoint of `algo` but `meta.json`, each with its middle byte flipped in
+/// a copy of the checkpoint, is refused both for training and for evaluation, and the error
+/// names the file and its checksum. Returns the file names, for the caller to check that each
+/// kind of file was among them.
+fn every_flipped_file_is_refused(algo: Algo) -> Vec<String> {
     let (s, c) = tiny(algo);
-    for file in files {
-        let dir = tempfile::tempdir().unwrap();
-        let ckpt = dir.path().join("checkpoint");
-        saved_after_one_round(algo, &ckpt);
+    let dir = tempfile::tempdir().unwrap();
+    let pristine = dir.path().join("pristine");
+    saved_after_one_round(algo, &pristine);
+    let mut files: Vec<String> = std::fs::read_dir(&pristine)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n != "meta.json")
+        .collect();
+    files.sort();
+    let ckpt = dir.path().join("checkpoint");
+    for file in &files {
+        copy_folder(&pristine, &ckpt);
         flip_middle_byte(&ckpt.join(file));
         let err = resume_learner(&ckpt, &s, &c).err().expect("must refuse");
         let msg = err.to_string();
         assert!(
-            msg.contains(file) && msg.contains("checksum"),
+            msg.contains(file.as_str()) && msg.contains("checksum"),
             "{file}: {msg}"
         );
         let err = checkpoint::load_agent(&ckpt, &s, &c)
             .err()
             .expect("refused");
-        assert!(err.to_string().contains(file), "{file}: {err}");
+        assert!(err.to_string().contains(file.as_str()), "{file}: {err}");
+    }
+    copy_folder(&pristine, &ckpt);
+    assert!(
+        resume_learner(&ckpt, &s, &c).is_ok(),
+        "the pristine copy loads"
+    );
+    files
+}
+
+#[test]
+fn a_flipped_byte_in_any_file_of_an_hmappo_checkpoint_is_refused_by_name() {
+    let files = every_flipped_file_is_refused(Algo::Hmappo);
+    for kind in ["low_actor.bpk", "low_actor.adam.bpk", "value_norms.json"] {
+        assert!(files.iter().any(|f| f == kind), "{kind} not in {files:?}");
     }
 }
 
 #[test]
-fn a_flipped_byte_in_any_kind_of_hmappo_file_is_refused_by_name() {
-    each_flipped_file_is_refused(
-        Algo::Hmappo,
-        &[
-            "low_actor.bpk",
-            "low_actor.adam.bpk",
-            "high_critic.bpk",
-            "high_critic.adam.bpk",
-            "value_norms.json",
-        ],
-    );
-}
-
-#[test]
-fn a_flipped_byte_in_any_kind_of_maddpg_file_is_refused_by_name() {
-    each_flipped_file_is_refused(
-        Algo::Maddpg,
-        &[
-            "slice_actor_0.bpk",
-            "slice_critic_1.adam.bpk",
-            "slot_target_critic_0.bpk",
-            "slot_replay.bin",
-            "slice_replay.bin",
-        ],
-    );
+fn a_flipped_byte_in_any_file_of_a_maddpg_checkpoint_is_refused_by_name() {
+    let files = every_flipped_file_is_refused(Algo::Maddpg);
+    for kind in [
+        "slice_actor_0.bpk",
+        "slice_critic_1.adam.bpk",
+        "slot_target_critic_0.bpk",
+        "slot_replay.bin",
+        "slice_replay.bin",
+    ] {
+        assert!(files.iter().any(|f| f == kind), "{kind} not in {files:?}");
+    }
 }
 
 #[test]

@@ -4,6 +4,7 @@
 mod bench;
 mod checkpoint;
 mod link;
+mod overrides;
 mod results;
 mod sweep;
 mod tradeoff;

@@ -1,0 +1,123 @@
+//! `--set KEY=VALUE` from the command line: the value reaches the run's `config.toml`, and a
+//! wrong key or value exits 2 naming the key, before anything is written.
+
+use crate::util::{SMOKE, hmappo, ok};
+
+#[test]
+fn a_set_field_is_recorded_in_the_runs_config() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    ok(&[
+        "train",
+        "--config",
+        SMOKE,
+        "--set",
+        "scenario.covert.epsilon=0.02",
+        "--set",
+        "train.episodes=8",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let cfg: toml::Table = std::fs::read_to_string(out.join("config.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(cfg["scenario"]["covert"]["epsilon"].as_float(), Some(0.02));
+    assert_eq!(cfg["train"]["episodes"].as_integer(), Some(8));
+    // The file's own values stay where no override names them.
+    assert_eq!(cfg["train"]["num_envs"].as_integer(), Some(8));
+}
+
+#[test]
+fn a_wrong_key_or_value_exits_2_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    for (set, key) in [
+        ("scenario.covert.epsilonn=1", "scenario.covert.epsilonn"),
+        ("train.num_envs=-1", "train.num_envs"),
+        ("scenario.fleet.num_auvs=0", "scenario.fleet.num_auvs"),
+        ("bogus.field=1", "bogus.field"),
+        ("train.low_prior", "train.low_prior"),
+    ] {
+        let out = dir.path().join("run");
+        let res = hmappo(&[
+            "train",
+            "--config",
+            SMOKE,
+            "--set",
+            set,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let stderr = String::from_utf8_lossy(&res.stderr);
+        assert_eq!(res.status.code(), Some(2), "{set}: {stderr}");
+        assert!(stderr.contains(key), "{set}: {stderr}");
+        assert!(!out.join("config.toml").exists(), "{set} wrote a run");
+    }
+}
+
+#[test]
+fn tradeoff_and_eval_take_set_too() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("t");
+    let res = ok(&[
+        "tradeoff",
+        "--config",
+        SMOKE,
+        "--epsilon",
+        "0.05",
+        "--episodes",
+        "1",
+        "--set",
+        "scenario.fleet.num_auvs=3",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let doc: serde_json::Value = serde_json::from_slice(&res.stdout).unwrap();
+    let teams: Vec<&str> = doc["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|p| p["policy"].as_str())
+        .filter(|p| p.starts_with("team-"))
+        .collect();
+    assert_eq!(teams, ["team-1", "team-2", "team-3"], "{doc}");
+    // eval applies --set to the run's own config.toml.
+    let run = dir.path().join("run");
+    ok(&[
+        "train",
+        "--config",
+        SMOKE,
+        "--episodes",
+        "8",
+        "--out",
+        run.to_str().unwrap(),
+    ]);
+    let eval = |set: &str| {
+        hmappo(&[
+            "eval",
+            "--checkpoint",
+            run.to_str().unwrap(),
+            "--episodes",
+            "1",
+            "--baselines",
+            "heuristic",
+            "--json",
+            "--set",
+            set,
+            "--out",
+            dir.path().join("e").to_str().unwrap(),
+        ])
+    };
+    let res = eval("scenario.covert.epsilon=0.02");
+    assert!(
+        res.status.success(),
+        "{}",
+        String::from_utf8_lossy(&res.stderr)
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&res.stdout).unwrap();
+    assert_eq!(doc["epsilon"].as_f64(), Some(0.02), "{doc}");
+    let res = eval("scenario.covert.nope=1");
+    assert_eq!(res.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&res.stderr).contains("scenario.covert.nope"));
+}
