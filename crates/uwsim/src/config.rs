@@ -55,17 +55,7 @@ impl ConfigDoc {
     /// Parses `text` (named `origin` in messages); an `extends` in it is resolved against
     /// `folder`, or refused when there is none (text that is not a file).
     pub fn from_text(text: &str, origin: &str, folder: Option<&Path>) -> Result<Self, String> {
-        let mut table = parse_table(text).map_err(|e| format!("{origin}: {e}"))?;
-        if let Some(parent) = take_extends(&mut table).map_err(|e| format!("{origin}: {e}"))? {
-            let Some(folder) = folder else {
-                return Err(format!(
-                    "{origin}: {EXTENDS}: only a config file can extend another"
-                ));
-            };
-            let mut base = load_chain(&folder.join(parent), 1)?;
-            merge(&mut base, table);
-            table = base;
-        }
+        let table = with_base(text, origin, folder, 0)?;
         Ok(Self {
             table,
             origin: origin.to_owned(),
@@ -201,11 +191,27 @@ fn load_chain(path: &Path, depth: usize) -> Result<Table, String> {
     let origin = path.display().to_string();
     let text =
         std::fs::read_to_string(path).map_err(|e| format!("{origin}: cannot read config: {e}"))?;
-    let mut table = parse_table(&text).map_err(|e| format!("{origin}: {e}"))?;
+    let folder = path.parent().unwrap_or(Path::new("."));
+    with_base(&text, &origin, Some(folder), depth)
+}
+
+/// Parses `text` (named `origin`, `depth` files deep in a chain) and merges it over the file it
+/// extends, looked up in `folder`; text that is not a file (no `folder`) cannot extend one.
+fn with_base(
+    text: &str,
+    origin: &str,
+    folder: Option<&Path>,
+    depth: usize,
+) -> Result<Table, String> {
+    let mut table = parse_table(text).map_err(|e| format!("{origin}: {e}"))?;
     let Some(parent) = take_extends(&mut table).map_err(|e| format!("{origin}: {e}"))? else {
         return Ok(table);
     };
-    let folder = path.parent().unwrap_or(Path::new("."));
+    let Some(folder) = folder else {
+        return Err(format!(
+            "{origin}: {EXTENDS}: only a config file can extend another"
+        ));
+    };
     let mut base = load_chain(&folder.join(parent), depth + 1)?;
     merge(&mut base, table);
     Ok(base)
