@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use crate::train::metrics_without_wall;
-use crate::util::{SMOKE, hmappo, ok};
+use crate::util::{SMOKE, hmappo, ok, whole_and_resumed};
 
 /// Flips the 64 bytes in the middle of `path` (the weights, not the header).
 fn flip_64_middle_bytes(path: &Path) {
@@ -48,13 +48,9 @@ fn eval_of_a_checkpoint_with_flipped_weights_exits_2_naming_the_file() {
 #[test]
 fn resume_from_a_corrupt_newest_checkpoint_takes_the_old_one_and_ends_as_a_whole_run() {
     let dir = tempfile::tempdir().unwrap();
-    let whole = dir.path().join("whole");
-    ok(&["train", "--config", SMOKE, "--out", whole.to_str().unwrap()]);
     // Checkpoints at episodes 8 and 16; corrupt the one at 16.
-    let parts = dir.path().join("parts");
+    let (whole, parts) = whole_and_resumed(dir.path());
     let p = parts.to_str().unwrap();
-    ok(&["train", "--config", SMOKE, "--out", p, "--episodes", "8"]);
-    ok(&["train", "--config", SMOKE, "--out", p, "--resume"]);
     flip_64_middle_bytes(&parts.join("checkpoint/high_actor.adam.bpk"));
     let out = ok(&["train", "--config", SMOKE, "--out", p, "--resume"]);
     let stderr = String::from_utf8_lossy(&out.stderr);

@@ -3,7 +3,7 @@
 use std::path::Path;
 use std::process::Command;
 
-use crate::util::{SMOKE, hmappo, ok};
+use crate::util::{SMOKE, hmappo, ok, whole_and_resumed};
 
 /// metrics.csv without its last column (wall_s).
 pub fn metrics_without_wall(run: &Path) -> Vec<String> {
@@ -113,12 +113,7 @@ fn smoke_train_then_eval() {
 #[test]
 fn resume_equals_an_uninterrupted_run() {
     let dir = tempfile::tempdir().unwrap();
-    let whole = dir.path().join("whole");
-    ok(&["train", "--config", SMOKE, "--out", whole.to_str().unwrap()]);
-    let parts = dir.path().join("parts");
-    let p = parts.to_str().unwrap();
-    ok(&["train", "--config", SMOKE, "--out", p, "--episodes", "8"]);
-    ok(&["train", "--config", SMOKE, "--out", p, "--resume"]);
+    let (whole, parts) = whole_and_resumed(dir.path());
     assert_eq!(metrics_without_wall(&whole), metrics_without_wall(&parts));
     // The final networks act alike: evaluating both checkpoints gives the same document.
     let eval = |run: &Path| {

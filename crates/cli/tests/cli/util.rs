@@ -1,5 +1,6 @@
 //! What the end-to-end tests share: the smoke config and ways to run the binary.
 
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 /// The smoke config (the paper's scenario, a 16-episode budget).
@@ -24,6 +25,18 @@ pub fn hmappo_at_root(args: &[&str]) -> Output {
         .current_dir(ROOT)
         .output()
         .expect("the binary runs")
+}
+
+/// The smoke config trained in `dir` twice: `dir/whole` in one run, and `dir/parts` for 8
+/// episodes, then resumed to the end. Returns both run folders.
+pub fn whole_and_resumed(dir: &Path) -> (PathBuf, PathBuf) {
+    let whole = dir.join("whole");
+    ok(&["train", "--config", SMOKE, "--out", whole.to_str().unwrap()]);
+    let parts = dir.join("parts");
+    let p = parts.to_str().unwrap();
+    ok(&["train", "--config", SMOKE, "--out", p, "--episodes", "8"]);
+    ok(&["train", "--config", SMOKE, "--out", p, "--resume"]);
+    (whole, parts)
 }
 
 /// Runs `hmappo` with `args` and insists that it succeeds.
