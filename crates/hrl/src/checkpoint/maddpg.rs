@@ -13,6 +13,11 @@ use crate::maddpg::Maddpg;
 use crate::maddpg::group::AgentGroup;
 use crate::maddpg::replay::ReplayBuffer;
 
+/// The file of the replay buffer of the decision level `level` (`slot` or `slice`).
+pub fn replay_file(level: &str) -> String {
+    format!("{level}_replay.bin")
+}
+
 /// Writes `agent` and its replay buffers (slot, slice) with `meta` to `dir` atomically.
 pub fn save(
     dir: &Path,
@@ -24,7 +29,7 @@ pub fn save(
         save_group(tmp, "slot", &agent.slot)?;
         save_group(tmp, "slice", &agent.slice)?;
         for (name, buf) in [("slot", buffers.0), ("slice", buffers.1)] {
-            let file = format!("{name}_replay.bin");
+            let file = replay_file(name);
             checksum::write_hashed(tmp, &file, &buf.to_bytes(), known)?;
         }
         Ok(())
@@ -110,7 +115,7 @@ pub fn load_for_training(
     let dir = &opened.dir;
     let agent = load_networks(dir, scenario, cfg)?;
     let one = |name: &str, shape, capacity| {
-        let p = dir.join(format!("{name}_replay.bin"));
+        let p = dir.join(replay_file(name));
         ReplayBuffer::load(&p, shape, capacity).map_err(|e| err(&p, e))
     };
     let m = &cfg.maddpg;

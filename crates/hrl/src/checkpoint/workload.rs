@@ -83,11 +83,8 @@ impl CheckpointWorkload {
     pub fn checksum_work(&self, algo: Algo, dir: &Path, buffer_bytes: &[Vec<u8>]) -> Result<usize> {
         let mut known = Checksums::new();
         if algo == Algo::Maddpg {
-            for (name, bytes) in ["slot_replay.bin", "slice_replay.bin"]
-                .iter()
-                .zip(buffer_bytes)
-            {
-                known.insert(name.to_string(), checksum::hash_hex(bytes));
+            for (level, bytes) in ["slot", "slice"].iter().zip(buffer_bytes) {
+                known.insert(maddpg::replay_file(level), checksum::hash_hex(bytes));
             }
         }
         Ok(checksum::digest_files(dir, &known)?.len())
