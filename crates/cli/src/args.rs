@@ -66,7 +66,8 @@ pub struct BenchArgs {
     /// Print one JSON object on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
-    /// burn backend of the learner measurements.
+    /// burn backend the learner workload's networks are built with (its update and policy
+    /// call run on plain buffers whatever the backend; ndarray needs the `ndarray` feature).
     #[arg(long, value_name = "NAME", default_value = "flex")]
     pub backend: hrl::backend::Backend,
     /// Threads of the all-cores environment measurement [default: the cores available].
@@ -235,6 +236,10 @@ pub struct TrainArgs {
     /// Write a checkpoint every N episodes [default: the config's train.checkpoint_every].
     #[arg(long, value_name = "N")]
     pub checkpoint_every: Option<usize>,
+    /// Threads of the run; results are the same bits for any N [default: the config's
+    /// train.threads, whose 0 means one per core].
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..=1024))]
+    pub threads: Option<u64>,
     /// Continue the run in --out from its last checkpoint.
     #[arg(long, conflicts_with = "force")]
     pub resume: bool,

@@ -26,8 +26,18 @@ pub enum Outcome {
 }
 
 /// Trains with `settings` in the run folder `out` (checked and locked by the caller), from scratch or
-/// continuing its last checkpoint (`resume_run`).
+/// continuing its last checkpoint (`resume_run`), on a pool of `train.threads` threads.
 pub fn train_in(out: &Path, settings: &Settings, resume_run: bool) -> Result<Outcome> {
+    let threads = settings.train.thread_count();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .with_context(|| format!("cannot start {threads} threads"))?;
+    pool.install(|| train_on_pool(out, settings, resume_run))
+}
+
+/// [`train_in`] on the current thread pool.
+fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Outcome> {
     let ckpt_dir = out.join("checkpoint");
     let mut trainer = if resume_run {
         resume(&ckpt_dir, out, settings)?

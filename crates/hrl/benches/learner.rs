@@ -1,4 +1,4 @@
-//! The learner's two hot paths on both backends: one PPO minibatch update (actor 64-64 and
+//! The learner's two hot paths on every backend of the build: one PPO minibatch update (actor 64-64 and
 //! centralized critic 64-64, minibatch 512) and one batched policy call (actor, sampling and
 //! critic for 16 environments × 5 AUVs).
 
@@ -7,7 +7,7 @@ use hrl::backend::Backend;
 use hrl::workload::LearnerWorkload;
 
 fn bench_learner(c: &mut Criterion) {
-    for backend in [Backend::Flex, Backend::Ndarray] {
+    for &backend in Backend::BUILT {
         let mut w = LearnerWorkload::new(backend);
         c.bench_function(&format!("ppo_update_512/{}", backend.name()), |b| {
             b.iter(|| w.ppo_update().expect("finite update"))

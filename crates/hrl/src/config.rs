@@ -65,6 +65,9 @@ pub struct TrainConfig {
     pub gae_lambda: f64,
     /// Burn backend.
     pub backend: Backend,
+    /// Threads of the run (0: one per core of the machine). Results do not depend on it: the
+    /// update's shards and the environments' steps are combined in a fixed order.
+    pub threads: usize,
     /// Hidden widths of every actor.
     pub actor_hidden: Vec<usize>,
     /// Hidden widths of every critic.
@@ -109,6 +112,7 @@ impl Default for TrainConfig {
             gamma: 0.99,
             gae_lambda: 0.95,
             backend: Backend::Flex,
+            threads: 0,
             actor_hidden: vec![64, 64],
             critic_hidden: vec![64, 64],
             low_prior: FlightPrior::Heuristic,
@@ -180,6 +184,14 @@ impl TrainConfig {
         }
     }
 
+    /// The threads a run uses: `threads`, or one per core when it is 0.
+    pub fn thread_count(&self) -> usize {
+        match self.threads {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        }
+    }
+
     /// The factor on the learner's learning rates for an update at `episode`: 1 at episode
     /// 0, falling linearly to `lr_end_fraction` at the last episode.
     pub fn lr_scale(&self, episode: usize) -> f64 {
@@ -191,6 +203,7 @@ impl TrainConfig {
     fn check(&self, c: &mut Checker) {
         c.count_at_least("episodes", self.episodes, 1);
         c.count_within("num_envs", self.num_envs, 1, 1024);
+        c.count_within("threads", self.threads, 0, 1024);
         c.within("gamma", self.gamma, 0.0, 1.0);
         c.within("gae_lambda", self.gae_lambda, 0.0, 1.0);
         for (name, h) in [

@@ -1,6 +1,6 @@
 //! The learner workloads that benchmarks measure (the criterion bench and `hmappo bench`): the
-//! AUVs' MAPPO at the paper's sizes (actor 64-64 over 22 + 5 inputs, centralized critic 64-64
-//! over 5 × 23 inputs), a batched policy call for 16 environments × 5 AUVs, and one PPO
+//! AUVs' MAPPO at the paper's sizes (actor 64-64 over 28 + 5 inputs, centralized critic 64-64
+//! over 5 × 29 inputs), a batched policy call for 16 environments × 5 AUVs, and one PPO
 //! minibatch update of 512 rows.
 
 use rand::{Rng, SeedableRng};

@@ -50,6 +50,30 @@ fn maddpg_same_seed_same_bits_other_seed_other_run() {
     same_seed_same_bits(Algo::Maddpg);
 }
 
+/// The run of [`run`] on a pool of `threads` threads.
+fn on_threads(algo: Algo, threads: usize) -> Vec<hrl::stats::EpisodeStats> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| run(algo, 5))
+}
+
+// The update's shards and the environments are combined in a fixed order, so 1, 2 and 4
+// threads give the same bits.
+#[test]
+fn hmappo_bits_do_not_depend_on_the_thread_count() {
+    let one = bits(&on_threads(Algo::Hmappo, 1));
+    assert_eq!(one, bits(&on_threads(Algo::Hmappo, 2)));
+    assert_eq!(one, bits(&on_threads(Algo::Hmappo, 4)));
+}
+
+#[test]
+fn maddpg_bits_do_not_depend_on_the_thread_count() {
+    let one = bits(&on_threads(Algo::Maddpg, 1));
+    assert_eq!(one, bits(&on_threads(Algo::Maddpg, 2)));
+}
+
 fn resumed_equals_uninterrupted(algo: Algo) {
     let (s, c) = tiny(algo);
     let whole = run(algo, c.seed);

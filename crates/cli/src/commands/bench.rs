@@ -37,7 +37,7 @@ pub struct BenchDoc {
     pub checkpoint_save_ms_maddpg: Option<f64>,
     /// Of which computing the checksums of its files, ms.
     pub checkpoint_checksums_ms_maddpg: Option<f64>,
-    /// burn backend of the learner measurements.
+    /// burn backend the learner workload was built with.
     pub backend: &'static str,
     /// Threads of the all-cores measurement.
     pub threads: usize,

@@ -42,6 +42,9 @@ fn resolve_settings(args: &TrainArgs) -> Result<Settings> {
     if let Some(c) = args.checkpoint_every {
         s.train.checkpoint_every = c;
     }
+    if let Some(t) = args.threads {
+        s.train.threads = t as usize;
+    }
     s.validate("command line")?;
     Ok(s)
 }

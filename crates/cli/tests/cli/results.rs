@@ -46,15 +46,18 @@ fn a_changed_document_makes_the_check_fail_and_a_rewrite_follows_it() {
         hmappo_at_root(&a.iter().map(String::as_str).collect::<Vec<_>>())
     };
     assert!(run(true).status.success(), "the copies start equal");
-    // H-MAPPO's first seed at another η: the headline's mean and the per-seed table change.
+    // H-MAPPO's first seed at an η 1e-3 higher: the headline's mean and the per-seed table
+    // change.
     let doc = results.join("paper-seeds-eval.json");
-    let text = std::fs::read_to_string(&doc).unwrap();
-    let changed = text.replacen("0.002596112486759823", "0.003596112486759823", 1);
-    assert_ne!(
-        text, changed,
-        "the document holds the value the test changes"
-    );
-    std::fs::write(&doc, changed).unwrap();
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&doc).unwrap()).unwrap();
+    let eta = &mut json["methods"]["hmappo_1"]["efficiency"]["mean"];
+    let raised = eta
+        .as_f64()
+        .expect("the document holds H-MAPPO's first seed")
+        + 1e-3;
+    *eta = serde_json::json!(raised);
+    std::fs::write(&doc, serde_json::to_string(&json).unwrap()).unwrap();
     let out = run(true);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{stderr}");
@@ -63,6 +66,10 @@ fn a_changed_document_makes_the_check_fail_and_a_rewrite_follows_it() {
         "{stderr}"
     );
     assert!(run(false).status.success());
-    assert!(std::fs::read_to_string(&page).unwrap().contains("3.596e-3"));
+    let shown = format!("{raised:.3e}");
+    assert!(
+        std::fs::read_to_string(&page).unwrap().contains(&shown),
+        "{shown}"
+    );
     assert!(run(true).status.success(), "a rewrite makes the check pass");
 }

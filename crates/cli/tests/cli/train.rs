@@ -101,12 +101,14 @@ fn smoke_train_then_eval() {
             );
         }
     }
-    // Same seed, same metrics (apart from wall_s); a second run needs --force.
+    // Same seed, same metrics (apart from wall_s), on one thread as on every core; a second
+    // run needs --force.
     let again = hmappo(&["train", "--config", SMOKE, "--out", r]);
     assert_eq!(again.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
     let run2 = dir.path().join("run2");
-    ok(&["train", "--config", SMOKE, "--out", run2.to_str().unwrap()]);
+    let r2 = run2.to_str().unwrap();
+    ok(&["train", "--config", SMOKE, "--out", r2, "--threads", "1"]);
     assert_eq!(metrics_without_wall(&run), metrics_without_wall(&run2));
 }
 

@@ -1,8 +1,10 @@
-//! H-MAPPO's checkpoint files: `value_norms.json` and the networks `high_actor`,
-//! `high_critic`, `low_actor`, `low_critic`, each with its Adam state.
+//! H-MAPPO's checkpoint files: `value_norms.json`, `adam_steps.json` and the networks
+//! `high_actor`, `high_critic`, `low_actor`, `low_critic`, each with its Adam moments
+//! (`NAME.adam.bpk`: the first and second moments as two modules of the network's shape).
 
 use std::path::Path;
 
+use burn::module::Module;
 use serde::{Deserialize, Serialize};
 use uwsim::Scenario;
 
@@ -12,6 +14,8 @@ use super::{
 use crate::config::TrainConfig;
 use crate::error::Result;
 use crate::hmappo::Hmappo;
+use crate::policy::DensePolicy;
+use crate::ppo::ActorCritic;
 use crate::valuenorm::ValueNorm;
 
 #[derive(Serialize, Deserialize)]
@@ -19,6 +23,78 @@ use crate::valuenorm::ValueNorm;
 struct ValueNorms {
     high: ValueNorm,
     low: ValueNorm,
+}
+
+/// Adam steps taken by each level.
+#[derive(Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AdamSteps {
+    high: u32,
+    low: u32,
+}
+
+/// The first and second Adam moments of one network, in the network's own shape.
+#[derive(Module, Debug)]
+struct Moments<M: Module> {
+    first: M,
+    second: M,
+}
+
+/// Writes one level's two networks and their moments as `NAME_actor` and `NAME_critic`.
+fn save_level<P: DensePolicy>(tmp: &Path, level: &str, ac: &ActorCritic<P>) -> Result<u32> {
+    let r = ac.records();
+    let [a1, a2] = r.actor_moments;
+    let [c1, c2] = r.critic_moments;
+    save_module(tmp, &format!("{level}_actor"), r.actor, None)?;
+    save_module(
+        tmp,
+        &format!("{level}_actor.adam"),
+        Moments {
+            first: a1,
+            second: a2,
+        },
+        None,
+    )?;
+    save_module(tmp, &format!("{level}_critic"), r.critic, None)?;
+    save_module(
+        tmp,
+        &format!("{level}_critic.adam"),
+        Moments {
+            first: c1,
+            second: c2,
+        },
+        None,
+    )?;
+    Ok(r.steps)
+}
+
+/// Reads one level's networks and moments into `ac` (whose shapes they must fit).
+fn load_level<P: DensePolicy>(
+    dir: &Path,
+    level: &str,
+    ac: &mut ActorCritic<P>,
+    steps: u32,
+) -> Result<()> {
+    let mut r = ac.records();
+    let [a1, a2] = r.actor_moments.clone();
+    let [c1, c2] = r.critic_moments.clone();
+    let mut am = Moments {
+        first: a1,
+        second: a2,
+    };
+    let mut cm = Moments {
+        first: c1,
+        second: c2,
+    };
+    load_network(dir, &format!("{level}_actor"), &mut r.actor, None)?;
+    load_network(dir, &format!("{level}_actor.adam"), &mut am, None)?;
+    load_network(dir, &format!("{level}_critic"), &mut r.critic, None)?;
+    load_network(dir, &format!("{level}_critic.adam"), &mut cm, None)?;
+    r.actor_moments = [am.first, am.second];
+    r.critic_moments = [cm.first, cm.second];
+    r.steps = steps;
+    ac.load_records(&r);
+    Ok(())
 }
 
 /// Writes `agent` with `meta` to `dir` atomically.
@@ -29,11 +105,11 @@ pub fn save(dir: &Path, agent: &Hmappo, meta: &Meta) -> Result<()> {
             low: agent.low.ac.value_norm.clone(),
         };
         write_json(tmp, "value_norms.json", &norms)?;
-        let (h, l) = (&agent.high, &agent.low.ac);
-        save_module(tmp, "high_actor", h.actor.clone(), Some(&h.actor_opt))?;
-        save_module(tmp, "high_critic", h.critic.clone(), Some(&h.critic_opt))?;
-        save_module(tmp, "low_actor", l.actor.clone(), Some(&l.actor_opt))?;
-        save_module(tmp, "low_critic", l.critic.clone(), Some(&l.critic_opt))
+        let steps = AdamSteps {
+            high: save_level(tmp, "high", &agent.high)?,
+            low: save_level(tmp, "low", &agent.low.ac)?,
+        };
+        write_json(tmp, "adam_steps.json", &steps)
     })
 }
 
@@ -46,13 +122,8 @@ pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Hmapp
     let norms: ValueNorms = read_json(&dir, "value_norms.json")?;
     agent.high.value_norm = norms.high;
     agent.low.ac.value_norm = norms.low;
-    let h = &mut agent.high;
-    load_network(&dir, "high_actor", &mut h.actor, Some(&mut h.actor_opt))?;
-    load_network(&dir, "high_critic", &mut h.critic, Some(&mut h.critic_opt))?;
-    h.sync_inference();
-    let l = &mut agent.low.ac;
-    load_network(&dir, "low_actor", &mut l.actor, Some(&mut l.actor_opt))?;
-    load_network(&dir, "low_critic", &mut l.critic, Some(&mut l.critic_opt))?;
-    l.sync_inference();
+    let steps: AdamSteps = read_json(&dir, "adam_steps.json")?;
+    load_level(&dir, "high", &mut agent.high, steps.high)?;
+    load_level(&dir, "low", &mut agent.low.ac, steps.low)?;
     Ok((agent, opened))
 }

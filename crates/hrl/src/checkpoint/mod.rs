@@ -39,7 +39,7 @@ pub mod workload;
 use checksum::META_FILE;
 
 /// Version of the folder layout; bumped on incompatible changes.
-pub const FORMAT_VERSION: u32 = 1;
+pub const FORMAT_VERSION: u32 = 2;
 
 /// What a checkpoint says about itself.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -95,12 +95,13 @@ fn fnv1a(bytes: &[u8]) -> u64 {
     })
 }
 
-/// Hash of the scenario and every training setting that changes results (all but `episodes` and
-/// `checkpoint_every`), as 16 hex digits.
+/// Hash of the scenario and every training setting that changes results (all but `episodes`,
+/// `checkpoint_every` and `threads`), as 16 hex digits.
 pub fn config_hash(scenario: &Scenario, cfg: &TrainConfig) -> String {
     let mut c = cfg.clone();
     c.episodes = 0;
     c.checkpoint_every = 1;
+    c.threads = 0;
     let text = serde_json::to_string(&(scenario, &c)).unwrap_or_default();
     format!("{:016x}", fnv1a(text.as_bytes()))
 }

@@ -43,6 +43,15 @@ impl Faults {
         }
     }
 
+    /// Refuses a network whose parameters are not all finite (`ok` false).
+    pub fn finite(self, ok: bool, network: &'static str, episode: usize) -> Result<()> {
+        if ok {
+            Ok(())
+        } else {
+            Err(self.error(network, "parameters", episode))
+        }
+    }
+
     /// Refuses a network with a non-finite parameter.
     pub fn parameters<M: Module>(self, m: &M, network: &'static str, episode: usize) -> Result<()> {
         if all_finite(m) {

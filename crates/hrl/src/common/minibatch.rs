@@ -27,6 +27,58 @@ pub struct Minibatch {
     pub mask: Vec<f32>,
 }
 
+/// Rows `start..end` of a [`Minibatch`], borrowed: what one shard of the update works on.
+#[derive(Debug, Clone, Copy)]
+pub struct Rows<'a> {
+    /// Rows in the range.
+    pub rows: usize,
+    /// Actor inputs, `rows × actor_dim`.
+    pub actor_obs: &'a [f32],
+    /// Critic inputs, `rows × critic_dim`.
+    pub critic_obs: &'a [f32],
+    /// Actions as sampled, `rows × action_dim`.
+    pub actions: &'a [f32],
+    /// Log-probabilities under the policy that sampled them.
+    pub old_log_prob: &'a [f32],
+    /// Advantages, normalized.
+    pub advantages: &'a [f32],
+    /// Returns, normalized.
+    pub returns: &'a [f32],
+    /// Critic outputs (normalized) when the data was collected.
+    pub old_values: &'a [f32],
+    /// 1 for real rows, 0 for padding.
+    pub mask: &'a [f32],
+}
+
+impl Minibatch {
+    /// Rows `range` of the minibatch.
+    pub fn slice(&self, range: std::ops::Range<usize>) -> Rows<'_> {
+        let n = self.rows.max(1);
+        let r = &range;
+        fn part<'a>(v: &'a [f32], n: usize, r: &std::ops::Range<usize>) -> &'a [f32] {
+            let w = v.len() / n;
+            &v[r.start * w..r.end * w]
+        }
+        let part = |v| part(v, n, r);
+        Rows {
+            rows: range.len(),
+            actor_obs: part(&self.actor_obs),
+            critic_obs: part(&self.critic_obs),
+            actions: part(&self.actions),
+            old_log_prob: part(&self.old_log_prob),
+            advantages: part(&self.advantages),
+            returns: part(&self.returns),
+            old_values: part(&self.old_values),
+            mask: part(&self.mask),
+        }
+    }
+
+    /// Every row.
+    pub fn all(&self) -> Rows<'_> {
+        self.slice(0..self.rows)
+    }
+}
+
 /// Copies the rows `idx` of `s` into `mb` (all active), with their advantages `adv`, `returns`
 /// and `old_values`.
 pub fn fill_minibatch(

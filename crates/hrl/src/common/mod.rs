@@ -4,6 +4,7 @@
 
 pub mod action;
 pub mod buffer;
+pub mod dense;
 pub mod dist;
 pub mod gae;
 pub mod grad;
@@ -11,6 +12,7 @@ pub mod minibatch;
 pub mod nets;
 pub mod policy;
 pub mod ppo;
+pub mod ppo_config;
 pub mod team_prior;
 pub mod tensor_io;
 pub mod valuenorm;

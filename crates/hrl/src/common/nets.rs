@@ -10,6 +10,8 @@ use nalgebra::DMatrix;
 use rand::Rng;
 use rand_distr::StandardNormal;
 
+use crate::dense::DenseNet;
+
 /// Gain of orthogonal initialization for ReLU hidden layers.
 pub const HIDDEN_GAIN: f64 = std::f64::consts::SQRT_2;
 /// Gain of a policy head (small: the initial policy is near its mean).
@@ -55,6 +57,52 @@ impl Mlp {
         Self { layers }
     }
 
+    /// The same network on plain buffers (the update's and the policy call's form).
+    pub fn to_dense(&self) -> DenseNet {
+        let sizes: Vec<(usize, usize)> = self
+            .layers
+            .iter()
+            .map(|l| {
+                let [d_in, d_out] = l.weight.val().dims();
+                (d_in, d_out)
+            })
+            .collect();
+        let mut net = DenseNet::zeros(&sizes);
+        for (l, shape) in self.layers.iter().zip(net.layers().to_vec()) {
+            net.params[shape.weight()].copy_from_slice(&values(l.weight.val()));
+            if let Some(b) = &l.bias {
+                net.params[shape.bias()].copy_from_slice(&values(b.val()));
+            }
+        }
+        net
+    }
+
+    /// This network's layers holding the parameters of `net` (of the same shapes), for a
+    /// checkpoint record.
+    pub fn with_dense(&self, net: &DenseNet) -> Self {
+        let layers = self
+            .layers
+            .iter()
+            .zip(net.layers())
+            .map(|(l, shape)| {
+                let device = l.weight.val().device();
+                let w = &net.params[shape.weight()];
+                let b = &net.params[shape.bias()];
+                Linear {
+                    weight: Param::from_tensor(Tensor::from_data(
+                        TensorData::new(w.to_vec(), [shape.d_in, shape.d_out]),
+                        &device,
+                    )),
+                    bias: Some(Param::from_tensor(Tensor::from_data(
+                        TensorData::new(b.to_vec(), [shape.d_out]),
+                        &device,
+                    ))),
+                }
+            })
+            .collect();
+        Self { layers }
+    }
+
     /// Forward pass, `[batch, input] → [batch, output]`.
     pub fn forward(&self, x: Tensor<2>) -> Tensor<2> {
         let last = self.layers.len() - 1;
@@ -67,6 +115,14 @@ impl Mlp {
         }
         h
     }
+}
+
+/// The values of a parameter tensor (always `f32` on these networks).
+fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
+    t.into_data()
+        .convert::<f32>()
+        .try_into_vec()
+        .unwrap_or_default()
 }
 
 /// A linear layer with an orthogonal `[d_in, d_out]` weight scaled by `gain` and a zero bias.
@@ -211,6 +267,18 @@ impl Critic {
     pub fn new(input: usize, hidden: &[usize], rng: &mut impl Rng, device: &Device) -> Self {
         Self {
             mlp: Mlp::new(input, hidden, 1, VALUE_HEAD_GAIN, rng, device),
+        }
+    }
+
+    /// The same network on plain buffers.
+    pub fn to_dense(&self) -> DenseNet {
+        self.mlp.to_dense()
+    }
+
+    /// This network holding the parameters of `net`, for a checkpoint record.
+    pub fn with_dense(&self, net: &DenseNet) -> Self {
+        Self {
+            mlp: self.mlp.with_dense(net),
         }
     }
 

@@ -1,11 +1,60 @@
-//! What PPO needs of a policy network: the log-probability of given actions and the entropy,
-//! for the AUVs' Gaussian actor and the central AUV's Bernoulli selector.
+//! What PPO needs of a policy network, for the AUVs' Gaussian actor and the central AUV's
+//! Bernoulli selector: its plain-buffer twin, which the update and the policy call run on
+//! ([`DensePolicy`]), and the log-probability of given actions and the entropy on burn's
+//! tensors ([`PolicyNet`]), the reference the hand-written gradients are tested against.
 
 use burn::module::Module;
 use burn::tensor::Tensor;
 
+use crate::dense::{BernoulliHead, DenseNet, GaussianHead, Head};
 use crate::dist;
 use crate::nets::{BernoulliActor, GaussianActor};
+use crate::tensor_io::read_f32;
+
+/// A burn policy module and its plain-buffer twin: the network and the head.
+pub trait DensePolicy: Module + burn::module::ModuleDisplay + Clone {
+    /// The head on the network's output.
+    type Head: Head;
+    /// The twin of this module.
+    fn to_dense(&self) -> (DenseNet, Self::Head);
+    /// This module holding the values of `net` and `head` (for a checkpoint record).
+    fn with_dense(&self, net: &DenseNet, head: &Self::Head) -> Self;
+}
+
+impl DensePolicy for GaussianActor {
+    type Head = GaussianHead;
+    fn to_dense(&self) -> (DenseNet, GaussianHead) {
+        let log_std = read_f32(self.log_std.val(), "actor log-std").unwrap_or_default();
+        (self.mlp.to_dense(), GaussianHead { log_std })
+    }
+    fn with_dense(&self, net: &DenseNet, head: &GaussianHead) -> Self {
+        let device = self.log_std.val().device();
+        let dim = head.log_std.len();
+        Self {
+            mlp: self.mlp.with_dense(net),
+            log_std: burn::module::Param::from_tensor(Tensor::from_data(
+                burn::tensor::TensorData::new(head.log_std.clone(), [dim]),
+                &device,
+            )),
+        }
+    }
+}
+
+impl DensePolicy for BernoulliActor {
+    type Head = BernoulliHead;
+    fn to_dense(&self) -> (DenseNet, BernoulliHead) {
+        let head = BernoulliHead {
+            prior_logit: self.prior_logit,
+        };
+        (self.mlp.to_dense(), head)
+    }
+    fn with_dense(&self, net: &DenseNet, head: &BernoulliHead) -> Self {
+        Self {
+            mlp: self.mlp.with_dense(net),
+            prior_logit: head.prior_logit,
+        }
+    }
+}
 
 /// What a policy network says about a minibatch's actions.
 pub struct Scores {

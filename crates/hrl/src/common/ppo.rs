@@ -1,177 +1,264 @@
 //! Clipped PPO for one actor–critic pair: the clipped surrogate, the clipped value loss, the
 //! entropy bonus, global-norm gradient clipping, separate Adam optimizers for actor and critic,
-//! and advantage normalization over active rows only. Both levels of H-MAPPO use it: the
+//! and advantage normalization over active rows only, on the plain-buffer networks of
+//! [`crate::dense`]. Both levels of H-MAPPO use it: the
 //! central AUV with a Bernoulli actor, the AUVs (MAPPO) with a shared Gaussian actor and a
 //! centralized critic.
 
-use burn::module::Module;
-use burn::optim::{AdamConfig, GradientsParams, ModuleOptimizer};
-use burn::tensor::{Device, Tensor, TensorData};
-use serde::{Deserialize, Serialize};
+use burn::tensor::Device;
 
 use rand::Rng;
 use rand::seq::SliceRandom;
 
 use crate::buffer::Samples;
+use crate::dense::adam::clip_global_norm;
+use crate::dense::heads::{self, ActorTerms, HeadPass};
+use crate::dense::{Activations, Adam, DenseNet, Head};
 use crate::dist;
 use crate::error::Result;
-use crate::grad::{Faults, clip_global_norm};
-use crate::minibatch::{Minibatch, fill_minibatch, normalize_advantages};
+use crate::grad::Faults;
+use crate::minibatch::{Minibatch, Rows, fill_minibatch, normalize_advantages};
 use crate::nets::{BernoulliActor, Critic, GaussianActor};
-use crate::policy::{PolicyNet, ScoreBatch};
+use crate::policy::DensePolicy;
+pub use crate::ppo_config::PpoConfig;
 use crate::stats::{UpdateStats, explained_variance};
-use crate::tensor_io::read_f32;
 use crate::valuenorm::ValueNorm;
 
-/// PPO hyperparameters of one level.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct PpoConfig {
-    /// Actor learning rate (Table II: 3e-5; 3e-4 here, see `docs/ALGORITHMS.md`).
-    pub lr_actor: f64,
-    /// Critic learning rate (Table II: 5e-5; 5e-4 here).
-    pub lr_critic: f64,
-    /// Clip range ε of the ratio (Table II: 0.2).
-    pub clip: f64,
-    /// Clip range of the value update, in normalized units (0.2).
-    pub value_clip: f64,
-    /// Weight of the entropy bonus.
-    pub entropy_coef: f64,
-    /// Weight of the value loss.
-    pub value_coef: f64,
-    /// Weight of the residual's squared norm in the actor loss (0: none): the Gaussian's mean
-    /// (with the flight prior, a residual on the heuristic's action) or the selector network's
-    /// logits (with the team prior, a residual on the heuristic's team). It pulls the policy back
-    /// towards the prior where the reward does not push it away (see `docs/ALGORITHMS.md`).
-    pub mean_reg: f64,
-    /// The AUVs' level only: the regularizer's weight on the raw power (the Gaussian's first
-    /// dimension) in place of `mean_reg`, which then weighs the thrust alone; absent:
-    /// `mean_reg` on every dimension. Measured: a free power residual uploads slower than the
-    /// heuristic and costs η; held at 10, it does not (see `docs/ALGORITHMS.md`, "The power's
-    /// residual").
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub power_mean_reg: Option<f64>,
-    /// Largest global gradient norm of each network (10, as the official MAPPO code).
-    pub max_grad_norm: f64,
-    /// Passes over the batch per update.
-    pub epochs: usize,
-    /// Rows per minibatch.
-    pub minibatch: usize,
-    /// Adam ε (1e-5).
-    pub adam_eps: f64,
+/// A minibatch's rows are split into this many shards of consecutive rows, whose gradients are
+/// computed apart, on as many threads as the run has (up to this many), and summed in shard
+/// order: the result does not depend on the number of threads.
+pub const SHARDS: usize = 2;
+
+/// One shard's working buffers and results, kept from minibatch to minibatch so that the
+/// update does not allocate.
+#[derive(Debug, Clone, Default)]
+struct Shard {
+    actor: Activations,
+    critic: Activations,
+    d_output: Vec<f32>,
+    d_head: Vec<f32>,
+    d_value: Vec<f32>,
+    actor_grads: Vec<f32>,
+    critic_grads: Vec<f32>,
+    scratch: Vec<f32>,
+    terms: ActorTerms,
+    critic_loss: f64,
 }
 
-impl Default for PpoConfig {
-    fn default() -> Self {
-        Self {
-            lr_actor: 3e-4,
-            lr_critic: 5e-4,
-            clip: 0.2,
-            value_clip: 0.2,
-            entropy_coef: 0.01,
-            value_coef: 1.0,
-            mean_reg: 0.0,
-            power_mean_reg: None,
-            max_grad_norm: 10.0,
-            epochs: 5,
-            minibatch: 512,
-            adam_eps: 1e-5,
+impl Shard {
+    /// Forward passes, losses and backward passes on rows `mb` (of a minibatch of `active` real
+    /// rows): this shard's part of the actor's terms, of the value loss and of every gradient.
+    fn run<H: Head>(
+        &mut self,
+        nets: (&DenseNet, &H, &DenseNet),
+        mb: &Rows<'_>,
+        cfg: &PpoConfig,
+        active: f64,
+    ) {
+        let (actor, head, critic) = nets;
+        self.actor_grads.resize(actor.params.len(), 0.0);
+        self.critic_grads.resize(critic.params.len(), 0.0);
+        self.d_head.resize(head.params().len(), 0.0);
+        if mb.rows == 0 {
+            self.actor_grads.fill(0.0);
+            self.critic_grads.fill(0.0);
+            self.d_head.fill(0.0);
+            self.terms = ActorTerms::default();
+            self.critic_loss = 0.0;
+            return;
         }
+        actor.forward(mb.actor_obs, mb.rows, &mut self.actor);
+        self.d_output.resize(mb.rows * actor.output_dim(), 0.0);
+        self.terms = head.terms(HeadPass {
+            mb,
+            cfg,
+            active,
+            output: self.actor.output(),
+            scratch: &mut self.scratch,
+            d_output: &mut self.d_output,
+            d_params: &mut self.d_head,
+        });
+        critic.forward(mb.critic_obs, mb.rows, &mut self.critic);
+        self.d_value.resize(mb.rows, 0.0);
+        self.critic_loss = heads::value(
+            self.critic.output(),
+            mb,
+            cfg.value_clip,
+            active,
+            &mut self.d_value,
+        );
+        let value_coef = cfg.value_coef as f32;
+        self.d_value.iter_mut().for_each(|d| *d *= value_coef);
+        actor.backward(
+            mb.actor_obs,
+            &mut self.actor,
+            &self.d_output,
+            &mut self.actor_grads,
+        );
+        critic.backward(
+            mb.critic_obs,
+            &mut self.critic,
+            &self.d_value,
+            &mut self.critic_grads,
+        );
+    }
+
+    /// Adds another shard's results to this one's.
+    fn absorb(&mut self, other: &Shard) {
+        let add = |to: &mut [f32], from: &[f32]| to.iter_mut().zip(from).for_each(|(t, f)| *t += f);
+        add(&mut self.actor_grads, &other.actor_grads);
+        add(&mut self.critic_grads, &other.critic_grads);
+        add(&mut self.d_head, &other.d_head);
+        self.terms = self.terms.plus(other.terms);
+        self.critic_loss += other.critic_loss;
     }
 }
 
-impl PpoConfig {
-    /// This configuration with both learning rates multiplied by `scale` (the schedule of
-    /// `TrainConfig::lr_scale`).
-    pub fn with_lr_scale(&self, scale: f64) -> Self {
-        Self {
-            lr_actor: self.lr_actor * scale,
-            lr_critic: self.lr_critic * scale,
-            ..self.clone()
-        }
-    }
+/// The shards' row ranges of a minibatch of `rows` rows: consecutive, the first ones one row
+/// longer when `rows` does not divide.
+fn shard_ranges(rows: usize) -> [std::ops::Range<usize>; SHARDS] {
+    let mut start = 0;
+    std::array::from_fn(|i| {
+        let len = rows / SHARDS + usize::from(i < rows % SHARDS);
+        let r = start..start + len;
+        start += len;
+        r
+    })
 }
 
-/// The tensors of one minibatch's losses: those to minimize and the detached diagnostics.
-struct Losses {
-    actor: Tensor<1>,
-    critic: Tensor<1>,
-    entropy: Tensor<1>,
-    kl_sum: Tensor<1>,
-    clipped_sum: Tensor<1>,
-    total: Tensor<1>,
-}
-
-/// An actor–critic pair with its optimizers and value normalizer.
+/// An actor–critic pair with its optimizers and value normalizer. The networks live on plain
+/// buffers ([`crate::dense`]); `P` is the burn module they are built from and recorded as.
 #[derive(Clone)]
-pub struct ActorCritic<P: PolicyNet> {
-    /// The policy (on the autodiff device).
-    pub actor: P,
-    /// The value network (on the autodiff device).
-    pub critic: Critic,
-    /// Adam for the actor.
-    pub actor_opt: ModuleOptimizer,
+pub struct ActorCritic<P: DensePolicy> {
+    /// The policy's network.
+    pub actor: DenseNet,
+    /// The policy's head on it (the Gaussian's log σ, the selector's prior offset).
+    pub head: P::Head,
+    /// The value network.
+    pub critic: DenseNet,
+    /// Adam for the actor's network.
+    pub actor_adam: Adam,
+    /// Adam for the head's parameters (stepped with the actor).
+    pub head_adam: Adam,
     /// Adam for the critic.
-    pub critic_opt: ModuleOptimizer,
+    pub critic_adam: Adam,
     /// Normalizer of the critic's targets.
     pub value_norm: ValueNorm,
-    infer_actor: P,
-    infer_critic: Critic,
-    device: Device,
+    modules: (P, Critic),
+    shards: Vec<Shard>,
     level: &'static str,
+}
+
+/// The burn modules of an [`ActorCritic`] for a checkpoint record: the networks, and each
+/// network's Adam moments in the network's own shape.
+pub struct Records<P> {
+    /// The policy.
+    pub actor: P,
+    /// The value network.
+    pub critic: Critic,
+    /// The policy's first and second moments.
+    pub actor_moments: [P; 2],
+    /// The value network's first and second moments.
+    pub critic_moments: [Critic; 2],
+    /// Adam steps taken (the same for every network of the pair).
+    pub steps: u32,
 }
 
 /// Debiasing weight of the value normalizer's moving averages.
 pub const VALUE_NORM_BETA: f64 = 0.99999;
 
-impl<P: PolicyNet> ActorCritic<P> {
-    /// Wraps freshly built networks on the autodiff `device`. `level` names the level in errors.
+impl<P: DensePolicy> ActorCritic<P> {
+    /// Takes over freshly built networks. `device` is kept for the API (the networks run on
+    /// plain buffers); `level` names the level in errors.
     pub fn new(
         actor: P,
         critic: Critic,
         cfg: &PpoConfig,
-        device: Device,
+        _device: Device,
         level: &'static str,
     ) -> Self {
-        let adam = AdamConfig::new().with_epsilon(cfg.adam_eps as f32);
+        let (net, head) = actor.to_dense();
+        let critic_net = critic.to_dense();
+        let eps = cfg.adam_eps as f32;
         Self {
-            infer_actor: actor.valid(),
-            infer_critic: critic.valid(),
-            actor,
-            critic,
-            actor_opt: adam.init(),
-            critic_opt: adam.init(),
+            actor_adam: Adam::new(net.params.len(), eps),
+            head_adam: Adam::new(head.params().len(), eps),
+            critic_adam: Adam::new(critic_net.params.len(), eps),
+            actor: net,
+            head,
+            critic: critic_net,
             value_norm: ValueNorm::new(VALUE_NORM_BETA),
-            device,
+            modules: (actor, critic),
+            shards: vec![Shard::default(); SHARDS],
             level,
         }
     }
 
-    /// The inference copy of the actor (no autodiff), refreshed after every update.
-    pub fn policy(&self) -> &P {
-        &self.infer_actor
-    }
-
     /// Values of critic inputs `states` (`rows × dim`), de-normalized.
     pub fn values(&self, states: &[f32], rows: usize) -> Result<Vec<f64>> {
-        let dim = states.len() / rows.max(1);
-        let device = self.device.clone().inner();
-        let x = Tensor::<2>::from_data(TensorData::new(states.to_vec(), [rows, dim]), &device);
-        let v = read_f32(self.infer_critic.value(x), "critic value")?;
-        Ok(v.into_iter()
-            .map(|x| self.value_norm.denormalize(x as f64))
+        let mut acts = Activations::default();
+        self.critic.forward(states, rows, &mut acts);
+        Ok(acts
+            .output()
+            .iter()
+            .map(|&x| self.value_norm.denormalize(x as f64))
             .collect())
     }
 
-    /// The non-autodiff device for inference inputs.
-    pub fn inference_device(&self) -> Device {
-        self.device.clone().inner()
+    /// The networks and their Adam moments as burn modules, for a checkpoint.
+    pub fn records(&self) -> Records<P> {
+        let (actor, critic) = &self.modules;
+        let moment = |net: &DenseNet, values: &[f32]| {
+            let mut m = net.clone();
+            m.params.copy_from_slice(values);
+            m
+        };
+        let head_moment = |values: &[f32]| {
+            let mut h = self.head.clone();
+            h.params_mut().copy_from_slice(values);
+            h
+        };
+        let actor_moment = |a: &Adam, h: &Adam| {
+            actor.with_dense(&moment(&self.actor, &a.first), &head_moment(&h.first))
+        };
+        let actor_second = actor.with_dense(
+            &moment(&self.actor, &self.actor_adam.second),
+            &head_moment(&self.head_adam.second),
+        );
+        Records {
+            actor: actor.with_dense(&self.actor, &self.head),
+            critic: critic.with_dense(&self.critic),
+            actor_moments: [
+                actor_moment(&self.actor_adam, &self.head_adam),
+                actor_second,
+            ],
+            critic_moments: [
+                critic.with_dense(&moment(&self.critic, &self.critic_adam.first)),
+                critic.with_dense(&moment(&self.critic, &self.critic_adam.second)),
+            ],
+            steps: self.actor_adam.steps,
+        }
     }
 
-    /// Refreshes the inference copies after the networks changed (an update or a load).
-    pub fn sync_inference(&mut self) {
-        self.infer_actor = self.actor.valid();
-        self.infer_critic = self.critic.valid();
+    /// Takes the networks and Adam states of a checkpoint's records.
+    pub fn load_records(&mut self, r: &Records<P>) {
+        let (net, head) = r.actor.to_dense();
+        let [(m1, h1), (m2, h2)] = r.actor_moments.each_ref().map(|m| m.to_dense());
+        let (c1, c2) = (
+            r.critic_moments[0].to_dense(),
+            r.critic_moments[1].to_dense(),
+        );
+        let set = |adam: &mut Adam, first: &[f32], second: &[f32]| {
+            adam.first = first.to_vec();
+            adam.second = second.to_vec();
+            adam.steps = r.steps;
+        };
+        set(&mut self.actor_adam, &m1.params, &m2.params);
+        set(&mut self.head_adam, h1.params(), h2.params());
+        set(&mut self.critic_adam, &c1.params, &c2.params);
+        self.actor = net;
+        self.head = head;
+        self.critic = r.critic.to_dense();
     }
 
     /// One gradient step on `mb` for both networks. `episode` goes into error messages.
@@ -182,31 +269,29 @@ impl<P: PolicyNet> ActorCritic<P> {
         episode: usize,
     ) -> Result<UpdateStats> {
         let active: f64 = mb.mask.iter().map(|&m| m as f64).sum::<f64>().max(1.0);
-        let l = self.losses(mb, cfg, active);
-        // Diagnostics, detached and read back in one transfer.
-        let diag = Tensor::cat(
-            vec![
-                l.actor.clone().detach(),
-                l.critic.clone().detach(),
-                l.entropy,
-                l.kl_sum,
-                l.clipped_sum,
-            ],
-            0,
-        );
-        let d = read_f32(diag, "update diagnostics")?;
-        let [actor_loss_v, critic_loss_v, entropy_v, kl_sum, clipped_sum] =
-            [0, 1, 2, 3, 4].map(|i| d.get(i).copied().unwrap_or(f32::NAN) as f64);
         let faults = self.faults();
-        faults.loss(actor_loss_v, "actor", episode)?;
-        faults.loss(critic_loss_v, "critic", episode)?;
-        let (actor_norm, critic_norm) = self.step(l.total, cfg, episode)?;
+        self.backpropagate(mb, cfg, active);
+        let w = &mut self.shards[0];
+        let (terms, critic_loss) = (w.terms, w.critic_loss);
+        faults.loss(terms.surrogate, "actor", episode)?;
+        faults.loss(critic_loss, "critic", episode)?;
+        let actor_norm =
+            clip_global_norm(&mut [&mut w.actor_grads, &mut w.d_head], cfg.max_grad_norm);
+        let critic_norm = clip_global_norm(&mut [&mut w.critic_grads], cfg.max_grad_norm);
+        faults.gradient(actor_norm, "actor", episode)?;
+        faults.gradient(critic_norm, "critic", episode)?;
+        self.actor_adam
+            .step(cfg.lr_actor, &mut self.actor.params, &w.actor_grads);
+        self.head_adam
+            .step(cfg.lr_actor, self.head.params_mut(), &w.d_head);
+        self.critic_adam
+            .step(cfg.lr_critic, &mut self.critic.params, &w.critic_grads);
         Ok(UpdateStats {
-            actor_loss: actor_loss_v,
-            critic_loss: critic_loss_v,
-            entropy: Some(entropy_v),
-            approx_kl: Some(kl_sum / active),
-            clip_frac: Some(clipped_sum / active),
+            actor_loss: terms.surrogate,
+            critic_loss,
+            entropy: Some(terms.entropy),
+            approx_kl: Some(terms.kl_sum / active),
+            clip_frac: Some(terms.clipped_sum / active),
             actor_grad_norm: actor_norm,
             critic_grad_norm: critic_norm,
             // A property of the whole batch: `train` sets it.
@@ -215,83 +300,36 @@ impl<P: PolicyNet> ActorCritic<P> {
         })
     }
 
-    /// The clipped surrogate, the clipped value loss, the entropy and the diagnostics of `mb`
-    /// (`active` real rows).
-    fn losses(&self, mb: &Minibatch, cfg: &PpoConfig, active: f64) -> Losses {
-        let rows = mb.rows;
-        let d = &self.device;
-        let t2 = |v: &[f32]| {
-            let cols = v.len() / rows;
-            Tensor::<2>::from_data(TensorData::new(v.to_vec(), [rows, cols]), d)
-        };
-        let t1 = |v: &[f32]| Tensor::<1>::from_data(TensorData::new(v.to_vec(), [rows]), d);
-        let mask = t1(&mb.mask);
-        let scores = self.actor.score(ScoreBatch {
-            obs: t2(&mb.actor_obs),
-            actions: t2(&mb.actions),
-            mask: mask.clone(),
-            active,
-        });
-        let (log_prob, entropy) = (scores.log_prob, scores.entropy);
-        let adv = t1(&mb.advantages);
-        let log_ratio = log_prob - t1(&mb.old_log_prob);
-        let ratio = log_ratio.clone().exp();
-        let surr1 = ratio.clone() * adv.clone();
-        let surr2 = ratio.clone().clamp(1.0 - cfg.clip, 1.0 + cfg.clip) * adv;
-        let actor = (surr1.min_pair(surr2) * mask.clone())
-            .sum()
-            .div_scalar(-active);
-        let values = self.critic.value(t2(&mb.critic_obs));
-        let old_values = t1(&mb.old_values);
-        let returns = t1(&mb.returns);
-        let clipped = old_values.clone()
-            + (values.clone() - old_values).clamp(-cfg.value_clip, cfg.value_clip);
-        let loss_raw = (values - returns.clone()).square();
-        let loss_clip = (clipped - returns).square();
-        let critic = (loss_raw.max_pair(loss_clip) * mask.clone())
-            .sum()
-            .div_scalar(2.0 * active);
-        let mut total = actor.clone() - entropy.clone().mul_scalar(cfg.entropy_coef)
-            + critic.clone().mul_scalar(cfg.value_coef);
-        if let Some(m) = scores.mean_square.filter(|_| cfg.mean_reg > 0.0) {
-            total = total + m.mul_scalar(cfg.mean_reg);
-        }
-        if let (Some(w), Some(m)) = (cfg.power_mean_reg, scores.first_square) {
-            total = total + m.mul_scalar(w - cfg.mean_reg);
-        }
-        let ratio_d = ratio.detach();
-        let kl = ((ratio_d.clone() - 1.0) - log_ratio.detach()) * mask.clone();
-        let clipped_rows = (ratio_d.sub_scalar(1.0).abs().greater_elem(cfg.clip).float()) * mask;
-        Losses {
-            actor,
-            critic,
-            entropy: entropy.detach(),
-            kl_sum: kl.sum(),
-            clipped_sum: clipped_rows.sum(),
-            total,
-        }
+    /// Forward passes, losses and backward passes on `mb` (`active` real rows), shard by shard
+    /// (two at once when the thread pool has two threads): leaves in the first shard the
+    /// actor's terms, the value loss, and the gradients of the actor's total loss (network and
+    /// head) and of the critic's weighted value loss.
+    fn backpropagate(&mut self, mb: &Minibatch, cfg: &PpoConfig, active: f64) {
+        let nets = (&self.actor, &self.head, &self.critic);
+        let [r0, r1] = shard_ranges(mb.rows);
+        let (first, rest) = self.shards.split_at_mut(1);
+        let (s0, s1) = (&mut first[0], &mut rest[0]);
+        let (m0, m1) = (mb.slice(r0), mb.slice(r1));
+        rayon::join(
+            || s0.run(nets, &m0, cfg, active),
+            || s1.run(nets, &m1, cfg, active),
+        );
+        s0.absorb(s1);
+        self.head.shared_terms(cfg, &mut s0.terms, &mut s0.d_head);
     }
 
-    /// Backpropagates `total`, clips each network's gradients by their global norm and steps
-    /// both optimizers; returns the norms before clipping.
-    fn step(&mut self, total: Tensor<1>, cfg: &PpoConfig, episode: usize) -> Result<(f64, f64)> {
-        let faults = self.faults();
-        let mut grads = total.backward();
-        let actor_grads = GradientsParams::from_module(&mut grads, &self.actor);
-        let critic_grads = GradientsParams::from_module(&mut grads, &self.critic);
-        let (actor_grads, actor_norm) =
-            clip_global_norm(actor_grads, &self.actor, cfg.max_grad_norm);
-        let (critic_grads, critic_norm) =
-            clip_global_norm(critic_grads, &self.critic, cfg.max_grad_norm);
-        faults.gradient(actor_norm, "actor", episode)?;
-        faults.gradient(critic_norm, "critic", episode)?;
-        self.actor = self
-            .actor_opt
-            .step(cfg.lr_actor, self.actor.clone(), actor_grads);
-        self.critic = self
-            .critic_opt
-            .step(cfg.lr_critic, self.critic.clone(), critic_grads);
-        Ok((actor_norm, critic_norm))
+    /// The gradients of `mb`'s losses before clipping: the actor's network and head, then the
+    /// critic's (for the tests against burn's autodiff).
+    #[cfg(test)]
+    pub(crate) fn gradients(&mut self, mb: &Minibatch, cfg: &PpoConfig) -> [Vec<f32>; 3] {
+        let active: f64 = mb.mask.iter().map(|&m| m as f64).sum::<f64>().max(1.0);
+        self.backpropagate(mb, cfg, active);
+        let w = &self.shards[0];
+        [
+            w.actor_grads.clone(),
+            w.d_head.clone(),
+            w.critic_grads.clone(),
+        ]
     }
 
     /// A full PPO update on `samples` (advantages and returns filled): folds the returns into
@@ -335,16 +373,28 @@ impl<P: PolicyNet> ActorCritic<P> {
         let mut mean = UpdateStats::mean(&stats);
         mean.explained_var = Some(explained_variance(&samples.value, &samples.returns));
         let faults = self.faults();
-        faults.parameters(&self.actor, "actor", episode)?;
-        faults.parameters(&self.critic, "critic", episode)?;
-        self.sync_inference();
+        let actor_ok = all_finite(&self.actor.params) && all_finite(self.head.params());
+        faults.finite(actor_ok, "actor", episode)?;
+        faults.finite(all_finite(&self.critic.params), "critic", episode)?;
         Ok(mean)
+    }
+
+    /// The policy network's output per row of `obs` (`rows × obs_dim`).
+    fn actor_output(&self, obs: &[f32], rows: usize) -> Vec<f32> {
+        let mut acts = Activations::default();
+        self.actor.forward(obs, rows, &mut acts);
+        acts.output().to_vec()
     }
 
     /// This learner's error reporter.
     fn faults(&self) -> Faults {
         Faults { level: self.level }
     }
+}
+
+/// Whether every value is finite.
+fn all_finite(values: &[f32]) -> bool {
+    values.iter().all(|v| v.is_finite())
 }
 
 impl ActorCritic<GaussianActor> {
@@ -376,26 +426,27 @@ impl ActorCritic<GaussianActor> {
 
     /// The policy's mean action per row and its log-std (for deterministic evaluation).
     pub fn mean_action(&self, obs: &[f32], rows: usize) -> Result<(Vec<f32>, Vec<f32>)> {
-        let dim = obs.len() / rows.max(1);
-        let x = Tensor::<2>::from_data(
-            TensorData::new(obs.to_vec(), [rows, dim]),
-            &self.inference_device(),
-        );
-        let mean = read_f32(self.infer_actor.mean(x), "actor mean")?;
-        let log_std = read_f32(self.infer_actor.log_std.val(), "actor log-std")?;
-        Ok((mean, log_std))
+        Ok((self.actor_output(obs, rows), self.head.log_std.clone()))
     }
 }
 
 impl ActorCritic<BernoulliActor> {
-    /// Logits per row of `obs` (`rows × obs_dim`), `rows × choices`.
+    /// Logits per row of `obs` (`rows × obs_dim`), `rows × choices`: the network's output
+    /// offset towards the prior's choices in the last `choices` inputs.
     pub fn logits(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>> {
-        let dim = obs.len() / rows.max(1);
-        let x = Tensor::<2>::from_data(
-            TensorData::new(obs.to_vec(), [rows, dim]),
-            &self.inference_device(),
-        );
-        read_f32(self.infer_actor.logits(x), "selector logits")
+        let mut logits = self.actor_output(obs, rows);
+        let g = self.head.prior_logit as f32;
+        if g != 0.0 {
+            let choices = self.actor.output_dim();
+            let dim = obs.len() / rows.max(1);
+            for (r, row) in logits.chunks_exact_mut(choices).enumerate() {
+                let prior = &obs[r * dim + dim - choices..(r + 1) * dim];
+                for (l, p) in row.iter_mut().zip(prior) {
+                    *l += p * (2.0 * g) - g;
+                }
+            }
+        }
+        Ok(logits)
     }
 }
 
@@ -403,22 +454,11 @@ impl ActorCritic<BernoulliActor> {
 mod tests {
     use super::*;
     use crate::backend::Backend;
-    use burn::module::{ModuleVisitor, Param};
     use rand::SeedableRng;
 
-    struct Flatten(Vec<f32>);
-
-    impl ModuleVisitor for Flatten {
-        fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-            self.0
-                .extend(param.val().into_data().try_to_vec::<f32>().unwrap());
-        }
-    }
-
-    fn params<M: Module>(m: &M) -> Vec<f32> {
-        let mut f = Flatten(Vec::new());
-        m.visit(&mut f);
-        f.0
+    /// Every parameter of a network.
+    fn params(net: &DenseNet) -> Vec<f32> {
+        net.params.clone()
     }
 
     fn learner() -> ActorCritic<GaussianActor> {
@@ -517,7 +557,6 @@ mod tests {
     fn the_mean_regularizer_pulls_the_mean_towards_zero() {
         let obs = [0.3, -0.2, 0.5];
         let norm = |ac: &mut ActorCritic<GaussianActor>| {
-            ac.sync_inference();
             let (mean, _) = ac.mean_action(&obs, 1).unwrap();
             mean.iter().map(|m| m * m).sum::<f32>()
         };
@@ -561,10 +600,8 @@ mod tests {
             let towards = one_row(&ac, 0.0, 1.0);
             ac.update_minibatch(&towards, &actor_only(), 0).unwrap();
         }
-        let first = |ac: &mut ActorCritic<GaussianActor>| {
-            ac.sync_inference();
-            ac.mean_action(&obs, 1).unwrap().0[0].powi(2)
-        };
+        let first =
+            |ac: &mut ActorCritic<GaussianActor>| ac.mean_action(&obs, 1).unwrap().0[0].powi(2);
         let start = first(&mut ac);
         assert!(start > 0.01, "the mean moved: {start}");
         let (mut same, mut plain) = (ac.clone(), ac.clone());
