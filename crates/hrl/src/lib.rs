@@ -5,7 +5,8 @@
 //! per slice), trained together as in Algorithm 1 of the paper; and the flat MADDPG baseline.
 //! The crate prints nothing; it returns plain statistics.
 //!
-//! By concept: `common` (networks, distributions, PPO, GAE, buffers, gradient tools), [`hmappo`]
+//! By concept: `common` (networks, distributions, PPO and the plain-buffer networks it runs on,
+//! GAE, buffers, gradient tools), [`hmappo`]
 //! (how the central AUV picks a team, MAPPO, the trainer), [`maddpg`] (the flat baseline), `run`
 //! (lockstep, the learner interface, seeds), `eval` (baselines and evaluation), [`checkpoint`]
 //! and [`stats`]. The modules of `common`, `run` and `eval` are re-exported at the crate's root

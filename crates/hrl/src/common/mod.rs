@@ -1,4 +1,5 @@
-//! The parts every learner is built of: networks and distributions, the PPO loss and update
+//! The parts every learner is built of: networks and distributions, the PPO loss and update (on
+//! the plain-buffer networks of `dense`)
 //! with its minibatches, GAE, value normalization, the trajectory buffer, gradient tools, tensor
 //! reads, the raw-action map, and the team prior of the central AUV's choices.
 
