@@ -11,6 +11,7 @@ use rand::Rng;
 use rand_distr::StandardNormal;
 
 use crate::dense::DenseNet;
+use crate::tensor_io::read_f32;
 
 /// Gain of orthogonal initialization for ReLU hidden layers.
 pub const HIDDEN_GAIN: f64 = std::f64::consts::SQRT_2;
@@ -117,12 +118,9 @@ impl Mlp {
     }
 }
 
-/// The values of a parameter tensor (always `f32` on these networks).
+/// The values of a parameter tensor (always `f32` on these networks; empty if unreadable).
 fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    t.into_data()
-        .convert::<f32>()
-        .try_into_vec()
-        .unwrap_or_default()
+    read_f32(t, "network parameter").unwrap_or_default()
 }
 
 /// A linear layer with an orthogonal `[d_in, d_out]` weight scaled by `gain` and a zero bias.

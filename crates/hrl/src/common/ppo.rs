@@ -218,24 +218,19 @@ impl<P: DensePolicy> ActorCritic<P> {
             h.params_mut().copy_from_slice(values);
             h
         };
-        let actor_moment = |a: &Adam, h: &Adam| {
-            actor.with_dense(&moment(&self.actor, &a.first), &head_moment(&h.first))
+        let actor_moment = |net_values: &[f32], head_values: &[f32]| {
+            actor.with_dense(&moment(&self.actor, net_values), &head_moment(head_values))
         };
-        let actor_second = actor.with_dense(
-            &moment(&self.actor, &self.actor_adam.second),
-            &head_moment(&self.head_adam.second),
-        );
+        let critic_moment = |values: &[f32]| critic.with_dense(&moment(&self.critic, values));
+        let (a, h, c) = (&self.actor_adam, &self.head_adam, &self.critic_adam);
         Records {
             actor: actor.with_dense(&self.actor, &self.head),
             critic: critic.with_dense(&self.critic),
             actor_moments: [
-                actor_moment(&self.actor_adam, &self.head_adam),
-                actor_second,
+                actor_moment(&a.first, &h.first),
+                actor_moment(&a.second, &h.second),
             ],
-            critic_moments: [
-                critic.with_dense(&moment(&self.critic, &self.critic_adam.first)),
-                critic.with_dense(&moment(&self.critic, &self.critic_adam.second)),
-            ],
+            critic_moments: [critic_moment(&c.first), critic_moment(&c.second)],
             steps: self.actor_adam.steps,
         }
     }
