@@ -10,6 +10,14 @@ time). The two alternate, `--repetitions` rounds of one Rust and one Python meas
 that a machine whose speed drifts (a shared VM) affects both alike; the share printed is the
 median of the rounds' ratios. Each Python measurement is, like `hmappo bench`'s, the median of 7 timed batches
 of `--seconds`. A last line uses random teams (each AUV with probability 1/2).
+
+    python crates/pyenv/bench.py --torchrl [--envs 32]
+
+measures `hmappo_env.torchrl` instead (needs the torchrl extra): its env of `--envs`
+environments driven by `step_and_maybe_reset` with random actions drawn by torch (random teams,
+each AUV with probability 1/2, and random raw actions), against the VecEnv of as many
+environments driven by numpy with the same random workload, alternating as above; both count
+the selected AUVs' slices.
 """
 
 from __future__ import annotations
@@ -70,16 +78,81 @@ class PythonLoop:
         return slices / elapsed
 
 
+class TorchRLLoop:
+    """`hmappo_env.torchrl`'s env driven as TorchRL drives it, with random actions from torch."""
+
+    def __init__(self, num_envs: int):
+        import torch
+        from hmappo_env.torchrl import HmappoTorchEnv
+
+        self.torch = torch
+        torch.manual_seed(0)
+        self.env = HmappoTorchEnv(num_envs=num_envs, seed=0)
+        self.td = self.env.reset()
+        self.shape = (num_envs, self.env.num_auvs)
+
+    def rate(self, seconds: float, batches: int = 7) -> float:
+        return float(np.median([self.batch(seconds) for _ in range(batches)]))
+
+    def batch(self, seconds: float) -> float:
+        torch, (k, n) = self.torch, self.shape
+        slices = 0
+        start = time.perf_counter()
+        while (elapsed := time.perf_counter() - start) < seconds:
+            for _ in range(20):
+                self.td.set(("auv", "action"), torch.rand(k, n, 4) * 2.0 - 1.0)
+                self.td.set(("central", "action"), (torch.rand(k, 1, n) < 0.5).to(torch.int8))
+                slices += int(self.td["auv", "mask"].sum())
+                _, self.td = self.env.step_and_maybe_reset(self.td)
+        return slices / elapsed
+
+
+def torchrl_main(args) -> None:
+    """The `--torchrl` comparison (see the module documentation)."""
+    import torch
+
+    torch.set_num_threads(1)
+    vec, trl = PythonLoop(args.envs, 0.5), TorchRLLoop(args.envs)
+    vec.batch(0.5), trl.batch(0.5)  # warm-up
+    vec_rates, trl_rates, shares = [], [], []
+    for _ in range(args.repetitions):
+        vec_rates.append(vec.rate(args.seconds))
+        trl_rates.append(trl.rate(args.seconds))
+        shares.append(trl_rates[-1] / vec_rates[-1])
+    doc = {
+        "vecenv_agent_slices_per_s": float(np.median(vec_rates)),
+        "torchrl_agent_slices_per_s": float(np.median(trl_rates)),
+        "torchrl_share_of_vecenv": float(np.median(shares)),
+        "torchrl_share_of_vecenv_per_round": shares,
+        "num_envs": args.envs,
+    }
+    if args.json:
+        print(json.dumps(doc))
+        return
+    print(f"VecEnv x{args.envs}, random teams and actions (numpy), median: {doc['vecenv_agent_slices_per_s']:.3e} agent-slices/s")
+    print(f"hmappo_env.torchrl x{args.envs}, the same (torch), median:    {doc['torchrl_agent_slices_per_s']:.3e} agent-slices/s")
+    print(f"torchrl share of VecEnv, median of the rounds: {doc['torchrl_share_of_vecenv']:.0%} "
+          f"(rounds: {', '.join(f'{x:.0%}' for x in shares)})")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--hmappo", type=Path, default=REPO / "target" / "release" / "hmappo")
-    parser.add_argument("--envs", type=int, default=64)
+    parser.add_argument("--envs", type=int, default=None, help="environments K (64; 32 with --torchrl)")
     parser.add_argument("--seconds", type=float, default=0.3, help="per timed batch (7 per measurement)")
     parser.add_argument("--repetitions", type=int, default=5)
     parser.add_argument("--json", action="store_true", help="print one JSON document")
+    parser.add_argument("--torchrl", action="store_true", help="hmappo_env.torchrl against the VecEnv")
+    parser.add_argument("--core", type=int, default=None, help="the core to pin to (default: the lowest allowed)")
     args = parser.parse_args()
     if hasattr(os, "sched_setaffinity"):
-        os.sched_setaffinity(0, {min(os.sched_getaffinity(0))})  # one core, inherited by hmappo
+        core = min(os.sched_getaffinity(0)) if args.core is None else args.core
+        os.sched_setaffinity(0, {core})  # one core, inherited by hmappo
+    if args.torchrl:
+        args.envs = args.envs or 32
+        torchrl_main(args)
+        return
+    args.envs = args.envs or 64
     full, teams = PythonLoop(args.envs, 1.0), PythonLoop(args.envs, 0.5)
     full.batch(1.0)  # warm-up
     rust, python, shares = [], [], []

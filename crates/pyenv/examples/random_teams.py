@@ -18,11 +18,12 @@ import numpy as np
 
 import hmappo_env
 
-# Low-level observation layout (crates/uwsim/src/env/observation.rs).
-DIST_TO_SUBTARGET = 1  # / 100 m
-CURRENT = slice(9, 12)  # / 1 m/s
-TO_SUBTARGET = slice(12, 15)  # / 100 m
-MOVING, UPLOADING = 19, 21
+# Columns of an AUV's observation, by name (hmappo_env.layout).
+_COL = {name: i for i, name in enumerate(hmappo_env.OBS_FEATURES["auv"])}
+DIST_TO_SUBTARGET = _COL["dist_to_subtarget"]  # / 100 m
+CURRENT = [_COL["current_x"], _COL["current_y"], _COL["current_z"]]  # / 1 m/s
+TO_SUBTARGET = [_COL["to_subtarget_x"], _COL["to_subtarget_y"], _COL["to_subtarget_z"]]  # / 100 m
+MOVING, UPLOADING = _COL["phase_moving"], _COL["phase_uploading"]
 SLICE_S, V_MAX_MPS, CRUISE_MPS = 2.0, 5.0, 1.5  # the paper config's slice and top speed
 
 
@@ -57,8 +58,9 @@ def play(env, seed: int, policy) -> list[dict]:
     slots = []
     while env.agents:
         obs, _, _, _, infos = env.step(policy(env, obs))
-        if "slot" in infos["central"]:
-            slots.append(infos["central"]["slot"])
+        info = infos["central"]
+        if info["slot_end"]:
+            slots.append({f: info[f"slot_{f}"] for f in hmappo_env.SLOT_FIELDS})
     return slots
 
 

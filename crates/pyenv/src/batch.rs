@@ -13,9 +13,18 @@
 //! may be at different kinds of step; each reads only its own active agents' actions. An episode
 //! that ends is reset at once when `autoreset` is on (its next seed is its last plus K), so the
 //! observations returned with `done` are those of the next episode's start.
+//!
+//! [`Options`] choose who plays the central AUV ([`Central`]: with a built-in rule its selection
+//! steps are run inside the step that reaches them, so every step is a slice step) and what the
+//! AUVs' raw actions are added to ([`FlightPrior`]). Each environment keeps the inputs it read
+//! since its episode began (its trail), from which [`crate::snapshot`] rebuilds the batch.
 
+use rand_chacha::ChaCha8Rng;
+use uwsim::prior::{Actuator, FlightPrior};
 use uwsim::vehicle::action::{ACTION_DIM, ActionMap};
 use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario, SlotOutcome, high_obs_dim};
+
+use crate::central::{Central, delegation_rng};
 
 /// Columns of a slot-outcome row, in order (see [`SlotRow`]).
 pub const SLOT_FIELDS: [&str; 8] = [
@@ -44,18 +53,18 @@ pub enum SlotEnd {
 }
 
 /// A slot outcome as the [`SLOT_FIELDS`] columns.
-pub type SlotRow = [f64; SLOT_FIELDS.len()];
+pub type SlotRow = [f32; SLOT_FIELDS.len()];
 
 fn slot_row(o: &SlotOutcome) -> SlotRow {
     [
-        o.coverage,
-        o.task_time_s,
-        o.efficiency_per_s,
-        o.completion_ratio,
-        o.covert_fraction,
-        o.selected as f64,
-        o.energy_j,
-        o.high_reward,
+        o.coverage as f32,
+        o.task_time_s as f32,
+        o.efficiency_per_s as f32,
+        o.completion_ratio as f32,
+        o.covert_fraction as f32,
+        o.selected as f32,
+        o.energy_j as f32,
+        o.high_reward as f32,
     ]
 }
 
@@ -68,7 +77,7 @@ pub struct Out<'a> {
     /// AUV observations, K × N × [`LOW_OBS_DIM`].
     pub low_obs: &'a mut [f32],
     /// Rewards, K × (1 + N): the central AUV's, then each AUV's.
-    pub rewards: &'a mut [f64],
+    pub rewards: &'a mut [f32],
     /// Whether the environment's episode ended in this step, K.
     pub done: &'a mut [bool],
     /// Whose action the next step reads, K × (1 + N).
@@ -76,7 +85,7 @@ pub struct Out<'a> {
     /// How a slot ended in this step ([`SlotEnd`] codes), K.
     pub slot_end: &'a mut [i8],
     /// The ended slot's outcome (NaN when none ended), K × [`SLOT_FIELDS`].
-    pub slot: &'a mut [f64],
+    pub slot: &'a mut [f32],
 }
 
 /// Owned arrays of the sizes an [`Out`] needs, for callers without arrays of their own.
@@ -87,7 +96,7 @@ pub struct Outputs {
     /// See [`Out::low_obs`].
     pub low_obs: Vec<f32>,
     /// See [`Out::rewards`].
-    pub rewards: Vec<f64>,
+    pub rewards: Vec<f32>,
     /// See [`Out::done`].
     pub done: Vec<bool>,
     /// See [`Out::active`].
@@ -95,7 +104,7 @@ pub struct Outputs {
     /// See [`Out::slot_end`].
     pub slot_end: Vec<i8>,
     /// See [`Out::slot`].
-    pub slot: Vec<f64>,
+    pub slot: Vec<f32>,
 }
 
 impl Outputs {
@@ -109,7 +118,7 @@ impl Outputs {
             done: vec![false; k],
             active: vec![false; k * (n + 1)],
             slot_end: vec![0; k],
-            slot: vec![f64::NAN; k * SLOT_FIELDS.len()],
+            slot: vec![f32::NAN; k * SLOT_FIELDS.len()],
         }
     }
 
@@ -127,20 +136,55 @@ impl Outputs {
     }
 }
 
+/// Who plays which part of a batch, and whether it restarts finished episodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Options {
+    /// Start the next episode at once when one ends (the vector env) or wait for a reset.
+    pub autoreset: bool,
+    /// Who picks the teams.
+    pub central: Central,
+    /// What the AUVs' raw actions are added to.
+    pub prior: FlightPrior,
+}
+
+/// The inputs one environment read since its episode began: per step, the N team flags and the
+/// N × 4 raw actions of the caller (both rows kept, whichever the step read).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trail {
+    /// Team rows, N per step.
+    pub teams: Vec<bool>,
+    /// Raw action rows, N × 4 per step.
+    pub raw_actions: Vec<f32>,
+}
+
+impl Trail {
+    /// Steps recorded.
+    pub fn steps(&self, num_auvs: usize) -> usize {
+        self.teams.len() / num_auvs
+    }
+
+    fn clear(&mut self) {
+        self.teams.clear();
+        self.raw_actions.clear();
+    }
+}
+
 /// K environments, their seeds and the kind of step each waits for.
 #[derive(Debug, Clone)]
 pub struct Batch {
     envs: Vec<Env>,
-    map: ActionMap,
+    actuator: Actuator,
+    options: Options,
     seeds: Vec<u64>,
-    autoreset: bool,
+    rngs: Vec<ChaCha8Rng>,
+    trails: Vec<Trail>,
     started: bool,
     actions: Vec<AuvAction>,
 }
 
 impl Batch {
     /// `num_envs` environments of `scenario` (already validated).
-    pub fn new(scenario: Scenario, num_envs: usize, autoreset: bool) -> Result<Self, String> {
+    pub fn new(scenario: Scenario, num_envs: usize, options: Options) -> Result<Self, String> {
         if num_envs == 0 {
             return Err("num_envs: must be at least 1".to_owned());
         }
@@ -148,12 +192,34 @@ impl Batch {
         let n = env.num_auvs();
         Ok(Self {
             envs: vec![env; num_envs],
-            map: ActionMap::new(&scenario),
+            actuator: Actuator::new(ActionMap::new(&scenario), options.prior),
+            options,
             seeds: vec![0; num_envs],
-            autoreset,
+            rngs: vec![delegation_rng(0); num_envs],
+            trails: vec![Trail::default(); num_envs],
             started: false,
             actions: vec![AuvAction::default(); n],
         })
+    }
+
+    /// The options the batch was built with.
+    pub fn options(&self) -> Options {
+        self.options
+    }
+
+    /// The scenario every environment runs.
+    pub fn scenario(&self) -> &Scenario {
+        self.envs[0].scenario()
+    }
+
+    /// Whether `reset` has been called.
+    pub fn started(&self) -> bool {
+        self.started
+    }
+
+    /// Each environment's inputs since its episode began.
+    pub fn trails(&self) -> &[Trail] {
+        &self.trails
     }
 
     /// Environments K.
@@ -188,13 +254,82 @@ impl Batch {
         self.check_out(out)?;
         let n = self.num_auvs();
         self.seeds.copy_from_slice(seeds);
-        for (k, &seed) in seeds.iter().enumerate() {
-            self.envs[k].reset(seed);
+        for k in 0..self.num_envs() {
             clear_step(k, n, out);
+            self.restart(k, out)?;
             self.write_observations(k, out);
         }
         self.started = true;
         Ok(())
+    }
+
+    /// Restarts the environments that `which` marks (K flags), environment k from `seeds[k]`;
+    /// the others go on. The outputs hold every environment's observations.
+    pub fn reset_where(
+        &mut self,
+        which: &[bool],
+        seeds: &[u64],
+        out: &mut Out<'_>,
+    ) -> Result<(), String> {
+        let (k_envs, n) = (self.num_envs(), self.num_auvs());
+        if !self.started {
+            return Err("reset_where: reset first".to_owned());
+        }
+        check_len("which", which.len(), k_envs)?;
+        check_len("seeds", seeds.len(), k_envs)?;
+        self.check_out(out)?;
+        for k in 0..k_envs {
+            clear_step(k, n, out);
+            if which[k] {
+                self.seeds[k] = seeds[k];
+                self.restart(k, out)?;
+            }
+            self.write_observations(k, out);
+        }
+        Ok(())
+    }
+
+    /// Replays a batch's history into this fresh one: environment k restarts from `seeds[k]` and
+    /// reads again the inputs of `trails[k]`, which rebuilds its state to the bit (the
+    /// environments and the random delegation are deterministic functions of the two).
+    pub fn replay(&mut self, seeds: &[u64], trails: Vec<Trail>) -> Result<(), String> {
+        let (k_envs, n) = (self.num_envs(), self.num_auvs());
+        check_len("seeds", seeds.len(), k_envs)?;
+        check_len("trails", trails.len(), k_envs)?;
+        let mut scratch = Outputs::new(k_envs, n);
+        let out = &mut scratch.out();
+        self.seeds.copy_from_slice(seeds);
+        for (k, trail) in trails.into_iter().enumerate() {
+            let steps = trail.steps(n);
+            check_len(
+                "trail actions",
+                trail.raw_actions.len(),
+                steps * n * ACTION_DIM,
+            )?;
+            self.restart(k, out)?;
+            let rows = trail.teams.chunks_exact(n);
+            for (team, raw) in rows.zip(trail.raw_actions.chunks_exact(n * ACTION_DIM)) {
+                if self.envs[k].episode_done() {
+                    return Err(format!(
+                        "trail of environment {k}: steps past the episode's end"
+                    ));
+                }
+                self.step_env(k, team, raw, out)?;
+            }
+            self.trails[k] = trail;
+        }
+        self.started = true;
+        Ok(())
+    }
+
+    /// Starts environment k's episode from its seed: a fresh world, a fresh trail, and with a
+    /// built-in central AUV its first team.
+    fn restart(&mut self, k: usize, out: &mut Out<'_>) -> Result<(), String> {
+        let seed = self.seeds[k];
+        self.envs[k].reset(seed);
+        self.rngs[k] = delegation_rng(seed);
+        self.trails[k].clear();
+        self.delegate(k, out)
     }
 
     /// One step of every environment: `selection` (K × N flags) is read where the central AUV is
@@ -225,24 +360,50 @@ impl Batch {
             ));
         }
         for k in 0..k_envs {
-            clear_step(k, n, out);
-            if self.envs[k].in_slot() {
-                self.fly(
-                    k,
-                    out,
-                    &raw_actions[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM],
-                )?;
-            } else {
-                self.select(k, out, &selection[k * n..(k + 1) * n])?;
+            let team = &selection[k * n..(k + 1) * n];
+            let raw = &raw_actions[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM];
+            self.trails[k].teams.extend_from_slice(team);
+            self.trails[k].raw_actions.extend_from_slice(raw);
+            self.step_env(k, team, raw, out)?;
+        }
+        Ok(())
+    }
+
+    /// One step of environment k (`team`: its N flags, `raw`: its N × 4 raw actions), without
+    /// recording it in the trail; an episode that ends restarts when `autoreset` is on.
+    pub(crate) fn step_env(
+        &mut self,
+        k: usize,
+        team: &[bool],
+        raw: &[f32],
+        out: &mut Out<'_>,
+    ) -> Result<(), String> {
+        clear_step(k, self.num_auvs(), out);
+        if self.envs[k].in_slot() {
+            self.fly(k, out, raw)?;
+        } else {
+            self.select(k, out, team)?;
+        }
+        self.delegate(k, out)?;
+        if self.envs[k].episode_done() {
+            out.done[k] = true;
+            if self.options.autoreset {
+                self.seeds[k] = self.seeds[k].wrapping_add(self.num_envs() as u64);
+                self.restart(k, out)?;
             }
-            if self.envs[k].episode_done() {
-                out.done[k] = true;
-                if self.autoreset {
-                    self.seeds[k] = self.seeds[k].wrapping_add(k_envs as u64);
-                    self.envs[k].reset(self.seeds[k]);
-                }
-            }
-            self.write_observations(k, out);
+        }
+        self.write_observations(k, out);
+        Ok(())
+    }
+
+    /// With a built-in central AUV, runs environment k's selection steps (and the slots they
+    /// pass) until a slot is running or the episode is over; with a learned one, nothing.
+    fn delegate(&mut self, k: usize, out: &mut Out<'_>) -> Result<(), String> {
+        while !self.envs[k].episode_done() && !self.envs[k].in_slot() {
+            let Some(team) = self.options.central.team(&self.envs[k], &mut self.rngs[k]) else {
+                return Ok(());
+            };
+            self.select(k, out, &team)?;
         }
         Ok(())
     }
@@ -250,8 +411,9 @@ impl Batch {
     /// The heuristic's decisions for the step each environment waits for
     /// ([`uwsim::heuristic`]): where the central AUV is active, its team (K × N flags, written to
     /// `selection`); where AUVs are, each selected AUV's action in raw units (K × N × 4, written
-    /// to `raw_actions`, the inverse of the map [`Batch::step`] applies). The rest is left false
-    /// and 0, as is everything of an environment whose episode is over.
+    /// to `raw_actions`, the inverse of the map [`Batch::step`] applies; with the heuristic flight
+    /// prior that action is the prior itself, so its residual, 0, is written). The rest is left
+    /// false and 0, as is everything of an environment whose episode is over.
     pub fn heuristic(
         &mut self,
         selection: &mut [bool],
@@ -274,11 +436,14 @@ impl Batch {
                 selection[k * n..(k + 1) * n].copy_from_slice(&team);
                 continue;
             }
+            if self.options.prior == FlightPrior::Heuristic {
+                continue;
+            }
             uwsim::heuristic::heuristic_actions(env, &mut self.actions);
             let rows = raw_actions[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM]
                 .chunks_exact_mut(ACTION_DIM);
             for (i, row) in rows.enumerate().filter(|&(i, _)| env.selection()[i]) {
-                row.copy_from_slice(&self.map.raw(&self.actions[i]));
+                row.copy_from_slice(&self.actuator.map.raw(&self.actions[i]));
             }
         }
         Ok(())
@@ -311,9 +476,7 @@ impl Batch {
     /// A slice step of environment k.
     fn fly(&mut self, k: usize, out: &mut Out<'_>, raw: &[f32]) -> Result<(), String> {
         let n = self.num_auvs();
-        for (a, r) in self.actions.iter_mut().zip(raw.chunks_exact(ACTION_DIM)) {
-            *a = self.map.apply(r);
-        }
+        self.actuator.actions(&self.envs[k], raw, &mut self.actions);
         let env = &mut self.envs[k];
         let result = env.step(&self.actions).map_err(|e| e.to_string())?;
         let end = if result.terminated {
@@ -325,7 +488,7 @@ impl Batch {
         };
         let row = &mut out.rewards[k * (n + 1)..(k + 1) * (n + 1)];
         for (r, &low) in row[1..].iter_mut().zip(env.rewards()) {
-            *r = low;
+            *r = low as f32;
         }
         if end != SlotEnd::None {
             self.record_slot(k, out, end);
@@ -333,13 +496,18 @@ impl Batch {
         Ok(())
     }
 
-    /// Reports the slot that environment k just finished: its outcome and R_global.
+    /// Reports the slot that environment k just finished: its outcome and R_global. A step that
+    /// ends more than one slot (a built-in central AUV's passed slots run inside it) reports the
+    /// first.
     fn record_slot(&self, k: usize, out: &mut Out<'_>, end: SlotEnd) {
+        if out.slot_end[k] != SlotEnd::None as i8 {
+            return;
+        }
         let n = self.num_auvs();
         let w = SLOT_FIELDS.len();
         if let Some(o) = self.envs[k].slot_outcome() {
             out.slot[k * w..(k + 1) * w].copy_from_slice(&slot_row(o));
-            out.rewards[k * (n + 1)] = o.high_reward;
+            out.rewards[k * (n + 1)] = o.high_reward as f32;
         }
         out.slot_end[k] = end as i8;
     }
@@ -353,7 +521,8 @@ impl Batch {
         out.low_obs[k * ld..(k + 1) * ld].copy_from_slice(env.low_observations());
         let active = &mut out.active[k * (n + 1)..(k + 1) * (n + 1)];
         let flying = env.in_slot();
-        active[0] = !flying && !env.episode_done();
+        let caller_picks = self.options.central == Central::Learned;
+        active[0] = caller_picks && !flying && !env.episode_done();
         for (a, &sel) in active[1..].iter_mut().zip(env.selection()) {
             *a = flying && sel;
         }
@@ -366,7 +535,7 @@ fn clear_step(k: usize, n: usize, out: &mut Out<'_>) {
     out.rewards[k * (n + 1)..(k + 1) * (n + 1)].fill(0.0);
     out.done[k] = false;
     out.slot_end[k] = SlotEnd::None as i8;
-    out.slot[k * w..(k + 1) * w].fill(f64::NAN);
+    out.slot[k * w..(k + 1) * w].fill(f32::NAN);
 }
 
 fn check_len(what: &str, got: usize, expected: usize) -> Result<(), String> {
@@ -389,7 +558,11 @@ mod tests {
 
     impl Rig {
         fn new(k: usize, autoreset: bool) -> Self {
-            let b = Batch::new(Scenario::default(), k, autoreset).unwrap();
+            let options = Options {
+                autoreset,
+                ..Options::default()
+            };
+            let b = Batch::new(Scenario::default(), k, options).unwrap();
             let o = Outputs::new(k, b.num_auvs());
             Self { b, o }
         }
@@ -500,7 +673,7 @@ mod tests {
             let direct = env.slot_outcome().unwrap().efficiency_per_s;
             covered += usize::from(direct > 0.0);
             assert!(
-                (eta[slot] - direct).abs() <= 1e-3 * direct,
+                (f64::from(eta[slot]) - direct).abs() <= 1e-3 * direct,
                 "slot {slot}: η {} through the batch, {direct} on the env",
                 eta[slot]
             );
@@ -512,6 +685,43 @@ mod tests {
         );
         let e = r.b.heuristic(&mut team, &mut raw[..4]).unwrap_err();
         assert!(e.contains("actions"), "{e}");
+    }
+
+    /// The heuristic as the built-in central AUV and as the flight prior, with zero residuals,
+    /// flies the episode that the caller flies by sending the heuristic's own decisions: every
+    /// step is a slice step, and the slots end with the same outcomes.
+    #[test]
+    fn built_in_teams_and_the_prior_replay_the_heuristic() {
+        let slots_of = |options: Options, scripted: bool| {
+            let mut b = Batch::new(Scenario::default(), 1, options).unwrap();
+            let mut o = Outputs::new(1, 5);
+            b.reset(&[4], &mut o.out()).unwrap();
+            let (mut team, mut raw) = (vec![false; 5], vec![0.0f32; 20]);
+            let mut slots = Vec::new();
+            while !b.envs()[0].episode_done() {
+                if scripted {
+                    b.heuristic(&mut team, &mut raw).unwrap();
+                } else {
+                    assert!(
+                        !o.active[0],
+                        "a built-in central AUV never waits for a team"
+                    );
+                }
+                b.step(&team, &raw, &mut o.out()).unwrap();
+                if o.slot_end[0] != SlotEnd::None as i8 {
+                    slots.push(o.slot.clone());
+                }
+            }
+            slots
+        };
+        let scripted = slots_of(Options::default(), true);
+        let built_in = Options {
+            central: Central::Heuristic,
+            prior: FlightPrior::Heuristic,
+            ..Options::default()
+        };
+        assert_eq!(slots_of(built_in, false), scripted);
+        assert!(scripted.iter().any(|row| row[2] > 0.0), "some slot covered");
     }
 
     #[test]

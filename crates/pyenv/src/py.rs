@@ -5,14 +5,16 @@ use numpy::prelude::*;
 use numpy::{PyArrayDyn, PyReadonlyArray2, PyReadonlyArray3};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PyTuple};
+use pyo3::types::{PyBytes, PyDict, PyList, PyTuple};
 use toml::Value;
+use uwsim::prior::FlightPrior;
 use uwsim::vehicle::action::ACTION_DIM;
 use uwsim::{LOW_OBS_DIM, high_obs_dim};
 
-use crate::batch::{Batch, Out, SLOT_FIELDS};
-use crate::config;
-use crate::reference;
+use crate::batch::{Batch, Options, Out, SLOT_FIELDS, Trail};
+use crate::central::Central;
+use crate::snapshot::Snapshot;
+use crate::{config, reference};
 
 fn value_error(e: String) -> PyErr {
     PyValueError::new_err(e)
@@ -27,19 +29,105 @@ pub struct Core {
 
 #[pymethods]
 impl Core {
-    /// `Core(config, overrides, num_envs, autoreset)`: `config` a TOML path or None for the
-    /// built-in paper config; `overrides` a dict of scenario fields.
+    /// `Core(config, overrides, num_envs, autoreset, central="learned", prior="none")`:
+    /// `config` a TOML path or None for the built-in paper config; `overrides` a dict of scenario
+    /// fields; `central` who picks the teams ("learned": the caller, "heuristic", "random");
+    /// `prior` what raw AUV actions are added to ("none", "heuristic").
     #[new]
-    #[pyo3(signature = (config, overrides, num_envs, autoreset))]
+    #[pyo3(signature = (config, overrides, num_envs, autoreset, central="learned", prior="none"))]
     fn new(
         config: Option<&str>,
         overrides: &Bound<'_, PyDict>,
         num_envs: usize,
         autoreset: bool,
+        central: &str,
+        prior: &str,
     ) -> PyResult<Self> {
+        let options = options_of(autoreset, central, prior)?;
         let scenario = config::load(config, &overrides_of(overrides)?).map_err(value_error)?;
-        let batch = Batch::new(scenario, num_envs, autoreset).map_err(value_error)?;
+        let batch = Batch::new(scenario, num_envs, options).map_err(value_error)?;
         Ok(Self { batch })
+    }
+
+    /// Who picks the teams: "learned", "heuristic" or "random".
+    #[getter]
+    fn central(&self) -> &'static str {
+        self.batch.options().central.name()
+    }
+
+    /// What raw AUV actions are added to: "none" or "heuristic".
+    #[getter]
+    fn prior(&self) -> &'static str {
+        prior_name(self.batch.options().prior)
+    }
+
+    /// One line on environment k: its slot, slice and team.
+    fn describe(&self, k: usize) -> PyResult<String> {
+        let env = self
+            .batch
+            .envs()
+            .get(k)
+            .ok_or_else(|| value_error(format!("describe: no environment {k}")))?;
+        let slots = env.scenario().episode.slots_per_episode;
+        if env.episode_done() {
+            return Ok(format!("episode over after {slots} slots"));
+        }
+        let slot = format!("slot {}/{slots}", env.slot() + 1);
+        if !env.in_slot() {
+            return Ok(format!("{slot}: choosing a team"));
+        }
+        let team: Vec<String> = (0..env.num_auvs())
+            .filter(|&i| env.selection()[i])
+            .map(|i| format!("auv_{i}"))
+            .collect();
+        let delivered = (0..env.num_auvs())
+            .filter(|&i| env.selection()[i] && env.transmitted(i))
+            .count();
+        Ok(format!(
+            "{slot}, slice {}/{}: team {} ({delivered}/{} delivered)",
+            env.slice(),
+            env.scenario().episode.slices_per_slot,
+            team.join(" "),
+            team.len()
+        ))
+    }
+
+    /// Pickling: the batch as plain data (`snapshot::Snapshot`), rebuilt by `_restore`.
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let snap = Snapshot::of(&self.batch).map_err(value_error)?;
+        let restore = py.import("hmappo_env._core")?.getattr("_restore")?;
+        let o = snap.options;
+        let teams: Vec<Bound<'py, PyBytes>> = snap
+            .trails
+            .iter()
+            .map(|t| {
+                PyBytes::new(
+                    py,
+                    &t.teams.iter().map(|&b| u8::from(b)).collect::<Vec<_>>(),
+                )
+            })
+            .collect();
+        let raws: Vec<Bound<'py, PyBytes>> = snap
+            .trails
+            .iter()
+            .map(|t| {
+                let bytes: Vec<u8> = t.raw_actions.iter().flat_map(|x| x.to_le_bytes()).collect();
+                PyBytes::new(py, &bytes)
+            })
+            .collect();
+        let args = (
+            snap.scenario_toml,
+            snap.num_envs,
+            (o.autoreset, o.central.name(), prior_name(o.prior)),
+            snap.started,
+            snap.seeds,
+            teams,
+            raws,
+        );
+        Ok((restore, args.into_pyobject(py)?))
     }
 
     /// Environments K.
@@ -122,6 +210,19 @@ impl Core {
         PyTuple::new(py, arrays.into_items())
     }
 
+    /// Restarts the environments that `which` (K flags) marks, environment k from `seeds[k]`;
+    /// returns the outputs of `step`, with every environment's observations.
+    fn reset_where<'py>(
+        &mut self,
+        py: Python<'py>,
+        which: Vec<bool>,
+        seeds: Vec<u64>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let arrays = Arrays::new(py, &self.batch);
+        arrays.fill(|out| self.batch.reset_where(&which, &seeds, out))?;
+        PyTuple::new(py, arrays.into_items())
+    }
+
     /// The heuristic's decisions for the next step; returns (selection, actions) in the shapes
     /// `step` takes (`Batch::heuristic` says which parts are filled).
     fn heuristic<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyTuple>> {
@@ -145,11 +246,11 @@ impl Core {
 struct Arrays<'py> {
     high_obs: Bound<'py, PyArrayDyn<f32>>,
     low_obs: Bound<'py, PyArrayDyn<f32>>,
-    rewards: Bound<'py, PyArrayDyn<f64>>,
+    rewards: Bound<'py, PyArrayDyn<f32>>,
     done: Bound<'py, PyArrayDyn<bool>>,
     active: Bound<'py, PyArrayDyn<bool>>,
     slot_end: Bound<'py, PyArrayDyn<i8>>,
-    slot: Bound<'py, PyArrayDyn<f64>>,
+    slot: Bound<'py, PyArrayDyn<f32>>,
 }
 
 impl<'py> Arrays<'py> {
@@ -253,6 +354,71 @@ fn toml_value(v: &Bound<'_, PyAny>) -> Result<Value, String> {
             .map(Value::Array);
     }
     Err("expected a bool, number, string or list".to_owned())
+}
+
+/// `_restore(...)`: the batch that `Core.__reduce__` took apart (see `snapshot`).
+#[pyfunction]
+#[pyo3(name = "_restore")]
+pub fn restore(
+    scenario_toml: String,
+    num_envs: usize,
+    options: (bool, String, String),
+    started: bool,
+    seeds: Vec<u64>,
+    teams: Vec<Vec<u8>>,
+    raws: Vec<Vec<u8>>,
+) -> PyResult<Core> {
+    let (autoreset, central, prior) = options;
+    let options = options_of(autoreset, &central, &prior)?;
+    let trails = teams
+        .into_iter()
+        .zip(raws)
+        .map(|(t, r)| Trail {
+            teams: t.into_iter().map(|b| b != 0).collect(),
+            raw_actions: r
+                .chunks_exact(4)
+                .map(|c| f32::from_le_bytes([c[0], c[1], c[2], c[3]]))
+                .collect(),
+        })
+        .collect();
+    let snap = Snapshot {
+        scenario_toml,
+        num_envs,
+        options,
+        started,
+        seeds,
+        trails,
+    };
+    let batch = snap.restore().map_err(value_error)?;
+    Ok(Core { batch })
+}
+
+/// The batch options of the names the Python side passes.
+fn options_of(autoreset: bool, central: &str, prior: &str) -> PyResult<Options> {
+    Ok(Options {
+        autoreset,
+        central: Central::from_name(central).map_err(value_error)?,
+        prior: prior_from_name(prior).map_err(value_error)?,
+    })
+}
+
+/// The prior called `name` ("none" or "heuristic"); the error lists the choices.
+fn prior_from_name(name: &str) -> Result<FlightPrior, String> {
+    match name {
+        "none" => Ok(FlightPrior::None),
+        "heuristic" => Ok(FlightPrior::Heuristic),
+        other => Err(format!(
+            "prior: expected one of none, heuristic, got {other:?}"
+        )),
+    }
+}
+
+/// The name `prior_from_name` reads.
+fn prior_name(prior: FlightPrior) -> &'static str {
+    match prior {
+        FlightPrior::None => "none",
+        FlightPrior::Heuristic => "heuristic",
+    }
 }
 
 /// `reference_episode(config, overrides, seed, selections, actions)`: one episode driven

@@ -24,3 +24,10 @@ def random_rollout(env, seed, steps=None, action_seed=0, p_select=0.5):
         obs, rew, term, trunc, infos = env.step(actions)
         record.append((obs, rew, term, infos))
     return record, sent
+
+
+def slot_of(info):
+    """The slot outcome in an agent's info as a dict of SLOT_FIELDS, or None if no slot ended."""
+    if info["slot_end"] == 0:
+        return None
+    return {k[len("slot_"):]: v for k, v in info.items() if k.startswith("slot_") and k != "slot_end"}

@@ -5,7 +5,7 @@ import pytest
 from pettingzoo.test import parallel_api_test
 
 import hmappo_env
-from conftest import PAPER, random_rollout
+from conftest import PAPER, random_rollout, slot_of
 
 
 def test_parallel_api_on_the_paper_config():
@@ -47,7 +47,7 @@ def test_a_random_episode_ends_with_every_agent_done():
     assert env.agents == []
     _, _, term, infos = record[-1]
     assert set(term) == set(env.possible_agents) and all(term.values())
-    slots = [r[3]["central"]["slot"] for r in record[1:] if "slot" in r[3]["central"]]
+    slots = [slot_of(r[3]["central"]) for r in record[1:] if slot_of(r[3]["central"])]
     assert len(slots) == 10, "the paper's 10 slots per episode"
     assert all(0.0 <= s["coverage"] <= 1.0 for s in slots)
     with pytest.raises(ValueError, match="reset"):
@@ -65,12 +65,14 @@ def test_a_slot_is_a_selection_step_then_slices():
     assert not infos["central"]["active"] and all(r == 0.0 for r in rew.values())
     assert np.all(obs["auv_1"] == 0.0) and np.any(obs["auv_0"] != 0.0)
     slices = 0
-    while "slot" not in infos["central"]:
+    while infos["central"]["slot_end"] == 0:
+        assert np.isnan(infos["central"]["slot_coverage"])
         obs, rew, _, _, infos = env.step({"central": team, **idle})
         slices += 1
-    assert slices == 100 and infos["central"]["slot_end"] == "time_limit"
-    assert rew["central"] == infos["central"]["slot"]["high_reward"]
-    assert infos["central"]["slot"]["selected"] == 2.0
+    assert slices == 100 and infos["central"]["slot_end"] == 2, "the time limit"
+    slot = slot_of(infos["central"])
+    assert rew["central"] == slot["high_reward"] and slot["selected"] == 2.0
+    assert slot["efficiency_per_s"] == 0.0 and np.copysign(1.0, slot["efficiency_per_s"]) == 1.0, "+0, not -0"
 
 
 def _slots(env, seed, policy):
@@ -80,8 +82,8 @@ def _slots(env, seed, policy):
     slots = []
     while env.agents:
         _, _, _, _, infos = env.step(policy(env))
-        if "slot" in infos["central"]:
-            slots.append(infos["central"]["slot"])
+        if slot_of(infos["central"]):
+            slots.append(slot_of(infos["central"]))
     return slots
 
 
@@ -111,8 +113,8 @@ def test_an_empty_team_passes_the_slot():
     env = hmappo_env.parallel_env()
     env.reset(seed=2)
     _, rew, _, _, infos = env.step({"central": np.zeros(5, np.int8)})
-    assert infos["central"]["slot_end"] == "passed" and infos["central"]["active"]
-    assert rew["central"] == 0.0 and infos["central"]["slot"]["coverage"] == 0.0
+    assert infos["central"]["slot_end"] == 3 and infos["central"]["active"], "passed"
+    assert rew["central"] == 0.0 and infos["central"]["slot_coverage"] == 0.0
 
 
 @pytest.mark.parametrize(

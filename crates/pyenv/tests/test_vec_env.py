@@ -42,8 +42,8 @@ def test_parallel_env_vec_env_and_the_simulator_agree_to_the_bit():
             assert obs[f"auv_{i}"].tobytes() == ref_low[t, i].tobytes()
             if t < last:
                 assert out.auv_obs[0, i].tobytes() == obs[f"auv_{i}"].tobytes()
-            assert out.rewards[0, 1 + i] == rew[f"auv_{i}"] == ref_low_rew[t, i]
-        assert out.rewards[0, 0] == rew["central"] == ref_high_rew[t]
+            assert out.rewards[0, 1 + i] == rew[f"auv_{i}"] == np.float32(ref_low_rew[t, i])
+        assert out.rewards[0, 0] == rew["central"] == np.float32(ref_high_rew[t])
         passed += int(out.slot_end[0] == 3)
     assert out.done[0] and all(term.values())
     assert out.central_obs[0].tobytes() == hmappo_env.parallel_env().reset(seed=12)[0]["central"].tobytes()

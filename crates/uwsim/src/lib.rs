@@ -9,16 +9,19 @@
 //! By domain: [`acoustics`] (propagation, noise, rates, covertness, the link budget), [`ocean`]
 //! (currents), [`vehicle`] (actions, kinematics, energy), [`task`] (sub-targets, coverage, the
 //! phases of a slot and the upload), [`env`](mod@env) (the dual-timescale environment, its
-//! observations and rewards), [`heuristic`] (the hand-written baseline), and the settings:
+//! observations and rewards), [`heuristic`] (the hand-written baseline), [`prior`] (learned actions as residuals on
+//! it), [`delegation`] (the random baseline's teams), and the settings:
 //! [`scenario`] (every parameter), [`config`] (config files and overrides) and [`validate`]
 //! (every bad field reported at once). The types most callers need are re-exported here.
 
 pub mod acoustics;
 pub mod config;
+pub mod delegation;
 pub mod env;
 pub mod error;
 pub mod heuristic;
 pub mod ocean;
+pub mod prior;
 pub mod scenario;
 pub mod task;
 pub mod validate;

@@ -140,10 +140,11 @@ fn grid_points(area: &TargetArea, r: f64, step: f64) -> impl Iterator<Item = Vec
 /// Deviations: the paper divides by L² for an l × w rectangle, and counts every selected AUV;
 /// here an AUV whose data did not reach the central AUV within the slot adds no area.
 pub fn coverage(scanned_radii_m: impl IntoIterator<Item = f64>, area: &TargetArea) -> f64 {
-    let covered: f64 = scanned_radii_m
+    // A fold from +0.0: `sum` starts from −0.0, and nobody scanning must read as coverage 0.
+    let covered = scanned_radii_m
         .into_iter()
         .map(|r| std::f64::consts::PI * r * r)
-        .sum();
+        .fold(0.0, |acc, a| acc + a);
     (covered / area.area_m2()).min(1.0)
 }
 
@@ -270,6 +271,18 @@ pub fn efficiency_per_s(coverage: f64, task_time_s: f64) -> f64 {
 mod tests {
     use super::*;
     use rand::SeedableRng;
+
+    #[test]
+    fn nobody_delivering_covers_a_positive_zero() {
+        let area = TargetArea {
+            centre_m: Vector3::zeros(),
+            length_m: 40.0,
+            width_m: 20.0,
+        };
+        let c = coverage(std::iter::empty(), &area);
+        assert!(c == 0.0 && c.is_sign_positive(), "{c}");
+        assert!(efficiency_per_s(c, 30.0).is_sign_positive());
+    }
 
     fn area() -> TargetArea {
         TargetArea {

@@ -1,27 +1,18 @@
 //! The baselines' rules: random delegation (a uniformly random non-empty team), the heuristic
 //! (nearest AUVs that can afford the trip, straight flight at a cruising speed, uploads sharing
 //! the covert budget at Eve), teams of a fixed size, and the myopic oracle (the best team of each
-//! slot, found by flying them all). The heuristic lives in `uwsim::heuristic` (the Python binding
-//! exposes it too) and is re-exported here. See `docs/ALGORITHMS.md`.
+//! slot, found by flying them all). The heuristic (`uwsim::heuristic`) and random
+//! delegation (`uwsim::delegation`) live in the simulator, where the Python binding uses them
+//! too, and are re-exported here. See `docs/ALGORITHMS.md`.
 
-use rand::Rng;
 use uwsim::{AuvAction, Env};
 
 use crate::error::{HrlError, Result};
 
+pub use uwsim::delegation::random_selection;
 pub use uwsim::heuristic::{
     COVERT_MARGIN, CRUISE_SPEED_MPS, heuristic_actions, heuristic_selection, team_of_size,
 };
-
-/// A uniformly random non-empty subset of `n` AUVs (each of the 2ⁿ − 1 equally likely).
-pub fn random_selection(n: usize, rng: &mut impl Rng) -> Vec<bool> {
-    loop {
-        let bits: Vec<bool> = (0..n).map(|_| rng.random::<bool>()).collect();
-        if bits.iter().any(|&b| b) {
-            return bits;
-        }
-    }
-}
 
 /// The myopic oracle's team: flies every non-empty team (2^N − 1 of them) through the slot that
 /// `env` is about to begin, on a copy of the environment, with [`heuristic_actions`], and
@@ -66,20 +57,7 @@ pub fn too_many_for_oracle(num_auvs: usize) -> HrlError {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::SeedableRng;
     use uwsim::{Scenario, TaskPhase};
-
-    #[test]
-    fn random_selection_is_never_empty_and_covers_all_subsets() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
-        let mut seen = std::collections::HashSet::new();
-        for _ in 0..2000 {
-            let b = random_selection(3, &mut rng);
-            assert!(b.iter().any(|&x| x));
-            seen.insert(b);
-        }
-        assert_eq!(seen.len(), 7);
-    }
 
     /// Plays one slot from `env` (cloned) with `team` and the heuristic's actions; returns η and
     /// the slices in which uploads overlapped and were covert, and those that were not.

@@ -8,21 +8,27 @@ Agents: ``"central"`` (the central AUV, one decision per slot) and ``"auv_0"`` .
   reward 0) and the next step is again a selection step;
 - then one **slice step** per slice (at most T per slot): each selected AUV's ``Box(-1, 1, (4,))``
   action (raw power on a log scale between P_min and P_max, then thrust x, y, z as shares of
-  V_max, the scaling the Rust learners use) moves it one slice; the central AUV's action is
-  ignored.
+  V_max, the scaling the Rust learners use; values outside [-1, 1] are clipped to it) moves it
+  one slice; the central AUV's action is ignored.
 
 Every step passes an action for every live agent (PettingZoo's convention); only those of the
-agents marked ``infos[agent]["active"]`` in the previous step are read. Rewards: each AUV gets
-its low-level reward in slice steps; the central AUV gets R_global in the step that ends a slot,
-0 otherwise. When a slot ends, every agent's info carries ``"slot"`` (coverage, task_time_s,
-efficiency_per_s, completion_ratio, covert_fraction, selected, energy_j, high_reward) and
-``"slot_end"`` (``"delivered"``: all delivered, terminal for the AUVs; ``"time_limit"``: the
-slot's T slices ran out, bootstrap; ``"passed"``). The episode (a fixed number of slots) ends
-with every agent terminated; nothing is truncated.
+agents marked ``infos[agent]["active"]`` in the previous step are read (inactive agents stay in
+``env.agents``: ``active`` is the mask). Rewards: each AUV gets its low-level reward in slice
+steps; the central AUV gets R_global in the step that ends a slot, 0 otherwise. The episode (a
+fixed number of slots) ends with every agent terminated; nothing is truncated.
 
-Observations: the central AUV sees ``6N + 6`` features, each AUV ``LOW_OBS_DIM`` (zeros while
-not selected); the layout is documented in ``crates/uwsim/src/env/observation.rs``. ``state()`` is
-the AUVs' observations side by side, the centralized critic's input.
+Infos have the same numeric keys at every step, from ``reset()`` on, so that libraries can
+stack them (TorchRL's ``PettingZooWrapper`` builds its info spec from the reset's): ``active``
+(bool), ``slot_end`` (0 no slot ended in this step, 1 every selected AUV delivered: terminal for
+the AUVs, 2 the slot's T slices ran out: bootstrap, 3 the slot passed) and ``slot_<field>`` for
+each of ``SLOT_FIELDS`` (the ended slot's outcome, NaN in steps where none ended).
+
+Observations (float32): the central AUV sees ``6N + 6`` features, each AUV ``LOW_OBS_DIM``
+(zeros while not selected); :mod:`hmappo_env.layout` names every column. ``state()`` is the
+AUVs' observations side by side, the centralized critic's input.
+
+``render_mode="ansi"``: ``render()`` returns one line on the current slot, slice and team.
+The env pickles (and deep-copies) to the bit, mid-episode included.
 """
 
 from __future__ import annotations
@@ -34,37 +40,43 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from hmappo_env._core import Core
-from hmappo_env._seeding import fresh_seed
-from hmappo_env.vector import _check_seed
-
-_SLOT_END_NAMES = {1: "delivered", 2: "time_limit", 3: "passed"}
+from hmappo_env._seeding import Seeds
 
 CENTRAL = "central"
 
+RENDER_MODES = ("ansi",)
 
-def parallel_env(config: str | None = None, seed: int | None = None, **overrides) -> "HmappoParallelEnv":
+
+def parallel_env(
+    config: str | None = None, seed: int | None = None, render_mode: str | None = None, **overrides
+) -> "HmappoParallelEnv":
     """The environment of ``config`` (a TOML file as ``hmappo train --config`` reads it, None for
     the built-in paper config) with scenario fields overridden by keyword (``num_auvs=10``,
     ``epsilon=0.02``, or ``table__field``); a bad value raises ``ValueError`` naming the field.
-    ``seed`` seeds the first ``reset()`` that is given none."""
-    return HmappoParallelEnv(config=config, seed=seed, **overrides)
+    ``seed`` seeds the first ``reset()`` that is given none; ``render_mode`` is None or
+    ``"ansi"``."""
+    return HmappoParallelEnv(config=config, seed=seed, render_mode=render_mode, **overrides)
 
 
 class HmappoParallelEnv(ParallelEnv):
     """See the module documentation."""
 
-    metadata = {"name": "hmappo_v0", "render_modes": [], "is_parallelizable": True}
+    metadata = {"name": "hmappo_v0", "render_modes": list(RENDER_MODES), "is_parallelizable": True}
 
-    def __init__(self, config: str | None = None, seed: int | None = None, **overrides):
+    def __init__(
+        self, config: str | None = None, seed: int | None = None, render_mode: str | None = None, **overrides
+    ):
+        if render_mode is not None and render_mode not in RENDER_MODES:
+            raise ValueError(f"render_mode: expected None or one of {RENDER_MODES}, got {render_mode!r}")
         self._core = Core(None if config is None else str(config), overrides, 1, False)
         n = self._core.num_auvs
         self.num_auvs = n
         self.possible_agents = [CENTRAL] + [f"auv_{i}" for i in range(n)]
         self.agents = []
-        self.render_mode = None
+        self.render_mode = render_mode
         self.slot_fields = tuple(self._core.slot_fields)
-        self._seed = None if seed is None else _check_seed(seed)
-        self._next_seed = None
+        self._info_keys = ("active", "slot_end") + tuple(f"slot_{f}" for f in self.slot_fields)
+        self._seeds = Seeds(seed, 1)
         self._active = np.zeros(n + 1, dtype=bool)
         self._auv_obs = np.zeros((n, self._core.low_obs_dim), dtype=np.float32)
         self._selection = np.zeros((1, n), dtype=bool)
@@ -92,17 +104,10 @@ class HmappoParallelEnv(ParallelEnv):
 
     def reset(self, seed: int | None = None, options: dict | None = None):
         """Starts an episode. Without a seed: the constructor's on the first reset, then the last
-        seed plus one, or a fresh one from the OS if none was ever given. The same seed gives the
-        same episode to the bit."""
-        if seed is None:
-            if self._seed is not None:
-                seed, self._seed = self._seed, None
-            elif self._next_seed is not None:
-                seed = self._next_seed
-            else:
-                seed = fresh_seed()
-        seed = _check_seed(seed)
-        self._next_seed = (seed + 1) % 2**64
+        seed plus one, or a fresh one from the OS if none was ever given (the rule of
+        :mod:`hmappo_env._seeding`, as in ``VecEnv``). The same seed gives the same episode to
+        the bit."""
+        (seed,) = self._seeds.for_reset(seed)
         for i, agent in enumerate(self.possible_agents):
             self._action_spaces[agent].seed((seed + i) % 2**32)
         high, low, active = self._core.reset([seed])
@@ -140,8 +145,11 @@ class HmappoParallelEnv(ParallelEnv):
         """The AUVs' observations side by side (the centralized critic's input)."""
         return self._auv_obs.reshape(-1).copy()
 
-    def render(self):
-        return None
+    def render(self) -> str | None:
+        """With ``render_mode="ansi"``, one line on the episode's state; otherwise None."""
+        if self.render_mode != "ansi":
+            return None
+        return self._core.describe(0)
 
     def close(self):
         pass
@@ -177,11 +185,11 @@ class HmappoParallelEnv(ParallelEnv):
         return obs
 
     def _infos(self, active, slot_end: int, slot) -> dict:
+        """Every agent's info: its ``active`` flag, then the same slot keys for all."""
         self._active = np.array(active, dtype=bool)
-        infos = {agent: {"active": bool(active[i])} for i, agent in enumerate(self.possible_agents)}
-        if slot_end:
-            outcome = dict(zip(self.slot_fields, (float(x) for x in slot)))
-            for info in infos.values():
-                info["slot_end"] = _SLOT_END_NAMES[slot_end]
-                info["slot"] = dict(outcome)
-        return infos
+        outcome = (float(x) for x in slot) if slot is not None else (float("nan"),) * len(self.slot_fields)
+        shared = (slot_end, *outcome)
+        return {
+            agent: dict(zip(self._info_keys, (bool(active[i]), *shared)))
+            for i, agent in enumerate(self.possible_agents)
+        }

@@ -6,6 +6,15 @@ actions of the agents that ``active`` marks for it, so the environments of a bat
 different slots or kinds of step. An episode that ends is reset at once (``done`` is set for it
 and the observations returned are the next episode's first): environment k runs the seeds
 ``seed + k``, ``seed + k + K``, ``seed + k + 2K``, ...
+
+``central`` chooses who picks the teams: ``"learned"`` (the caller, in selection steps),
+``"heuristic"`` or ``"random"`` (the baselines' rules, drawn inside the step that ends a slot,
+so that every step is a slice step and the observations returned with a slot end are the next
+slot's first). ``prior="heuristic"`` makes the AUVs' actions residuals added (in raw units) to
+the heuristic's before the clip to [-1, 1], as the Rust learners' flight prior.
+
+Every output is float32 (observations, rewards, slot outcomes), bool or int8. The batch pickles
+to the bit.
 """
 
 from __future__ import annotations
@@ -15,7 +24,7 @@ from typing import NamedTuple
 import numpy as np
 
 from hmappo_env._core import Core
-from hmappo_env._seeding import fresh_seed
+from hmappo_env._seeding import Seeds
 
 
 class VecStep(NamedTuple):
@@ -26,7 +35,7 @@ class VecStep(NamedTuple):
     auv_obs: np.ndarray
     """float32 [K, N, LOW_OBS_DIM]: the AUVs' observations (zeros for AUVs not selected)."""
     rewards: np.ndarray
-    """float64 [K, 1+N]: column 0 the central AUV's reward, then each AUV's."""
+    """float32 [K, 1+N]: column 0 the central AUV's reward, then each AUV's."""
     done: np.ndarray
     """bool [K]: the episode ended in this step (and the environment was reset)."""
     active: np.ndarray
@@ -34,31 +43,40 @@ class VecStep(NamedTuple):
     slot_end: np.ndarray
     """int8 [K]: 0 no slot ended, 1 all delivered, 2 time limit, 3 passed (empty team)."""
     slot: np.ndarray
-    """float64 [K, len(SLOT_FIELDS)]: the ended slot's outcome, NaN where none ended."""
+    """float32 [K, len(SLOT_FIELDS)]: the ended slot's outcome, NaN where none ended."""
 
 
-def _check_seed(seed) -> int:
-    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
-        raise ValueError(f"seed: expected an int, got {type(seed).__name__}")
-    if not 0 <= int(seed) < 2**64:
-        raise ValueError(f"seed: must be in [0, 2^64), got {seed}")
-    return int(seed)
+def check_num_envs(num_envs) -> int:
+    """``num_envs`` as an int >= 1, or ValueError naming it."""
+    if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
+        raise ValueError(f"num_envs: must be an int >= 1, got {num_envs!r}")
+    return int(num_envs)
 
 
 class VecEnv:
-    """``VecEnv(config=None, num_envs=64, seed=None, **overrides)``.
+    """``VecEnv(config=None, num_envs=64, seed=None, central="learned", prior="none", **overrides)``.
 
     ``config`` is a TOML file as ``hmappo train --config`` reads it (only its ``[scenario]``
     tables are used), None for the built-in paper config; ``overrides`` set scenario fields by
     name (``num_auvs=10``, ``epsilon=0.02``, or ``table__field``), validated as a config file
-    is (a bad value raises ``ValueError`` naming the field).
+    is (a bad value raises ``ValueError`` naming the field). ``central`` and ``prior``: see the
+    module documentation.
     """
 
-    def __init__(self, config: str | None = None, num_envs: int = 64, seed: int | None = None, **overrides):
-        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)) or num_envs < 1:
-            raise ValueError(f"num_envs: must be an int >= 1, got {num_envs!r}")
-        self._core = Core(None if config is None else str(config), overrides, int(num_envs), True)
-        self._seed = None if seed is None else _check_seed(seed)
+    def __init__(
+        self,
+        config: str | None = None,
+        num_envs: int = 64,
+        seed: int | None = None,
+        central: str = "learned",
+        prior: str = "none",
+        **overrides,
+    ):
+        num_envs = check_num_envs(num_envs)
+        self._core = Core(None if config is None else str(config), overrides, num_envs, True, central, prior)
+        self._seeds = Seeds(seed, num_envs)
+        self._started = False
+        self.central, self.prior = central, prior
         self.num_envs = self._core.num_envs
         self.num_auvs = self._core.num_auvs
         self.central_obs_dim = self._core.high_obs_dim
@@ -72,19 +90,20 @@ class VecEnv:
         """Starts every environment; returns (central_obs, auv_obs, active).
 
         Environment k runs seed ``seed + k``. Without a seed: the constructor's on the first
-        reset, a fresh one from the OS after it.
+        reset; after that each environment's next seed (its last plus K), or a fresh one from the
+        OS if none was ever given (the rule of :mod:`hmappo_env._seeding`, as in ``parallel_env``).
         """
-        if seed is None:
-            seed = self._seed if self._seed is not None else fresh_seed()
-            self._seed = None
-        base = _check_seed(seed)
-        seeds = [(base + k) % 2**64 for k in range(self.num_envs)]
-        return self._core.reset(seeds)
+        if self._started:
+            self._seeds.ran(self._core.seeds)  # where automatic resets have moved each one
+        self._started = True
+        return self._core.reset(self._seeds.for_reset(seed))
 
     def step(self, selection, actions) -> VecStep:
         """One step: ``selection`` [K, N] (nonzero = selected; read where the central AUV is
         active), ``actions`` [K, N, 4] raw AUV actions in [-1, 1] (read where the AUV is active;
-        power on a log scale, then thrust x, y, z as shares of V_max). Every value must be finite."""
+        power on a log scale, then thrust x, y, z as shares of V_max; with ``prior="heuristic"``
+        residuals on the heuristic's). Every value must be finite; values outside [-1, 1] are
+        clipped to it (after the prior is added)."""
         sel = np.asarray(selection)
         if sel.dtype != np.bool_:
             sel = sel != 0
@@ -100,7 +119,8 @@ class VecEnv:
         bool [K, N], its team where the central AUV is active (every AUV whose battery covers the
         trip to the area at 1.5 m/s), and ``actions`` float32 [K, N, 4], every AUV's action in
         raw units where the AUVs are active (straight flight at 1.5 m/s over the ground, the
-        uploaders sharing 90 % of the covert budget at Eve); False and 0 elsewhere.
+        uploaders sharing 90 % of the covert budget at Eve; with ``prior="heuristic"`` that is
+        the prior itself, whose residual is 0); False and 0 elsewhere.
         ``env.step(*env.heuristic())`` plays the heuristic baseline of ``hmappo eval``, and
         a policy can learn a residual on it as the Rust learners do."""
         return self._core.heuristic()

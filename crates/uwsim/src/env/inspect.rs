@@ -48,6 +48,11 @@ impl Env {
         self.slot
     }
 
+    /// Slices of the current slot run so far (0 right after `begin_slot`).
+    pub fn slice(&self) -> usize {
+        self.slice
+    }
+
     /// Which AUVs the current slot selected.
     pub fn selection(&self) -> &[bool] {
         &self.selected

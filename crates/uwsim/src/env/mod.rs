@@ -392,7 +392,9 @@ impl Env {
             task_time_s,
             efficiency_per_s: task::efficiency_per_s(coverage, task_time_s),
             completion_ratio: delivered as f64 / team.max(1) as f64,
-            energy_j: chosen().map(|a| a.record.energy_j).sum(),
+            energy_j: chosen()
+                .map(|a| a.record.energy_j)
+                .fold(0.0, |acc, e| acc + e),
             covert_fraction: if self.slice == 0 {
                 1.0 // a passed slot: nobody transmitted
             } else {

@@ -45,6 +45,59 @@ pub const HIGH_OBS_PER_AUV: usize = 6;
 /// Features of the task at the high level.
 pub const HIGH_OBS_TASK: usize = 6;
 
+/// Name and scaling of each low-level feature, by index (the table above): the names the Python
+/// binding ships (`hmappo_env.AUV_FEATURES`).
+pub const LOW_FEATURES: [(&str, &str); LOW_OBS_DIM] = [
+    ("dist_to_central", "/ 100 m"),
+    ("dist_to_subtarget", "/ 100 m"),
+    ("position_x", "(p - box centre) / box half-extent"),
+    ("position_y", "(p - box centre) / box half-extent"),
+    ("position_z", "(p - box centre) / box half-extent"),
+    ("thrust_x", "/ V_max"),
+    ("thrust_y", "/ V_max"),
+    ("thrust_z", "/ V_max"),
+    ("energy", "/ largest initial energy"),
+    ("current_x", "/ 1 m/s"),
+    ("current_y", "/ 1 m/s"),
+    ("current_z", "/ 1 m/s"),
+    ("to_subtarget_x", "/ 100 m"),
+    ("to_subtarget_y", "/ 100 m"),
+    ("to_subtarget_z", "/ 100 m"),
+    ("to_eve_x", "/ 100 m"),
+    ("to_eve_y", "/ 100 m"),
+    ("to_eve_z", "/ 100 m"),
+    ("dist_to_eve", "/ 100 m"),
+    ("phase_moving", "one-hot"),
+    ("phase_scanning", "one-hot"),
+    ("phase_uploading", "one-hot"),
+    ("phase_delivered", "one-hot"),
+    ("data_left", "share of D'_n, [0, 1]"),
+    ("slice_clock", "tau / T, [0, 1]"),
+    ("team_share", "|G(t)| / N"),
+    ("transmitting_share", "team members still transmitting / N"),
+    ("covert_load", "team SNR at Eve / gamma*, clipped to [0, 4]"),
+];
+
+/// Name and scaling of each of an AUV's features at the high level, by index.
+pub const HIGH_FEATURES_PER_AUV: [(&str, &str); HIGH_OBS_PER_AUV] = [
+    ("position_x", "(p - box centre) / box half-extent"),
+    ("position_y", "(p - box centre) / box half-extent"),
+    ("position_z", "(p - box centre) / box half-extent"),
+    ("energy", "/ largest initial energy"),
+    ("dist_to_area", "/ 100 m"),
+    ("dist_to_eve", "/ 100 m"),
+];
+
+/// Name and scaling of each task feature at the high level (after the N AUVs' blocks).
+pub const HIGH_FEATURES_TASK: [(&str, &str); HIGH_OBS_TASK] = [
+    ("area_x", "(c - box centre) / box half-extent"),
+    ("area_y", "(c - box centre) / box half-extent"),
+    ("area_z", "(c - box centre) / box half-extent"),
+    ("area_length", "/ 100 m"),
+    ("area_width", "/ 100 m"),
+    ("slot_clock", "t / slots per episode"),
+];
+
 /// Length of the high-level observation for `num_auvs` AUVs.
 pub const fn high_obs_dim(num_auvs: usize) -> usize {
     HIGH_OBS_PER_AUV * num_auvs + HIGH_OBS_TASK
@@ -140,4 +193,49 @@ pub fn write_low(f: &LowFeatures, pos_scale: &PositionScale, v_max_mps: f64, out
     out[25] = f.team_fraction as f32;
     out[26] = f.transmitting_fraction as f32;
     out[27] = f.covert_load.clamp(0.0, 4.0) as f32;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The names sit where `write_low` writes their features: a one-hot phase lands on its name,
+    /// and a feature set alone in `LowFeatures` lands on the column its name says.
+    #[test]
+    fn feature_names_match_the_writer() {
+        let scale = PositionScale::new([-1.0; 3], [1.0; 3]);
+        let zero = Vector3::zeros();
+        let base = LowFeatures {
+            position_m: zero,
+            central_m: zero,
+            subtarget_m: zero,
+            eve_m: zero,
+            thrust_mps: zero,
+            current_mps: zero,
+            energy_fraction: 0.0,
+            phase: TaskPhase::Uploading,
+            data_left_fraction: 0.0,
+            slice_fraction: 0.0,
+            team_fraction: 0.0,
+            transmitting_fraction: 0.0,
+            covert_load: 0.5,
+        };
+        let mut out = [0.0f32; LOW_OBS_DIM];
+        write_low(&base, &scale, 1.0, &mut out);
+        let col = |name: &str| LOW_FEATURES.iter().position(|f| f.0 == name).unwrap();
+        assert_eq!(out[col("phase_uploading")], 1.0);
+        assert_eq!(out[col("covert_load")], 0.5);
+        let moved = LowFeatures {
+            current_mps: Vector3::new(0.0, 0.25, 0.0),
+            energy_fraction: 0.75,
+            ..base
+        };
+        write_low(&moved, &scale, 1.0, &mut out);
+        assert_eq!(out[col("current_y")], 0.25);
+        assert_eq!(out[col("energy")], 0.75);
+        let mut names: Vec<&str> = LOW_FEATURES.iter().map(|f| f.0).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), LOW_OBS_DIM);
+    }
 }

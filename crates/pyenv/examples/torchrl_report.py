@@ -1,0 +1,79 @@
+"""Writes the TorchRL example's results into the package README, from the committed JSON files.
+
+    python crates/pyenv/examples/torchrl_report.py [--check]
+
+Reads every ``docs/results/torchrl/*.json`` (the ``--json`` output of ``torchrl_mappo.py``, one
+run each) and replaces the table between the README's ``<!-- torchrl-example:begin -->`` and
+``<!-- torchrl-example:end -->`` markers. With ``--check`` it only says whether the README is up
+to date (exit 1 if not).
+"""
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[3]
+RESULTS = REPO / "docs" / "results" / "torchrl"
+README = REPO / "crates" / "pyenv" / "README.md"
+BEGIN, END = "<!-- torchrl-example:begin -->", "<!-- torchrl-example:end -->"
+
+
+def scenario(run: dict) -> str:
+    parts = [run.get("config") or "paper"] + [f"{k}={v}" for k, v in sorted(run.get("overrides", {}).items())]
+    return ", ".join(f"`{p}`" for p in parts)
+
+
+def command(run: dict) -> str:
+    sets = "".join(f" --set {k}={json.dumps(v).replace(' ', '')}" for k, v in sorted(run.get("overrides", {}).items()))
+    return f"python crates/pyenv/examples/torchrl_mappo.py --seed {run['seed']}{sets} --json"
+
+
+def table(runs: list[dict]) -> str:
+    rows = [
+        "| scenario | seed | heuristic η | untrained, greedy | trained, greedy | ratio | training | best validation at |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for r in runs:
+        best = max(r["validations"], key=lambda v: v["eta"])
+        rows.append(
+            f"| {scenario(r)} | {r['seed']} | {r['heuristic_eta']:.3e} | {r['untrained_eta']:.3e} "
+            f"| {r['learned_eta']:.3e} | **{r['ratio_to_heuristic']:.3f}** | {r['train_seconds'] / 60:.1f} min, "
+            f"{r['iterations']} iterations | {best['seconds'] / 60:.1f} min |"
+        )
+    commands = sorted({command(r) for r in runs})
+    lines = [
+        "Each row is one run of `torchrl_mappo.py` (defaults: 8 minutes of training on one core, pinned",
+        "with `taskset -c 0`), η in 1/s over the 32 evaluation episodes, the ratio the trained greedy",
+        "policy's η over the heuristic's; `python crates/pyenv/examples/torchrl_report.py` writes this",
+        "table from `docs/results/torchrl/`. The runs:",
+        "",
+        "```sh",
+        *commands,
+        "```",
+        "",
+        *rows,
+    ]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--check", action="store_true")
+    args = parser.parse_args()
+    runs = [json.loads(p.read_text()) for p in sorted(RESULTS.glob("*.json"))]
+    if not runs:
+        sys.exit(f"{RESULTS}: no results")
+    text = README.read_text()
+    if BEGIN not in text or END not in text:
+        sys.exit(f"{README}: the markers {BEGIN} and {END} are missing")
+    head, rest = text.split(BEGIN, 1)
+    _, tail = rest.split(END, 1)
+    new = f"{head}{BEGIN}\n{table(runs)}\n{END}{tail}"
+    if args.check:
+        sys.exit(0 if new == text else "the README's TorchRL table is not that of docs/results/torchrl (run without --check)")
+    README.write_text(new)
+
+
+if __name__ == "__main__":
+    main()

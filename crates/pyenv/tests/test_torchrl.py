@@ -1,0 +1,85 @@
+"""TorchRL: the PettingZoo wrapper over ``parallel_env`` and the batched ``hmappo_env.torchrl``
+env, through TorchRL's own spec check and rollouts of two whole episodes."""
+
+import pytest
+
+torch = pytest.importorskip("torch", reason="the torchrl extra is not installed (pip install './crates/pyenv[torchrl]')")
+pytest.importorskip("torchrl", reason="the torchrl extra is not installed (pip install './crates/pyenv[torchrl]')")
+
+from torchrl.envs.libs.pettingzoo import PettingZooWrapper  # noqa: E402
+from torchrl.envs.utils import check_env_specs  # noqa: E402
+
+import hmappo_env  # noqa: E402
+from conftest import PAPER  # noqa: E402
+from hmappo_env.torchrl import HmappoTorchEnv  # noqa: E402
+
+SCENARIOS = [{"config": str(PAPER)}, {"num_auvs": 7, "epsilon": 0.02}]
+
+
+def _steps_per_episode_at_most(env_kwargs):
+    """Slots x (the selection step + T slices): the longest episode."""
+    vec = hmappo_env.VecEnv(num_envs=1, **env_kwargs)
+    return vec._core.slots_per_episode * (1 + vec._core.slices_per_slot)
+
+
+@pytest.mark.parametrize("kwargs", SCENARIOS, ids=["paper", "7auvs-eps0.02"])
+def test_pettingzoo_wrapper_rolls_out_two_episodes(kwargs):
+    env = PettingZooWrapper(env=hmappo_env.parallel_env(seed=0, **kwargs), use_mask=True)
+    check_env_specs(env)
+    assert set(env.group_map) == {"central", "auv"}
+    longest = _steps_per_episode_at_most(kwargs)
+    td = env.rollout(2 * longest, break_when_any_done=False)
+    done = td["next", "done"].reshape(-1)
+    assert int(done.sum()) >= 2, "two episodes ended, with the reset between them"
+    ends = td["next", "auv", "info", "slot_end"]
+    assert int((ends[..., 0] > 0).sum()) >= 20, "every slot end of two episodes went through"
+
+
+@pytest.mark.parametrize("central", ["learned", "heuristic"])
+@pytest.mark.parametrize("kwargs", SCENARIOS, ids=["paper", "7auvs-eps0.02"])
+def test_the_batched_env_rolls_out_two_episodes(kwargs, central):
+    env = HmappoTorchEnv(num_envs=3, seed=1, central=central, prior="heuristic", **kwargs)
+    check_env_specs(env)
+    n = env.num_auvs
+    assert env.full_action_spec["auv", "action"].shape == (3, n, 4)
+    assert (("central", "action") in env.full_action_spec.keys(True)) == (central == "learned")
+    longest = _steps_per_episode_at_most(kwargs)
+    td = env.rollout(2 * longest + 5, break_when_any_done=False)
+    ends = td["next", "done"].squeeze(-1).sum(dim=1)
+    assert bool((ends >= 2).all()), f"two episodes in every environment, got {ends.tolist()}"
+    slot_ends = td["next", "slot_end"]
+    auv_done = td["next", "auv", "done"].squeeze(-1).all(-1)
+    assert torch.equal(auv_done, (slot_ends == 1) | (slot_ends == 2) | td["next", "done"].squeeze(-1))
+    # A slot end does not end the episode; the step after it acts in the next slot.
+    assert int(((slot_ends > 0) & ~td["next", "done"].squeeze(-1)).sum()) > 0
+    mask = td["auv", "mask"]
+    assert mask.dtype == torch.bool and mask.any() and not mask.all()
+    for key in [("auv", "observation"), ("next", "auv", "reward"), "state", ("next", "slot")]:
+        assert td.get(key).dtype == torch.float32, key
+
+
+def test_after_a_slot_end_the_next_step_acts_in_the_next_slot():
+    env = HmappoTorchEnv(num_envs=2, seed=3, central="heuristic", prior="heuristic")
+    clock = hmappo_env.OBS_FEATURES["auv"].index("slice_clock")
+    td = env.reset()
+    zero = torch.zeros(2, env.num_auvs, 4)
+    for _ in range(500):
+        td.set(("auv", "action"), zero)
+        out, td = env.step_and_maybe_reset(td)
+        ended = (out["next", "slot_end"] > 0) & ~out["next", "done"].squeeze(-1)
+        if ended.any():
+            k = int(ended.nonzero()[0])
+            mask = td["auv", "mask"][k]
+            assert mask.any() and out["next", "auv", "done"][k].all()
+            assert torch.all(td["auv", "observation"][k][mask][:, clock] == 0.0), "a fresh slot"
+            return
+    pytest.fail("no slot ended in 500 steps")
+
+
+def test_bad_arguments_are_value_errors():
+    with pytest.raises(ValueError, match="central"):
+        HmappoTorchEnv(central="oracle")
+    with pytest.raises(ValueError, match="num_envs"):
+        HmappoTorchEnv(num_envs=0)
+    with pytest.raises(ValueError, match=r"scenario\.covert\.epsilon"):
+        HmappoTorchEnv(epsilon=2.0)
