@@ -17,7 +17,8 @@ measures `hmappo_env.torchrl` instead (needs the torchrl extra): its env of `--e
 environments driven by `step_and_maybe_reset` with random actions drawn by torch (random teams,
 each AUV with probability 1/2, and random raw actions), against the VecEnv of as many
 environments driven by numpy with the same random workload, alternating as above; both count
-the selected AUVs' slices.
+the selected AUVs' slices. It also times one step of the TorchRL env, and of the same env whose
+`_step` returns a prepared output without stepping anything: TorchRL's own work per step.
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ class PythonLoop:
         self.rng = np.random.default_rng(0)
         self.num_envs, self.p_select = num_envs, p_select
         self.everyone = np.ones((num_envs, self.vec.num_auvs), dtype=bool)
+        self.steps = 0
 
     def rate(self, seconds: float, batches: int = 7) -> float:
         """Agent-slices per second: the median of `batches` timed batches of about `seconds`
@@ -75,13 +77,22 @@ class PythonLoop:
                 actions = self.rng.random((*shape, 4), dtype=np.float32) * 2.0 - 1.0
                 slices += int(np.count_nonzero(self.active[:, 1:]))
                 self.active = self.vec.step(sel, actions).active
+                self.steps += 1
         return slices / elapsed
+
+    def step_us(self, seconds: float) -> float:
+        """Microseconds per step over about `seconds`."""
+        before, start = self.steps, time.perf_counter()
+        self.batch(seconds)
+        return (time.perf_counter() - start) / (self.steps - before) * 1e6
 
 
 class TorchRLLoop:
-    """`hmappo_env.torchrl`'s env driven as TorchRL drives it, with random actions from torch."""
+    """`hmappo_env.torchrl`'s env driven as TorchRL drives it, with random actions from torch.
+    With `null`, the env's `_step` returns one prepared step's outputs without stepping
+    anything: what is left is TorchRL's own work per step."""
 
-    def __init__(self, num_envs: int):
+    def __init__(self, num_envs: int, null: bool = False):
         import torch
         from hmappo_env.torchrl import HmappoTorchEnv
 
@@ -90,6 +101,10 @@ class TorchRLLoop:
         self.env = HmappoTorchEnv(num_envs=num_envs, seed=0)
         self.td = self.env.reset()
         self.shape = (num_envs, self.env.num_auvs)
+        self.steps = 0
+        if null:
+            prepared = self.env._step(self.env.rand_action(self.td.clone()))
+            self.env._step = lambda _td: prepared.clone(False)
 
     def rate(self, seconds: float, batches: int = 7) -> float:
         return float(np.median([self.batch(seconds) for _ in range(batches)]))
@@ -104,7 +119,14 @@ class TorchRLLoop:
                 self.td.set(("central", "action"), (torch.rand(k, 1, n) < 0.5).to(torch.int8))
                 slices += int(self.td["auv", "mask"].sum())
                 _, self.td = self.env.step_and_maybe_reset(self.td)
+                self.steps += 1
         return slices / elapsed
+
+    def step_us(self, seconds: float) -> float:
+        """Microseconds per step over about `seconds`."""
+        before, start = self.steps, time.perf_counter()
+        self.batch(seconds)
+        return (time.perf_counter() - start) / (self.steps - before) * 1e6
 
 
 def torchrl_main(args) -> None:
@@ -112,18 +134,24 @@ def torchrl_main(args) -> None:
     import torch
 
     torch.set_num_threads(1)
-    vec, trl = PythonLoop(args.envs, 0.5), TorchRLLoop(args.envs)
-    vec.batch(0.5), trl.batch(0.5)  # warm-up
-    vec_rates, trl_rates, shares = [], [], []
+    vec, trl, null = PythonLoop(args.envs, 0.5), TorchRLLoop(args.envs), TorchRLLoop(args.envs, null=True)
+    vec.batch(0.5), trl.batch(0.5), null.batch(0.5)  # warm-up
+    vec_rates, trl_rates, shares, vec_us, trl_us, null_us = [], [], [], [], [], []
     for _ in range(args.repetitions):
         vec_rates.append(vec.rate(args.seconds))
         trl_rates.append(trl.rate(args.seconds))
         shares.append(trl_rates[-1] / vec_rates[-1])
+        vec_us.append(vec.step_us(args.seconds))
+        trl_us.append(trl.step_us(args.seconds))
+        null_us.append(null.step_us(args.seconds))
     doc = {
         "vecenv_agent_slices_per_s": float(np.median(vec_rates)),
         "torchrl_agent_slices_per_s": float(np.median(trl_rates)),
         "torchrl_share_of_vecenv": float(np.median(shares)),
         "torchrl_share_of_vecenv_per_round": shares,
+        "vecenv_step_us": float(np.median(vec_us)),
+        "torchrl_step_us": float(np.median(trl_us)),
+        "torchrl_null_step_us": float(np.median(null_us)),
         "num_envs": args.envs,
     }
     if args.json:
@@ -133,6 +161,9 @@ def torchrl_main(args) -> None:
     print(f"hmappo_env.torchrl x{args.envs}, the same (torch), median:    {doc['torchrl_agent_slices_per_s']:.3e} agent-slices/s")
     print(f"torchrl share of VecEnv, median of the rounds: {doc['torchrl_share_of_vecenv']:.0%} "
           f"(rounds: {', '.join(f'{x:.0%}' for x in shares)})")
+    print(f"one step of the VecEnv: {doc['vecenv_step_us']:.0f} us; of the torchrl env: {doc['torchrl_step_us']:.0f} us; "
+          f"of the same env with a _step that "
+          f"steps nothing (TorchRL's own work): {doc['torchrl_null_step_us']:.0f} us")
 
 
 def main() -> None:

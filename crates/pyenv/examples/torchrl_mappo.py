@@ -2,15 +2,18 @@
 
 Run from the repository's root after ``pip install "./crates/pyenv[torchrl]"``:
 
-    python crates/pyenv/examples/torchrl_mappo.py --minutes 8
+    python crates/pyenv/examples/torchrl_mappo.py --iterations 500
 
 The central AUV plays the heuristic (``central="heuristic"``) and the AUVs learn a residual on
 the heuristic's flight and power (``prior="heuristic"``), as the Rust learners' flight prior:
 a shared-parameter actor (``MultiAgentMLP`` -> ``NormalParamExtractor`` -> ``TanhNormal`` in a
-``ProbabilisticActor``), a centralized critic (``MultiAgentMLP(centralised=True)``), GAE and
-``ClipPPOLoss``, fed by a ``Collector``. Only the selected AUVs' entries (the ``mask``)
-enter the loss; a slot's end is terminal for the AUVs' sub-episode (the slice clock is in their
-observation), and rewards are scaled by 1/10 for the critic.
+``ProbabilisticActor``) whose output layer starts at zero (the residual's mean at 0, its scale
+at ``--init-scale``), a centralized critic (``MultiAgentMLP(centralised=True)``), GAE and
+``ClipPPOLoss``, fed by a ``Collector``. Only the selected AUVs' entries (the ``mask``) enter
+the loss; a slot's end is terminal for the AUVs' sub-episode (the slice clock is in their
+observation). Rewards are scaled by 1/10, and the step that ends a slot adds ``--eta-bonus``
+x the slot's eta to the reward of each AUV that flew it: the low-level reward alone stops
+tracking eta once the flight is near the heuristic's (``docs/EXPERIMENTS.md``, entry 15).
 
 Every ``--validate-every`` iterations the greedy policy (the distribution's mode) flies
 ``--val-envs`` validation episodes, and the actor of the best validation eta is kept (early
@@ -60,15 +63,23 @@ def parse_override(text: str) -> tuple[str, object]:
         return key, value
 
 
-def make_actor(env: HmappoTorchEnv, hidden: int) -> ProbabilisticActor:
+def start_at_the_prior(mlp: MultiAgentMLP) -> None:
+    """Zeroes the output layer: every residual's mean starts at 0 (the heuristic's action) and
+    its scale at the scale mapping's bias, as the Rust learners' actors start."""
+    layers = sorted({key[0] for key in mlp.params.keys(True, True)}, key=int)
+    with torch.no_grad():
+        for name in ("weight", "bias"):
+            mlp.params[layers[-1], name].zero_()
+
+
+def make_actor(env: HmappoTorchEnv, hidden: int, scale: float) -> ProbabilisticActor:
     n, obs_dim = env.num_auvs, env.observation_spec["auv", "observation"].shape[-1]
-    net = nn.Sequential(
-        MultiAgentMLP(
-            n_agent_inputs=obs_dim, n_agent_outputs=2 * 4, n_agents=n, centralised=False,
-            share_params=True, depth=2, num_cells=hidden, activation_class=nn.Tanh,
-        ),
-        NormalParamExtractor(scale_mapping="biased_softplus_0.3"),
+    mlp = MultiAgentMLP(
+        n_agent_inputs=obs_dim, n_agent_outputs=2 * 4, n_agents=n, centralised=False,
+        share_params=True, depth=2, num_cells=hidden, activation_class=nn.Tanh,
     )
+    start_at_the_prior(mlp)
+    net = nn.Sequential(mlp, NormalParamExtractor(scale_mapping=f"biased_softplus_{scale}"))
     module = TensorDictModule(net, in_keys=[("auv", "observation")], out_keys=[("auv", "loc"), ("auv", "scale")])
     return ProbabilisticActor(
         module,
@@ -115,6 +126,18 @@ def evaluate(args, actor=None, episodes: int | None = None, seed: int | None = N
     return float(total.mean() / slots_per_episode)
 
 
+def add_slot_efficiency(data, weight: float) -> None:
+    """Adds ``weight`` x the slot's eta to the reward of every AUV that flew the step ending it:
+    the objective itself, beside the low-level reward's shaping terms."""
+    if weight == 0.0:
+        return
+    ended = data["next", "slot_end"] > 0
+    eta = data["next", "slot"][..., EFFICIENCY].nan_to_num(0.0) * ended
+    flew = data["auv", "mask"].to(eta.dtype)
+    bonus = (weight * eta).unsqueeze(-1) * flew
+    data.set(("next", "auv", "reward"), data["next", "auv", "reward"] + bonus.unsqueeze(-1))
+
+
 def masked_mean(x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
     mask = mask.reshape(*mask.shape, *([1] * (x.dim() - mask.dim()))).expand_as(x).to(x.dtype)
     return (x * mask).sum() / mask.sum().clamp(min=1.0)
@@ -126,7 +149,8 @@ def train(args) -> dict:
         make_env(args, args.envs, args.seed),
         RewardScaling(loc=0.0, scale=args.reward_scale, in_keys=[("auv", "reward")]),
     )
-    actor, critic = make_actor(env.base_env, args.hidden), make_critic(env.base_env, args.hidden)
+    actor = make_actor(env.base_env, args.hidden, args.init_scale)
+    critic = make_critic(env.base_env, args.hidden)
     loss = ClipPPOLoss(
         actor_network=actor, critic_network=critic, clip_epsilon=args.clip, entropy_coeff=args.entropy,
         normalize_advantage=False, reduction="none",
@@ -145,6 +169,7 @@ def train(args) -> dict:
     history = []
     best = (-1.0, copy.deepcopy(actor.state_dict()))
     for it, data in enumerate(collector):
+        add_slot_efficiency(data, args.eta_bonus)
         with torch.no_grad():
             loss.value_estimator(data, params=loss.critic_network_params, target_params=loss.target_critic_network_params)
         data = data.reshape(-1)
@@ -172,7 +197,7 @@ def train(args) -> dict:
         elapsed = time.monotonic() - start
         row = {"iteration": it, "seconds": elapsed,
                "mean_scaled_auv_reward": float(masked_mean(data["next", "auv", "reward"], mask))}
-        last = elapsed > 60 * args.minutes
+        last = it + 1 >= args.iterations or (args.minutes is not None and elapsed > 60 * args.minutes)
         if (it + 1) % args.validate_every == 0 or last:
             row["validation_eta"] = evaluate(args, actor, args.val_envs, args.val_seed)
             if row["validation_eta"] > best[0]:
@@ -195,7 +220,10 @@ def main() -> None:
     parser.add_argument("--config", default=None, help="a TOML config (default: the built-in paper config)")
     parser.add_argument("--set", dest="overrides", type=parse_override, action="append", default=[],
                         metavar="KEY=VALUE", help="a scenario field, as the envs' keywords (num_auvs=7, epsilon=0.02)")
-    parser.add_argument("--minutes", type=float, default=8.0, help="training budget (wall clock)")
+    parser.add_argument("--iterations", type=int, default=500,
+                        help="training budget: collections of envs x steps frames, each followed by the PPO epochs")
+    parser.add_argument("--minutes", type=float, default=None,
+                        help="stop earlier after this much training time (the run then depends on the machine's speed)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--envs", type=int, default=32, help="environments K of the training batch")
     parser.add_argument("--steps", type=int, default=100, help="steps per environment per iteration")
@@ -207,8 +235,12 @@ def main() -> None:
     parser.add_argument("--gamma", type=float, default=0.99)
     parser.add_argument("--lmbda", type=float, default=0.95)
     parser.add_argument("--reward-scale", type=float, default=0.1)
+    parser.add_argument("--eta-bonus", type=float, default=1000.0,
+                        help="adds this x the slot's eta (1/s) to the scaled reward of the AUVs flying its last step")
     parser.add_argument("--max-grad-norm", type=float, default=1.0)
     parser.add_argument("--hidden", type=int, default=64)
+    parser.add_argument("--init-scale", type=float, default=0.1,
+                        help="the residual's initial scale (its mean starts at 0: the heuristic's action)")
     parser.add_argument("--eval-envs", type=int, default=32, help="evaluation episodes (one per environment)")
     parser.add_argument("--eval-seed", type=int, default=1_000_000)
     parser.add_argument("--validate-every", type=int, default=25, help="iterations between validations")
@@ -222,7 +254,7 @@ def main() -> None:
     torch.set_num_threads(args.threads)
     heuristic = evaluate(args)
     torch.manual_seed(args.seed)
-    untrained = evaluate(args, make_actor(make_env(args, 1, 0), args.hidden))
+    untrained = evaluate(args, make_actor(make_env(args, 1, 0), args.hidden, args.init_scale))
     result = train(args)
     learned = evaluate(args, result["actor"])
     doc = {

@@ -2,7 +2,7 @@
 
     python crates/pyenv/examples/torchrl_report.py [--check]
 
-Reads every ``docs/results/torchrl/*.json`` (the ``--json`` output of ``torchrl_mappo.py``, one
+Reads every ``crates/pyenv/results/torchrl/*.json`` (the ``--json`` output of ``torchrl_mappo.py``, one
 run each) and replaces the table between the README's ``<!-- torchrl-example:begin -->`` and
 ``<!-- torchrl-example:end -->`` markers. With ``--check`` it only says whether the README is up
 to date (exit 1 if not).
@@ -14,7 +14,7 @@ import sys
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[3]
-RESULTS = REPO / "docs" / "results" / "torchrl"
+RESULTS = REPO / "crates" / "pyenv" / "results" / "torchrl"
 README = REPO / "crates" / "pyenv" / "README.md"
 BEGIN, END = "<!-- torchrl-example:begin -->", "<!-- torchrl-example:end -->"
 
@@ -26,7 +26,7 @@ def scenario(run: dict) -> str:
 
 def command(run: dict) -> str:
     sets = "".join(f" --set {k}={json.dumps(v).replace(' ', '')}" for k, v in sorted(run.get("overrides", {}).items()))
-    return f"python crates/pyenv/examples/torchrl_mappo.py --seed {run['seed']}{sets} --json"
+    return f"taskset -c 0 python crates/pyenv/examples/torchrl_mappo.py --seed {run['seed']}{sets} --json"
 
 
 def table(runs: list[dict]) -> str:
@@ -41,18 +41,24 @@ def table(runs: list[dict]) -> str:
             f"| {r['learned_eta']:.3e} | **{r['ratio_to_heuristic']:.3f}** | {r['train_seconds'] / 60:.1f} min, "
             f"{r['iterations']} iterations | {best['seconds'] / 60:.1f} min |"
         )
-    commands = sorted({command(r) for r in runs})
+    commands = list(dict.fromkeys(command(r) for r in runs))
+    ratios = [r["ratio_to_heuristic"] for r in runs]
     lines = [
-        "Each row is one run of `torchrl_mappo.py` (defaults: 8 minutes of training on one core, pinned",
-        "with `taskset -c 0`), η in 1/s over the 32 evaluation episodes, the ratio the trained greedy",
-        "policy's η over the heuristic's; `python crates/pyenv/examples/torchrl_report.py` writes this",
-        "table from `docs/results/torchrl/`. The runs:",
+        "Each row is one run of `torchrl_mappo.py` with its defaults (500 iterations, on one core),",
+        "η in 1/s over the 32 evaluation episodes, the ratio the trained greedy policy's η over the",
+        "heuristic's, the training time that of this machine (2 vCPUs; a rerun here gives the same",
+        "numbers, not the same duration); `python crates/pyenv/examples/torchrl_report.py` writes",
+        "this table from `crates/pyenv/results/torchrl/`. The runs:",
         "",
         "```sh",
         *commands,
         "```",
         "",
         *rows,
+        "",
+        f"The trained greedy policy's η is {min(ratios):.3f} to {max(ratios):.3f} times the heuristic's "
+        f"over these {len(runs)} runs, after at most {max(r['train_seconds'] for r in runs) / 60:.1f} "
+        "minutes of training.",
     ]
     return "\n".join(lines)
 
@@ -62,6 +68,7 @@ def main() -> None:
     parser.add_argument("--check", action="store_true")
     args = parser.parse_args()
     runs = [json.loads(p.read_text()) for p in sorted(RESULTS.glob("*.json"))]
+    runs.sort(key=lambda r: (bool(r.get("overrides")), scenario(r), r["seed"]))
     if not runs:
         sys.exit(f"{RESULTS}: no results")
     text = README.read_text()
@@ -71,7 +78,7 @@ def main() -> None:
     _, tail = rest.split(END, 1)
     new = f"{head}{BEGIN}\n{table(runs)}\n{END}{tail}"
     if args.check:
-        sys.exit(0 if new == text else "the README's TorchRL table is not that of docs/results/torchrl (run without --check)")
+        sys.exit(0 if new == text else "the README's TorchRL table is not that of crates/pyenv/results/torchrl (run without --check)")
     README.write_text(new)
 
 

@@ -76,6 +76,26 @@ def test_after_a_slot_end_the_next_step_acts_in_the_next_slot():
     pytest.fail("no slot ended in 500 steps")
 
 
+def test_a_pickled_env_goes_on_to_the_bit():
+    import pickle
+
+    env = HmappoTorchEnv(num_envs=2, seed=1, central="random", prior="heuristic")
+    td = env.reset()
+    for _ in range(150):
+        _, td = env.step_and_maybe_reset(env.rand_action(td))
+    twin = pickle.loads(pickle.dumps(env))
+    twin_td = td.clone()
+    for _ in range(200):
+        action = torch.rand(2, env.num_auvs, 4) * 2 - 1
+        td.set(("auv", "action"), action)
+        twin_td.set(("auv", "action"), action.clone())
+        out, td = env.step_and_maybe_reset(td)
+        twin_out, twin_td = twin.step_and_maybe_reset(twin_td)
+        a, b = out["next"], twin_out["next"]
+        assert (a.exclude("slot") == b.exclude("slot")).all(), "the same step after the copy"
+        assert torch.equal(a["slot"].nan_to_num(-1.0), b["slot"].nan_to_num(-1.0))
+
+
 def test_bad_arguments_are_value_errors():
     with pytest.raises(ValueError, match="central"):
         HmappoTorchEnv(central="oracle")

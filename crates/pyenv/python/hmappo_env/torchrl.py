@@ -38,7 +38,8 @@ state, and a learner may treat both ends as terminal for the AUVs' sub-episode (
 seed (its last plus K; :mod:`hmappo_env._seeding`). ``rollout(..., break_when_any_done=False)``
 and TorchRL's collectors run through both.
 
-Pickling: TorchRL's multi-process collectors take a factory,
+Pickling: the env pickles (and deep-copies) to the bit, mid-episode included, as the other envs
+of the package do; TorchRL's multi-process collectors can also take a factory,
 ``lambda: HmappoTorchEnv(num_envs=32, central="heuristic")``.
 """
 
@@ -167,9 +168,8 @@ class HmappoTorchEnv(EnvBase):
         if step:
             ends = slot_end.astype(np.int64)
             over = done.reshape(k, 1)
-        else:
-            ends, over = self._no_ends, self._no_over
-            slot = self._no_slot
+        else:  # fresh copies: every output owns its memory
+            ends, over, slot = self._no_ends.copy(), self._no_over, self._no_slot.copy()
         # The AUVs' sub-episode is the slot: it ends in delivery or at the time limit (or with
         # the episode, when its last slot passed).
         truncated = (ends == _TIME_LIMIT).reshape(k, 1)
