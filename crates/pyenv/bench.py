@@ -47,36 +47,27 @@ def rust_rate(hmappo: Path) -> float:
     return float(json.loads(out.stdout)["env_agent_slices_per_s"])
 
 
-class PythonLoop:
-    """A VecEnv driven from Python with random actions; `rate` times one run of it."""
+class TimedLoop:
+    """A workload timed as `hmappo bench` times its own: `step()` runs one step and returns the
+    agent-slices it counted; `rate` is the median of timed batches."""
 
-    def __init__(self, num_envs: int, p_select: float):
-        self.vec = hmappo_env.VecEnv(num_envs=num_envs, seed=0)
-        _, _, self.active = self.vec.reset()
-        self.rng = np.random.default_rng(0)
-        self.num_envs, self.p_select = num_envs, p_select
-        self.everyone = np.ones((num_envs, self.vec.num_auvs), dtype=bool)
-        self.steps = 0
+    steps = 0
+
+    def step(self) -> int:
+        raise NotImplementedError
 
     def rate(self, seconds: float, batches: int = 7) -> float:
         """Agent-slices per second: the median of `batches` timed batches of about `seconds`
-        each (as `hmappo bench` times its workloads)."""
+        each."""
         return float(np.median([self.batch(seconds) for _ in range(batches)]))
 
     def batch(self, seconds: float) -> float:
         """Agent-slices per second over about `seconds`."""
-        shape = (self.num_envs, self.vec.num_auvs)
         slices = 0
         start = time.perf_counter()
         while (elapsed := time.perf_counter() - start) < seconds:
             for _ in range(20):
-                if self.p_select >= 1.0:
-                    sel = self.everyone
-                else:
-                    sel = self.rng.random(shape, dtype=np.float32) < self.p_select
-                actions = self.rng.random((*shape, 4), dtype=np.float32) * 2.0 - 1.0
-                slices += int(np.count_nonzero(self.active[:, 1:]))
-                self.active = self.vec.step(sel, actions).active
+                slices += self.step()
                 self.steps += 1
         return slices / elapsed
 
@@ -87,7 +78,29 @@ class PythonLoop:
         return (time.perf_counter() - start) / (self.steps - before) * 1e6
 
 
-class TorchRLLoop:
+class PythonLoop(TimedLoop):
+    """A VecEnv driven from Python with random actions drawn by numpy."""
+
+    def __init__(self, num_envs: int, p_select: float):
+        self.vec = hmappo_env.VecEnv(num_envs=num_envs, seed=0)
+        _, _, self.active = self.vec.reset()
+        self.rng = np.random.default_rng(0)
+        self.shape = (num_envs, self.vec.num_auvs)
+        self.p_select = p_select
+        self.everyone = np.ones(self.shape, dtype=bool)
+
+    def step(self) -> int:
+        if self.p_select >= 1.0:
+            sel = self.everyone
+        else:
+            sel = self.rng.random(self.shape, dtype=np.float32) < self.p_select
+        actions = self.rng.random((*self.shape, 4), dtype=np.float32) * 2.0 - 1.0
+        slices = int(np.count_nonzero(self.active[:, 1:]))
+        self.active = self.vec.step(sel, actions).active
+        return slices
+
+
+class TorchRLLoop(TimedLoop):
     """`hmappo_env.torchrl`'s env driven as TorchRL drives it, with random actions from torch.
     With `null`, the env's `_step` returns one prepared step's outputs without stepping
     anything: what is left is TorchRL's own work per step."""
@@ -101,32 +114,17 @@ class TorchRLLoop:
         self.env = HmappoTorchEnv(num_envs=num_envs, seed=0)
         self.td = self.env.reset()
         self.shape = (num_envs, self.env.num_auvs)
-        self.steps = 0
         if null:
             prepared = self.env._step(self.env.rand_action(self.td.clone()))
             self.env._step = lambda _td: prepared.clone(False)
 
-    def rate(self, seconds: float, batches: int = 7) -> float:
-        return float(np.median([self.batch(seconds) for _ in range(batches)]))
-
-    def batch(self, seconds: float) -> float:
+    def step(self) -> int:
         torch, (k, n) = self.torch, self.shape
-        slices = 0
-        start = time.perf_counter()
-        while (elapsed := time.perf_counter() - start) < seconds:
-            for _ in range(20):
-                self.td.set(("auv", "action"), torch.rand(k, n, 4) * 2.0 - 1.0)
-                self.td.set(("central", "action"), (torch.rand(k, 1, n) < 0.5).to(torch.int8))
-                slices += int(self.td["auv", "mask"].sum())
-                _, self.td = self.env.step_and_maybe_reset(self.td)
-                self.steps += 1
-        return slices / elapsed
-
-    def step_us(self, seconds: float) -> float:
-        """Microseconds per step over about `seconds`."""
-        before, start = self.steps, time.perf_counter()
-        self.batch(seconds)
-        return (time.perf_counter() - start) / (self.steps - before) * 1e6
+        self.td.set(("auv", "action"), torch.rand(k, n, 4) * 2.0 - 1.0)
+        self.td.set(("central", "action"), (torch.rand(k, 1, n) < 0.5).to(torch.int8))
+        slices = int(self.td["auv", "mask"].sum())
+        _, self.td = self.env.step_and_maybe_reset(self.td)
+        return slices
 
 
 def torchrl_main(args) -> None:

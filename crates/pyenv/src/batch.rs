@@ -251,14 +251,7 @@ impl Batch {
                 seeds.len()
             ));
         }
-        self.check_out(out)?;
-        let n = self.num_auvs();
-        self.seeds.copy_from_slice(seeds);
-        for k in 0..self.num_envs() {
-            clear_step(k, n, out);
-            self.restart(k, out)?;
-            self.write_observations(k, out);
-        }
+        self.restart_where(&vec![true; seeds.len()], seeds, out)?;
         self.started = true;
         Ok(())
     }
@@ -271,10 +264,21 @@ impl Batch {
         seeds: &[u64],
         out: &mut Out<'_>,
     ) -> Result<(), String> {
-        let (k_envs, n) = (self.num_envs(), self.num_auvs());
         if !self.started {
             return Err("reset_where: reset first".to_owned());
         }
+        self.restart_where(which, seeds, out)
+    }
+
+    /// Restarts the marked environments from their new seeds and writes every environment's
+    /// observations (the part `reset` and `reset_where` share).
+    fn restart_where(
+        &mut self,
+        which: &[bool],
+        seeds: &[u64],
+        out: &mut Out<'_>,
+    ) -> Result<(), String> {
+        let (k_envs, n) = (self.num_envs(), self.num_auvs());
         check_len("which", which.len(), k_envs)?;
         check_len("seeds", seeds.len(), k_envs)?;
         self.check_out(out)?;

@@ -21,29 +21,29 @@ pub enum Central {
 }
 
 impl Central {
-    /// The names the Python side passes.
-    pub const NAMES: [&'static str; 3] = ["learned", "heuristic", "random"];
+    /// Every player and the name the Python side passes for it.
+    const NAMED: [(Self, &'static str); 3] = [
+        (Self::Learned, "learned"),
+        (Self::Heuristic, "heuristic"),
+        (Self::Random, "random"),
+    ];
 
     /// The player called `name`; the error lists the choices.
     pub fn from_name(name: &str) -> Result<Self, String> {
-        match name {
-            "learned" => Ok(Self::Learned),
-            "heuristic" => Ok(Self::Heuristic),
-            "random" => Ok(Self::Random),
-            other => Err(format!(
-                "central: expected one of {}, got {other:?}",
-                Self::NAMES.join(", ")
-            )),
-        }
+        let found = Self::NAMED.iter().find(|(_, n)| *n == name);
+        found.map(|&(c, _)| c).ok_or_else(|| {
+            let names: Vec<&str> = Self::NAMED.iter().map(|(_, n)| *n).collect();
+            format!(
+                "central: expected one of {}, got {name:?}",
+                names.join(", ")
+            )
+        })
     }
 
     /// The name `from_name` reads.
     pub fn name(self) -> &'static str {
-        match self {
-            Self::Learned => "learned",
-            Self::Heuristic => "heuristic",
-            Self::Random => "random",
-        }
+        let named = Self::NAMED.iter().find(|(c, _)| *c == self);
+        named.map(|(_, n)| *n).expect("every player is named")
     }
 
     /// The built-in rule's team for the slot `env` is about to begin; `None` for the caller.

@@ -57,7 +57,7 @@ impl Core {
 
     /// What raw AUV actions are added to: "none" or "heuristic".
     #[getter]
-    fn prior(&self) -> &'static str {
+    fn prior(&self) -> String {
         prior_name(self.batch.options().prior)
     }
 
@@ -176,6 +176,12 @@ impl Core {
     #[getter]
     fn slot_fields(&self) -> Vec<&'static str> {
         SLOT_FIELDS.to_vec()
+    }
+
+    /// Whether `reset` has been called (before it, `seeds` holds no episode's seed).
+    #[getter]
+    fn started(&self) -> bool {
+        self.batch.started()
     }
 
     /// The seeds of the running episodes.
@@ -402,22 +408,19 @@ fn options_of(autoreset: bool, central: &str, prior: &str) -> PyResult<Options> 
     })
 }
 
-/// The prior called `name` ("none" or "heuristic"); the error lists the choices.
+/// The prior called `name`, by `FlightPrior`'s own serde names (those of `train.low_prior`);
+/// the error lists the choices.
 fn prior_from_name(name: &str) -> Result<FlightPrior, String> {
-    match name {
-        "none" => Ok(FlightPrior::None),
-        "heuristic" => Ok(FlightPrior::Heuristic),
-        other => Err(format!(
-            "prior: expected one of none, heuristic, got {other:?}"
-        )),
-    }
+    use serde::Deserialize;
+    FlightPrior::deserialize(Value::String(name.to_owned()))
+        .map_err(|e| format!("prior: {}", e.to_string().trim_end()))
 }
 
 /// The name `prior_from_name` reads.
-fn prior_name(prior: FlightPrior) -> &'static str {
-    match prior {
-        FlightPrior::None => "none",
-        FlightPrior::Heuristic => "heuristic",
+fn prior_name(prior: FlightPrior) -> String {
+    match Value::try_from(prior) {
+        Ok(Value::String(name)) => name,
+        other => unreachable!("FlightPrior serializes as a string, got {other:?}"),
     }
 }
 

@@ -26,28 +26,22 @@ def fresh_seed() -> int:
 
 
 class Seeds:
-    """The rule above for one env of ``num_envs`` environments."""
+    """The rule above for one env of ``num_envs`` environments; the seeds running now are read
+    from the env's core (automatic and partial resets move them on there)."""
 
     def __init__(self, seed: int | None, num_envs: int):
         self._first = None if seed is None else check_seed(seed)
         self._num_envs = num_envs
-        self._last: list[int] | None = None
 
-    def for_reset(self, seed: int | None) -> list[int]:
-        """The seeds of the episodes that ``reset(seed)`` starts, one per environment."""
+    def for_reset(self, seed: int | None, core) -> list[int]:
+        """The seeds of the episodes that ``reset(seed)`` starts, one per environment, given the
+        ``core`` (``hmappo_env._core.Core``) whose episodes run now."""
         if seed is None and self._first is not None:
             seed, self._first = self._first, None
         if seed is not None:
             base = check_seed(seed)
-            seeds = [(base + k) % 2**64 for k in range(self._num_envs)]
-        elif self._last is not None:
-            seeds = [(s + self._num_envs) % 2**64 for s in self._last]
-        else:
-            base = fresh_seed()
-            seeds = [(base + k) % 2**64 for k in range(self._num_envs)]
-        self._last = seeds
-        return seeds
-
-    def ran(self, seeds) -> None:
-        """Records the seeds running now (after automatic resets)."""
-        self._last = [int(s) for s in seeds]
+            return [(base + k) % 2**64 for k in range(self._num_envs)]
+        if core.started:
+            return [(s + self._num_envs) % 2**64 for s in core.seeds]
+        base = fresh_seed()
+        return [(base + k) % 2**64 for k in range(self._num_envs)]

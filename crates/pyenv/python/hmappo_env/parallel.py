@@ -107,7 +107,7 @@ class HmappoParallelEnv(ParallelEnv):
         seed plus one, or a fresh one from the OS if none was ever given (the rule of
         :mod:`hmappo_env._seeding`, as in ``VecEnv``). The same seed gives the same episode to
         the bit."""
-        (seed,) = self._seeds.for_reset(seed)
+        (seed,) = self._seeds.for_reset(seed, self._core)
         for i, agent in enumerate(self.possible_agents):
             self._action_spaces[agent].seed((seed + i) % 2**32)
         high, low, active = self._core.reset([seed])

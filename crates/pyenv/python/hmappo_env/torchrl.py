@@ -93,7 +93,6 @@ class HmappoTorchEnv(EnvBase):
         self.learned_central = central == "learned"
         self.slot_fields = tuple(core.slot_fields)
         self._no_team = np.zeros((self.num_envs, self.num_auvs), dtype=bool)
-        self._started = False
         self._no_ends = np.zeros(self.num_envs, dtype=np.int64)
         self._no_over = np.zeros((self.num_envs, 1), dtype=bool)
         self._no_slot = np.full((self.num_envs, len(self.slot_fields)), np.nan, dtype=np.float32)
@@ -137,15 +136,11 @@ class HmappoTorchEnv(EnvBase):
     def _set_seed(self, seed: int | None) -> None:
         """The next full reset runs environment k from ``seed + k``."""
         self._seeds = Seeds(seed, self.num_envs)
-        self._started = False
 
     def _reset(self, tensordict: TensorDictBase | None = None, **kwargs) -> TensorDictBase:
-        root = None if tensordict is None or not self._started else tensordict.get("_reset", None)
+        root = None if tensordict is None or not self._core.started else tensordict.get("_reset", None)
         if root is None:
-            if self._started:
-                self._seeds.ran(self._core.seeds)
-            high, low, active = self._core.reset(self._seeds.for_reset(None))
-            self._started = True
+            high, low, active = self._core.reset(self._seeds.for_reset(None, self._core))
             return self._pack((high, low, None, None, active, None, None), step=False)
         which = root.reshape(self.num_envs).cpu().tolist()
         seeds = [(s + self.num_envs) % 2**64 if w else s for s, w in zip(self._core.seeds, which)]

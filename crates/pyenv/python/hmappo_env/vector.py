@@ -75,7 +75,6 @@ class VecEnv:
         num_envs = check_num_envs(num_envs)
         self._core = Core(None if config is None else str(config), overrides, num_envs, True, central, prior)
         self._seeds = Seeds(seed, num_envs)
-        self._started = False
         self.central, self.prior = central, prior
         self.num_envs = self._core.num_envs
         self.num_auvs = self._core.num_auvs
@@ -93,10 +92,7 @@ class VecEnv:
         reset; after that each environment's next seed (its last plus K), or a fresh one from the
         OS if none was ever given (the rule of :mod:`hmappo_env._seeding`, as in ``parallel_env``).
         """
-        if self._started:
-            self._seeds.ran(self._core.seeds)  # where automatic resets have moved each one
-        self._started = True
-        return self._core.reset(self._seeds.for_reset(seed))
+        return self._core.reset(self._seeds.for_reset(seed, self._core))
 
     def step(self, selection, actions) -> VecStep:
         """One step: ``selection`` [K, N] (nonzero = selected; read where the central AUV is
