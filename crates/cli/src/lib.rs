@@ -5,6 +5,7 @@
 
 pub mod args;
 pub mod commands;
+pub mod eval_curve;
 pub mod metrics;
 pub mod plot;
 pub mod progress;

@@ -26,11 +26,14 @@ pub type MethodMetrics = BTreeMap<&'static str, Estimate>;
 pub type Metric = (&'static str, fn(&EpisodeStats) -> f64);
 
 /// The metrics of `eval.json` (and the columns of `sweep.csv`), in order.
-pub const METRICS: [Metric; 11] = [
+pub const METRICS: [Metric; 14] = [
     ("efficiency", |s| s.efficiency),
     ("completion_ratio", |s| s.completion_ratio),
     ("arrival_ratio", |s| s.arrival_ratio),
     ("covertness", |s| s.covertness),
+    ("eve_kl_mean", |s| s.eve_kl_mean),
+    ("eve_kl_max", |s| s.eve_kl_max),
+    ("detection_error_lb_min", |s| s.detection_error_lb_min),
     ("task_efficiency", |s| s.task_efficiency),
     ("coverage", |s| s.coverage),
     ("task_time_s", |s| s.task_time_s),

@@ -11,6 +11,7 @@ use anyhow::{Context, Result, bail};
 use hrl::checkpoint;
 use hrl::learner::{Learner, new_learner, resume_learner};
 
+use crate::eval_curve::{self, EvalCurve};
 use crate::metrics::{self, MetricsWriter};
 use crate::plot;
 use crate::progress::Progress;
@@ -49,6 +50,8 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
     std::fs::write(out.join("config.toml"), toml::to_string(&settings)?)
         .with_context(|| format!("cannot write {}", out.join("config.toml").display()))?;
     let mut writer = MetricsWriter::open(&out.join("metrics.csv"))?;
+    let resumed_at = resume_run.then(|| trainer.episodes_done());
+    let mut evals = EvalCurve::open(out, settings, resumed_at)?;
     let total = settings.train.episodes;
     let mut progress = Progress::new(total as u64, trainer.episodes_done() as u64);
     let started = Instant::now();
@@ -73,6 +76,14 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
         writer.append(&rows)?;
         progress.update(&stats);
         let done = trainer.episodes_done();
+        // The evaluation comes before the checkpoint: a run stopped between the two resumes
+        // from an earlier checkpoint and drops the row, which it then writes again.
+        if let Some(curve) = evals
+            .as_mut()
+            .filter(|c| c.due(before, done, trainer.finished()))
+        {
+            curve.record(trainer.as_ref())?;
+        }
         if done / every > before / every || trainer.finished() {
             trainer.save_checkpoint(&ckpt_dir)?;
         }
@@ -81,13 +92,18 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
     progress.finish(wall);
     let rows = metrics::read(&out.join("metrics.csv"))?;
     let column = |i: usize| rows.iter().map(|r| r[i]).collect::<Vec<f64>>();
+    let curve = eval_curve::read(&out.join(eval_curve::FILE))?;
     plot::convergence(
         &out.join("figures").join("convergence"),
         &column(1),
         &column(2),
+        &curve,
     )?;
+    let evaluated = evals.map_or(String::new(), |c| {
+        format!(" ({:.1} s of it evaluating)", c.spent_s)
+    });
     eprintln!(
-        "trained episodes {first_episode}..{total} in {wall:.1} s; run folder: {}",
+        "trained episodes {first_episode}..{total} in {wall:.1} s{evaluated}; run folder: {}",
         out.display()
     );
     Ok(Outcome::Finished)

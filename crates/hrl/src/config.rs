@@ -89,6 +89,12 @@ pub struct TrainConfig {
     pub power_log_std_init: f64,
     /// Write a checkpoint every this many episodes (and at the end).
     pub checkpoint_every: usize,
+    /// Evaluate the greedy policy every this many episodes (and at the end) on the run's fixed
+    /// evaluation episodes, a row of `evals.csv` each time; 0: never.
+    pub eval_every: usize,
+    /// Episodes of each evaluation during training (the same episodes every time, seeded apart
+    /// from the training episodes).
+    pub eval_episodes: usize,
     /// Where the learner's learning rates end (both PPO levels of H-MAPPO, or MADDPG's actors
     /// and critics): they fall linearly from their configured values at episode 0 to this
     /// fraction of them at the last of `episodes` (1: constant, as Table II gives them). A
@@ -121,6 +127,8 @@ impl Default for TrainConfig {
             log_std_init: -2.5,
             power_log_std_init: -1.0,
             checkpoint_every: 100,
+            eval_every: 100,
+            eval_episodes: 50,
             lr_end_fraction: 0.0,
             high: PpoConfig {
                 minibatch: 16,
@@ -221,6 +229,7 @@ impl TrainConfig {
         c.within("power_log_std_init", self.power_log_std_init, -10.0, 2.0);
         c.within("high_prior_logit", self.high_prior_logit, 0.0, 20.0);
         c.count_at_least("checkpoint_every", self.checkpoint_every, 1);
+        c.count_within("eval_episodes", self.eval_episodes, 1, 100_000);
         c.within("lr_end_fraction", self.lr_end_fraction, 0.0, 1.0);
         check_ppo(c, "high", &self.high);
         check_ppo(c, "low", &self.low);

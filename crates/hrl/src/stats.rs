@@ -1,6 +1,6 @@
 //! Per-episode statistics, as plain numbers. The metric definitions are in `docs/ALGORITHMS.md`.
 
-use uwsim::SlotOutcome;
+use uwsim::{EveTally, SlotOutcome};
 
 /// What one update of a learner measured. The losses and gradient norms are every learner's;
 /// the optional fields are one learner's (PPO: entropy, KL, clip share, explained variance;
@@ -95,6 +95,12 @@ pub struct EpisodeStats {
     pub selected_mean: f64,
     /// The team's D(P0‖P1) per slice, mean, nats.
     pub kl_mean: f64,
+    /// Eve's D(P0‖P1) over the slices in which at least one AUV transmits, mean, nats.
+    pub eve_kl_mean: f64,
+    /// The largest D of those slices, nats.
+    pub eve_kl_max: f64,
+    /// The smallest detection-error lower bound 1 − √(D/2) of those slices (≥ 1 − ε: covert).
+    pub detection_error_lb_min: f64,
     /// The low level's update statistics for the round this episode belonged to.
     pub low_update: UpdateStats,
     /// The high level's update statistics for that round.
@@ -109,6 +115,7 @@ pub struct EpisodeAccumulator {
     agent_slices: usize,
     covert_slices: f64,
     kl_sum: f64,
+    eve: EveTally,
     high_reward: f64,
     low_reward: f64,
     efficiency: f64,
@@ -132,6 +139,7 @@ impl EpisodeAccumulator {
         self.agent_slices += o.slices * o.selected;
         self.covert_slices += o.covert_fraction * o.slices as f64;
         self.kl_sum += o.kl_sum;
+        self.eve.merge(&o.eve);
         self.high_reward += o.high_reward;
         self.low_reward += o.mean_low_reward * (o.slices * o.selected) as f64;
         self.efficiency += o.efficiency_per_s;
@@ -174,6 +182,9 @@ impl EpisodeAccumulator {
             energy_j: self.energy_j,
             selected_mean: self.selected / s,
             kl_mean: self.kl_sum / self.slices.max(1) as f64,
+            eve_kl_mean: self.eve.kl_mean(),
+            eve_kl_max: self.eve.kl_max,
+            detection_error_lb_min: self.eve.detection_error_lb_min(),
             ..EpisodeStats::default()
         }
     }
@@ -279,5 +290,32 @@ mod tests {
         assert!((e.low_reward - 2.5).abs() < 1e-12);
         assert!((e.covertness - 0.75).abs() < 1e-12);
         assert!((e.selected_mean - 2.0).abs() < 1e-12);
+    }
+
+    // Eve's measures pool the transmitting slices of every slot: the mean weighs each slice, the
+    // maximum and the detection-error bound follow the worst one.
+    #[test]
+    fn eve_measures_pool_the_transmitting_slices() {
+        let tally = |kls: &[f64]| {
+            let mut t = EveTally::default();
+            kls.iter().for_each(|&k| t.add(k));
+            t
+        };
+        let mut acc = EpisodeAccumulator::default();
+        for kls in [&[0.001, 0.003][..], &[0.002][..], &[][..]] {
+            acc.add(&SlotOutcome {
+                eve: tally(kls),
+                ..Default::default()
+            });
+        }
+        let e = acc.finish(0);
+        assert!((e.eve_kl_mean - 0.002).abs() < 1e-15);
+        assert_eq!(e.eve_kl_max, 0.003);
+        assert!((e.detection_error_lb_min - (1.0 - (0.0015f64).sqrt())).abs() < 1e-15);
+        let silent = EpisodeAccumulator::default().finish(0);
+        assert_eq!(
+            (silent.eve_kl_mean, silent.detection_error_lb_min),
+            (0.0, 1.0)
+        );
     }
 }

@@ -27,12 +27,15 @@ use uwsim::{AuvAction, Env, LOW_OBS_DIM, Scenario, SlotOutcome, high_obs_dim};
 use crate::central::{Central, delegation_rng};
 
 /// Columns of a slot-outcome row, in order (see [`SlotRow`]).
-pub const SLOT_FIELDS: [&str; 8] = [
+pub const SLOT_FIELDS: [&str; 11] = [
     "coverage",
     "task_time_s",
     "efficiency_per_s",
     "completion_ratio",
     "covert_fraction",
+    "eve_kl_mean",
+    "eve_kl_max",
+    "detection_error_lb_min",
     "selected",
     "energy_j",
     "high_reward",
@@ -62,6 +65,9 @@ fn slot_row(o: &SlotOutcome) -> SlotRow {
         o.efficiency_per_s as f32,
         o.completion_ratio as f32,
         o.covert_fraction as f32,
+        o.eve.kl_mean() as f32,
+        o.eve.kl_max as f32,
+        o.eve.detection_error_lb_min() as f32,
         o.selected as f32,
         o.energy_j as f32,
         o.high_reward as f32,

@@ -97,6 +97,12 @@ def test_the_heuristic_plays_the_baseline_from_python():
     slots = _slots(env, 7, lambda e: e.heuristic_actions())
     assert len(slots) == 10
     assert all(s["covert_fraction"] == 1.0 for s in slots)
+    # Eve's divergence over the transmitting slices: within the bound 2ε² (ε = 0.05) in a covert
+    # slot, its mean below its largest, and the detection-error bound read off the largest.
+    for s in slots:
+        assert 0.0 < s["eve_kl_mean"] <= s["eve_kl_max"] <= 2 * 0.05**2 * (1 + 1e-6)
+        assert abs(s["detection_error_lb_min"] - (1 - np.sqrt(s["eve_kl_max"] / 2))) < 1e-6
+        assert s["detection_error_lb_min"] >= 0.95 - 1e-6
     eta = np.mean([s["efficiency_per_s"] for s in slots])
     # The heuristic's teams hovering where they start cover nothing: the flight is what pays.
     def hover(e):

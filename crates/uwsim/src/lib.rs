@@ -29,7 +29,7 @@ pub mod vehicle;
 pub mod workload;
 
 pub use env::observation::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, high_obs_dim};
-pub use env::{AuvAction, AuvSlotRecord, Env, SliceInfo, SlotOutcome, StepResult};
+pub use env::{AuvAction, AuvSlotRecord, Env, EveTally, SliceInfo, SlotOutcome, StepResult};
 pub use error::{FieldIssue, Result, UwsimError};
 pub use scenario::Scenario;
 pub use task::TaskPhase;

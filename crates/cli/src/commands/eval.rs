@@ -121,7 +121,7 @@ fn draw_figures(out: &Path, doc: &EvalDoc, scenario: &Scenario, trace: &[SlotTra
         .collect();
     let labels: Vec<&str> = RADAR_AXES.iter().map(|(_, l)| *l).collect();
     let title = format!(
-        "{} episodes, ε = {} (each axis scaled by its best method)",
+        "{} episodes, ε = {} (each axis from below the worst method to the best)",
         doc.episodes, doc.epsilon
     );
     let figures = out.join("figures");
@@ -143,14 +143,14 @@ fn table(doc: &EvalDoc) -> String {
     );
     s += &format!("{:<12}", "method");
     for (name, _) in METRICS {
-        s += &format!("{name:>22}");
+        s += &format!("{name:>24}");
     }
     s += "\n";
     for (method, m) in &doc.methods {
         s += &format!("{method:<12}");
         for (name, _) in METRICS {
             let e = m[name];
-            s += &format!("{:>22}", format!("{:.4e} ± {:.1e}", e.mean, e.ci95));
+            s += &format!("{:>24}", format!("{:.4e} ± {:.1e}", e.mean, e.ci95));
         }
         s += "\n";
     }

@@ -1,10 +1,11 @@
-//! `hmappo results`: writes `docs/RESULTS.md` and the README's headline table from the
-//! documents in `docs/results/`; with `--check`, writes nothing and fails when either differs.
+//! `hmappo results`: writes `docs/RESULTS.md`, the README's headline table and the evaluation
+//! curves' figure (`figures/eval-curves` beside the page) from the documents in `docs/results/`;
+//! with `--check`, writes nothing and fails when the page or the table differs.
 
 use anyhow::{Context, Result, bail};
 
 use crate::args::ResultsArgs;
-use crate::results::{headline, results_page, splice_headline};
+use crate::results::{draw_figures, headline, results_page, splice_headline};
 
 /// Runs `hmappo results`.
 pub fn run(args: &ResultsArgs) -> Result<()> {
@@ -38,6 +39,12 @@ pub fn run(args: &ResultsArgs) -> Result<()> {
     }
     std::fs::write(&args.page, page)
         .with_context(|| format!("cannot write {}", args.page.display()))?;
+    let figures = args
+        .page
+        .parent()
+        .unwrap_or(std::path::Path::new("."))
+        .join("figures");
+    draw_figures(&args.results, &figures)?;
     std::fs::write(&args.readme, readme)
         .with_context(|| format!("cannot write {}", args.readme.display()))?;
     eprintln!(

@@ -272,11 +272,15 @@ fn collect(dir: &Path) -> Result<()> {
     let path = dir.join("sweep.csv");
     std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
     let series = |metric: &str| over_seeds(&docs, metric);
-    plot::sweep(
-        &dir.join("figures").join("sweep"),
-        &series("efficiency"),
-        &series("covertness"),
-    )?;
+    let (efficiency, kl_mean) = (series("efficiency"), series("eve_kl_mean"));
+    let (kl_max, covertness) = (series("eve_kl_max"), series("covertness"));
+    let panels = plot::SweepPanels {
+        efficiency: &efficiency,
+        kl_mean: &kl_mean,
+        kl_max: &kl_max,
+        covertness: &covertness,
+    };
+    plot::sweep(&dir.join("figures").join("sweep"), panels)?;
     eprintln!(
         "{} points: wrote {} and {}",
         docs.len(),

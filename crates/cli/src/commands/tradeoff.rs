@@ -26,6 +26,12 @@ pub struct TradeoffPoint {
     pub efficiency: Estimate,
     /// Share of covert slices.
     pub covertness: Estimate,
+    /// Eve's mean D over the transmitting slices, nats.
+    pub eve_kl_mean: Estimate,
+    /// Eve's largest D over them, nats (per episode).
+    pub eve_kl_max: Estimate,
+    /// Eve's smallest detection-error lower bound 1 − √(D/2) (per episode).
+    pub detection_error_lb_min: Estimate,
     /// Share of selected AUVs that delivered.
     pub completion_ratio: Estimate,
     /// T_task, s.
@@ -139,6 +145,9 @@ fn point(
         policy,
         efficiency: m["efficiency"],
         covertness: m["covertness"],
+        eve_kl_mean: m["eve_kl_mean"],
+        eve_kl_max: m["eve_kl_max"],
+        detection_error_lb_min: m["detection_error_lb_min"],
         completion_ratio: m["completion_ratio"],
         task_time_s: m["task_time_s"],
         selected_mean: m["selected_mean"],

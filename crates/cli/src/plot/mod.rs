@@ -4,15 +4,17 @@
 use std::path::Path;
 
 mod convergence;
+mod eval_curves;
 mod radar;
 mod sweep;
 mod tradeoff;
 mod trajectories;
 
 pub use convergence::convergence;
+pub use eval_curves::{CurvePanel, RunCurve, eval_curves};
 pub use radar::{RadarMethod, radar};
 use std::sync::Once;
-pub use sweep::{SweepSeries, sweep};
+pub use sweep::{SweepPanels, SweepSeries, sweep};
 pub use tradeoff::{TradeoffAt, TradeoffSeries, tradeoff};
 pub use trajectories::{World, trajectories};
 
@@ -48,15 +50,19 @@ pub fn method_colour(name: &str) -> RGBColor {
 
 /// The label formatter of an axis over `lo..hi`: scientific notation below 0.01 (η is of order
 /// 1e-3), otherwise as many decimals as a tick spacing of a tenth of the range needs, at least
-/// three (so that a covertness axis from 0.998 to 1 reads 0.9985, 0.9990, …).
+/// three (so that a covertness axis from 0.998 to 1 reads 0.9985, 0.9990, …). In scientific
+/// notation the mantissa gets the digits that spacing needs too, at least one (an η axis from
+/// 2.3e-3 to 2.8e-3 reads 2.35e-3, 2.40e-3, …).
 pub fn axis_number(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
     let step = ((hi - lo) / 10.0).abs().max(1e-12);
     let decimals = (-step.log10()).ceil().clamp(3.0, 8.0) as usize;
+    let magnitude = lo.abs().max(hi.abs()).max(1e-300).log10().floor();
+    let mantissa = (magnitude - step.log10().floor()).clamp(1.0, 4.0) as usize;
     move |y: &f64| {
         if y.abs() >= 0.01 || *y == 0.0 {
             format!("{y:.decimals$}")
         } else {
-            format!("{y:.1e}")
+            format!("{y:.mantissa$e}")
         }
     }
 }
@@ -131,6 +137,11 @@ mod tests {
         assert_eq!(
             (wide(&0.5), wide(&0.0025)),
             ("0.500".into(), "2.5e-3".into())
+        );
+        let eta = axis_number(2.3e-3, 2.8e-3);
+        assert_eq!(
+            (eta(&2.35e-3), eta(&2.4e-3)),
+            ("2.35e-3".into(), "2.40e-3".into())
         );
         let narrow = axis_number(0.998, 1.0);
         assert_eq!(

@@ -1,6 +1,8 @@
-//! `figures/radar.{png,svg}`: the paper's radar comparison. Each axis is one metric, scaled by
-//! the best method's mean on it (the best method reaches the rim); whiskers along each axis show
-//! the 95 % confidence interval.
+//! `figures/radar.{png,svg}`: the paper's radar comparison. The methods differ by a few per cent,
+//! so each axis spans the methods' own spread: the best mean sits on the rim, the worst at a
+//! fifth of the radius, and the axis's end names the values at the centre and at the rim.
+//! Whiskers along each axis show the 95 % confidence interval; the legend gives each method's
+//! values.
 
 use std::f64::consts::PI;
 use std::path::Path;
@@ -32,27 +34,57 @@ fn point(r: f64, i: usize, n: usize) -> (f64, f64) {
     (r * a.cos(), r * a.sin())
 }
 
-/// Each method's values divided by the largest mean on that axis (0 when all are 0).
-fn scaled(methods: &[RadarMethod], axes: usize) -> Vec<Vec<(f64, f64)>> {
-    let best: Vec<f64> = (0..axes)
-        .map(|i| methods.iter().map(|m| m.values[i].0).fold(0.0, f64::max))
-        .collect();
+/// Where the worst method sits on every axis, as a share of the radius.
+const WORST_AT: f64 = 0.2;
+
+/// The value at the centre and the value at the rim of each axis: the rim is the best mean, and
+/// the worst mean sits at [`WORST_AT`] (a spread of 0, a tie, is widened to 0.1 % of the value
+/// so that the tied methods all sit on the rim), or nearer the centre where that would put the
+/// centre of a non-negative metric below 0.
+fn axis_ranges(methods: &[RadarMethod], axes: usize) -> Vec<(f64, f64)> {
+    (0..axes)
+        .map(|i| {
+            let means = methods.iter().map(|m| m.values[i].0);
+            let best = means.clone().fold(f64::NEG_INFINITY, f64::max);
+            let worst = means.fold(f64::INFINITY, f64::min);
+            if !best.is_finite() {
+                return (0.0, 1.0);
+            }
+            let spread = (best - worst).max(1e-3 * best.abs()).max(1e-300);
+            let centre = best - spread / (1.0 - WORST_AT);
+            // A metric that cannot be negative keeps its centre at 0 or above (a method near 0
+            // then sits near the centre).
+            let centre = if worst >= 0.0 {
+                centre.max(0.0)
+            } else {
+                centre
+            };
+            (centre, best)
+        })
+        .collect()
+}
+
+/// Each method's (radius, whisker half-length) on each axis, from the axis ranges.
+fn scaled(methods: &[RadarMethod], ranges: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
     methods
         .iter()
         .map(|m| {
-            (0..axes)
-                .map(|i| {
-                    let b = best[i];
-                    let (mean, ci) = m.values[i];
-                    if b > 0.0 {
-                        (mean / b, ci / b)
-                    } else {
-                        (0.0, 0.0)
-                    }
-                })
+            ranges
+                .iter()
+                .zip(&m.values)
+                .map(|(&(lo, hi), &(mean, ci))| ((mean - lo) / (hi - lo), ci / (hi - lo)))
                 .collect()
         })
         .collect()
+}
+
+/// A value as the radar writes it: three significant digits, scientific below 0.01.
+fn value(x: f64) -> String {
+    if x.abs() < 0.01 && x != 0.0 {
+        format!("{x:.2e}")
+    } else {
+        format!("{x:.4}")
+    }
 }
 
 fn draw<DB: DrawingBackend>(
@@ -71,8 +103,9 @@ where
         .margin(20)
         .build_cartesian_2d(-2.0f64..2.0, -1.3f64..1.3)
         .map_err(err)?;
+    let ranges = axis_ranges(methods, n);
     let grey = RGBColor(190, 190, 190);
-    for ring in [0.25, 0.5, 0.75, 1.0] {
+    for ring in [WORST_AT, 0.6, 1.0] {
         let pts: Vec<(f64, f64)> = (0..=n).map(|i| point(ring, i % n, n)).collect();
         chart.draw_series(LineSeries::new(pts, grey)).map_err(err)?;
     }
@@ -91,11 +124,21 @@ where
             },
             VPos::Center,
         ));
+        let (lo, hi) = ranges[i];
+        let span = format!("centre {}, rim {}", value(lo), value(hi));
+        let small = style.clone().transform(FontTransform::None);
+        let small = TextStyle {
+            font: (FAMILY, 13).into_font(),
+            ..small
+        };
         chart
-            .draw_series(std::iter::once(Text::new(label.to_string(), (x, y), style)))
+            .draw_series([
+                Text::new(label.to_string(), (x, y + 0.05), style),
+                Text::new(span, (x, y - 0.06), small),
+            ])
             .map_err(err)?;
     }
-    for (m, vals) in methods.iter().zip(scaled(methods, n)) {
+    for (m, vals) in methods.iter().zip(scaled(methods, &ranges)) {
         let colour = method_colour(&m.name);
         let pts: Vec<(f64, f64)> = (0..=n).map(|i| point(vals[i % n].0, i % n, n)).collect();
         chart
@@ -104,12 +147,23 @@ where
         chart
             .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
             .map_err(err)?
-            .label(m.name.clone())
+            .label(format!(
+                "{}: {}",
+                m.name,
+                m.values
+                    .iter()
+                    .map(|v| value(v.0))
+                    .collect::<Vec<_>>()
+                    .join(" · ")
+            ))
             .legend(move |(x, y)| {
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
             });
         for (i, &(r, ci)) in vals.iter().enumerate() {
-            let whisker = vec![point((r - ci).max(0.0), i, n), point(r + ci, i, n)];
+            let whisker = vec![
+                point((r - ci).max(0.0), i, n),
+                point((r + ci).min(1.15), i, n),
+            ];
             chart
                 .draw_series(LineSeries::new(whisker, colour.stroke_width(1)))
                 .map_err(err)?;
@@ -127,7 +181,7 @@ where
 }
 
 /// Writes `stem.{png,svg}`: `methods` on the axes `axes` (each value a mean and its 95 %
-/// half-width), each axis scaled by its best mean.
+/// half-width), each axis spanning the methods' spread.
 pub fn radar(stem: &Path, title: &str, axes: &[&str], methods: &[RadarMethod]) -> Result<()> {
     both_with(
         stem,
@@ -142,20 +196,28 @@ mod tests {
     use super::*;
 
     #[test]
-    fn axes_are_scaled_by_the_best_method() {
+    fn the_best_method_is_on_the_rim_and_the_worst_at_a_fifth() {
         let m = |name: &str, v: Vec<(f64, f64)>| RadarMethod {
             name: name.into(),
             values: v,
         };
-        let s = scaled(
-            &[
-                m("a", vec![(2.0, 0.2), (0.0, 0.0)]),
-                m("b", vec![(4.0, 0.4), (0.0, 0.0)]),
-            ],
-            2,
-        );
-        assert_eq!(s[0], vec![(0.5, 0.05), (0.0, 0.0)]);
-        assert_eq!(s[1], vec![(1.0, 0.1), (0.0, 0.0)]);
+        let methods = [
+            m("a", vec![(2.0, 0.2), (1.0, 0.0)]),
+            m("b", vec![(4.0, 0.4), (1.0, 0.0)]),
+            m("c", vec![(3.0, 0.0), (1.0, 0.0)]),
+        ];
+        let ranges = axis_ranges(&methods, 2);
+        // Spread 2 over 0.8 of the radius: the axis spans 2.5, from 1.5 to 4.
+        assert!((ranges[0].0 - 1.5).abs() < 1e-12 && ranges[0].1 == 4.0);
+        let s = scaled(&methods, &ranges);
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-9;
+        assert!(close(s[0][0].0, 0.2) && close(s[0][0].1, 0.08));
+        assert!(close(s[1][0].0, 1.0) && close(s[2][0].0, 0.6));
+        // A tie puts every method on the rim.
+        assert!(s.iter().all(|v| close(v[1].0, 1.0)));
+        // A method near 0 keeps the centre of a non-negative axis at 0.
+        let far = [m("a", vec![(0.1, 0.0)]), m("b", vec![(4.0, 0.0)])];
+        assert_eq!(axis_ranges(&far, 1), vec![(0.0, 4.0)]);
     }
 
     #[test]

@@ -1,6 +1,7 @@
 //! `figures/sweep.{png,svg}`: the covertness trade-off. Left, cooperation efficiency η against
-//! ε; right, covertness against ε; one line per method, mean ± 95 % confidence interval over
-//! seeds. ε is on a log axis.
+//! ε; middle, Eve's divergence D(P₀‖P₁) over the transmitting slices (mean and largest) against
+//! ε with the bound 2ε² (the paper's Fig. 3, right); right, the share of covert slices. One line
+//! per method, mean ± 95 % confidence interval over seeds. ε is on a log axis, and so is D.
 
 use std::path::Path;
 
@@ -19,6 +20,19 @@ pub struct SweepSeries {
     pub points: Vec<(f64, f64, f64)>,
 }
 
+/// The ε axis of a panel: the series' ε values widened by 30 % on the log scale (0.005 to 0.2
+/// when there are fewer than two).
+fn epsilon_axis(series: &[SweepSeries]) -> (f64, f64) {
+    let eps = || series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
+    let lo = eps().fold(f64::INFINITY, f64::min);
+    let hi = eps().fold(f64::NEG_INFINITY, f64::max);
+    if lo.is_finite() && hi > lo {
+        (lo / 1.3, hi * 1.3)
+    } else {
+        (0.005, 0.2)
+    }
+}
+
 /// One panel; `bounds` are the metric's own limits (a share lies in [0, 1]), at which the
 /// intervals' bars are cut.
 fn panel<DB: DrawingBackend>(
@@ -33,21 +47,11 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing {title}: {e:?}");
-    let eps: Vec<f64> = series
-        .iter()
-        .flat_map(|s| s.points.iter().map(|p| p.0))
-        .collect();
     let ys: Vec<f64> = series
         .iter()
         .flat_map(|s| s.points.iter().flat_map(|p| bar(p, bounds)))
         .collect();
-    let lo = eps.iter().copied().fold(f64::INFINITY, f64::min);
-    let hi = eps.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let (lo, hi) = if lo.is_finite() && hi > lo {
-        (lo / 1.3, hi * 1.3)
-    } else {
-        (0.005, 0.2)
-    };
+    let (lo, hi) = epsilon_axis(series);
     let (y_lo, y_hi) = range(&ys);
     let mut chart = ChartBuilder::on(area)
         .caption(title, (FAMILY, 22))
@@ -107,17 +111,116 @@ fn bar(&(_, mean, half): &(f64, f64, f64), (lo, hi): (f64, f64)) -> [f64; 2] {
     [(mean - half).max(lo), (mean + half).min(hi)]
 }
 
-/// Writes `stem.{png,svg}` with the efficiency and covertness series.
-pub fn sweep(stem: &Path, efficiency: &[SweepSeries], covertness: &[SweepSeries]) -> Result<()> {
-    fn draw<DB: DrawingBackend>(
-        root: &DrawingArea<DB, Shift>,
-        eff: &[SweepSeries],
-        cov: &[SweepSeries],
-    ) -> Result<()>
+/// The series of the sweep figure, each one line per method.
+#[derive(Debug, Clone, Copy)]
+pub struct SweepPanels<'a> {
+    /// Cooperation efficiency η, 1/s.
+    pub efficiency: &'a [SweepSeries],
+    /// Eve's mean D over the transmitting slices, nats.
+    pub kl_mean: &'a [SweepSeries],
+    /// Eve's largest D over them, nats.
+    pub kl_max: &'a [SweepSeries],
+    /// The share of covert slices.
+    pub covertness: &'a [SweepSeries],
+}
+
+/// The divergence panel: every method's mean D (thick) and largest D (thin, triangles) against
+/// ε, and the covert bound 2ε² (black), both axes logarithmic.
+fn divergence_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    mean: &[SweepSeries],
+    max: &[SweepSeries],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the divergence: {e:?}");
+    let (lo, hi) = epsilon_axis(mean);
+    let bound = |e: f64| 2.0 * e * e;
+    let ys: Vec<f64> = mean
+        .iter()
+        .chain(max)
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .chain([bound(lo), bound(hi)])
+        .filter(|y| *y > 0.0)
+        .collect();
+    let y_lo = ys.iter().copied().fold(f64::INFINITY, f64::min) / 1.5;
+    let y_hi = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max) * 1.5;
+    let (y_lo, y_hi) = if y_lo.is_finite() && y_hi > y_lo {
+        (y_lo, y_hi)
+    } else {
+        (1e-6, 1.0)
+    };
+    let mut chart = ChartBuilder::on(area)
+        .caption("Eve's divergence", (FAMILY, 22))
+        .margin(12)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d((lo..hi).log_scale(), (y_lo..y_hi).log_scale())
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .x_desc("covertness parameter ε")
+        .x_labels(4)
+        .y_desc("D(P0‖P1) over transmitting slices (nats)")
+        .x_label_formatter(&|x| format!("{x}"))
+        .y_label_formatter(&|y| format!("{y:.0e}"))
+        .label_style((FAMILY, 15))
+        .axis_desc_style((FAMILY, 17))
+        .draw()
+        .map_err(err)?;
+    let curve: Vec<(f64, f64)> = (0..=40)
+        .map(|i| lo * (hi / lo).powf(i as f64 / 40.0))
+        .map(|e| (e, bound(e)))
+        .collect();
+    chart
+        .draw_series(LineSeries::new(curve, BLACK.stroke_width(2)))
+        .map_err(err)?
+        .label("bound 2ε²")
+        .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
+    for (series, largest) in [(mean, false), (max, true)] {
+        for s in series {
+            let colour = method_colour(&s.name);
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .filter(|p| p.1 > 0.0)
+                .map(|p| (p.0, p.1))
+                .collect();
+            let width = if largest { 1 } else { 2 };
+            let line = chart
+                .draw_series(LineSeries::new(pts.clone(), colour.stroke_width(width)))
+                .map_err(err)?;
+            if !largest {
+                line.label(format!("{} (mean; thin: largest)", s.name))
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                    });
+            }
+            chart
+                .draw_series(pts.into_iter().map(|p| {
+                    if largest {
+                        TriangleMarker::new(p, 4, colour.filled()).into_dyn()
+                    } else {
+                        Circle::new(p, 3, colour.filled()).into_dyn()
+                    }
+                }))
+                .map_err(err)?;
+        }
+    }
+    legend(&mut chart, SeriesLabelPosition::LowerRight)?;
+    Ok(())
+}
+
+/// Writes `stem.{png,svg}` with the efficiency, divergence and covertness panels.
+pub fn sweep(stem: &Path, series: SweepPanels) -> Result<()> {
+    fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, s: SweepPanels) -> Result<()>
     where
         DB::ErrorType: 'static,
     {
-        let panels = root.split_evenly((1, 2));
+        let (eff, cov) = (s.efficiency, s.covertness);
+        let panels = root.split_evenly((1, 3));
+        divergence_panel(&panels[1], s.kl_mean, s.kl_max)?;
         let (upper, lower) = (
             SeriesLabelPosition::UpperLeft,
             SeriesLabelPosition::LowerRight,
@@ -132,7 +235,7 @@ pub fn sweep(stem: &Path, efficiency: &[SweepSeries], covertness: &[SweepSeries]
             positive,
         )?;
         panel(
-            &panels[1],
+            &panels[2],
             "Covertness",
             "share of covert slices",
             cov,
@@ -140,12 +243,7 @@ pub fn sweep(stem: &Path, efficiency: &[SweepSeries], covertness: &[SweepSeries]
             (0.0, 1.0),
         )
     }
-    both_with(
-        stem,
-        (1400, 540),
-        |r| draw(r, efficiency, covertness),
-        |r| draw(r, efficiency, covertness),
-    )
+    both_with(stem, (2100, 540), |r| draw(r, series), |r| draw(r, series))
 }
 
 #[cfg(test)]
@@ -160,8 +258,15 @@ mod tests {
             name: "hmappo".into(),
             points: vec![(0.01, 1e-4, 1e-5), (0.1, 3e-4, 2e-5)],
         }];
-        sweep(&stem, &s, &s).unwrap();
+        let panels = SweepPanels {
+            efficiency: &s,
+            kl_mean: &s,
+            kl_max: &s,
+            covertness: &s,
+        };
+        sweep(&stem, panels).unwrap();
         let svg = std::fs::read_to_string(stem.with_extension("svg")).unwrap();
         assert!(svg.contains("hmappo") && svg.contains("Covertness"));
+        assert!(svg.contains("divergence") && svg.contains("2ε²"));
     }
 }

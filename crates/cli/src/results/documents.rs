@@ -159,6 +159,8 @@ pub struct TradeoffPoint {
     pub efficiency: Estimate,
     /// The share of covert slices.
     pub covertness: Estimate,
+    /// Eve's mean D over the transmitting slices, nats.
+    pub eve_kl_mean: Estimate,
     /// The oracle only: the share of slots whose best team is not the whole fleet.
     #[serde(default)]
     pub not_everyone_share: Option<f64>,

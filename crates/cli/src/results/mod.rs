@@ -22,11 +22,22 @@ pub const HEADLINE_END: &str = "<!-- /results:headline -->";
 /// The whole of `docs/RESULTS.md` from the documents in `results`.
 pub fn results_page(results: &Path) -> Result<String> {
     let mut page = String::from(sections::INTRO);
-    page += &sections::paper(results)?;
+    for b in &sections::BLOCKS {
+        page += &sections::block(results, b)?;
+    }
+    page += &sections::curves_figure();
     page += &sections::levels(results)?;
     page += &sections::tradeoff(results)?;
     page += &sections::sweep(results)?;
     Ok(page)
+}
+
+/// Draws the page's generated figure, `figures/eval-curves.{png,svg}`, into `figures`.
+pub fn draw_figures(results: &Path, figures: &Path) -> Result<()> {
+    crate::plot::eval_curves(
+        &figures.join("eval-curves"),
+        &sections::curve_panels(results)?,
+    )
 }
 
 /// `readme` with the text between its headline markers replaced by `table`.

@@ -7,15 +7,68 @@ use anyhow::{Result, anyhow};
 
 use super::documents::{EvalDoc, TradeoffDoc, read_sweep, sweep_over_seeds};
 use super::table::{Table, fixed_pm, percent, sci, sci_pm};
+use crate::eval_curve::{self, EvalPoint};
+use crate::plot::{CurvePanel, RunCurve};
 
-/// The evaluation of every paper run and the baselines on the same episodes.
-const PAPER_SEEDS: &str = "paper-seeds-eval.json";
 /// `hmappo tradeoff` on the paper configuration.
 const TRADEOFF: &str = "tradeoff-paper.json";
 /// `hmappo sweep` of the paper configuration over ε.
 const SWEEP: &str = "sweep-paper.csv";
 /// The per-seed evaluations with one level swapped for the heuristic's.
 const MIXED_PREFIX: &str = "paper-mixed-seed";
+
+/// One configuration's results: its runs (H-MAPPO seeds 1–5 and MADDPG seeds 1–3 under
+/// `runs/<stem>-seedS` and `runs/<stem>-maddpg-seedS`) evaluated with the baselines on the same
+/// episodes into `docs/results/<stem>-seeds-eval.json`, and each run's evaluation curve as
+/// `docs/results/<stem>[-maddpg]-seedS-evals.csv`.
+pub struct Block {
+    /// The block's heading.
+    pub title: &'static str,
+    /// The config file's stem, `configs/<stem>.toml`.
+    pub stem: &'static str,
+    /// What sets the block apart, a sentence.
+    pub about: &'static str,
+}
+
+/// The two blocks, the paper's formulation first.
+pub const BLOCKS: [Block; 2] = [
+    Block {
+        title: "As the paper formulates it",
+        stem: "paper-scratch",
+        about: "Both levels learn from nothing, as in the paper: the AUVs their whole action, the \
+                central AUV its teams from random ones (`configs/paper-scratch.toml`: the paper \
+                configuration with the priors off and the settings that learning from scratch \
+                needs; `docs/EXPERIMENTS.md`, entry 16, has what was tried and what it measured).",
+    },
+    Block {
+        title: "With the heuristic as prior",
+        stem: "paper",
+        about: "Both levels of H-MAPPO (and MADDPG) learn residuals on the heuristic: the AUVs on \
+                its action, the central AUV on its team (`configs/paper.toml`, our improvement on \
+                the paper's formulation).",
+    },
+];
+
+impl Block {
+    fn eval_file(&self) -> String {
+        format!("{}-seeds-eval.json", self.stem)
+    }
+
+    fn commands(&self) -> String {
+        let c = self.stem;
+        [
+            "```sh".to_string(),
+            format!("hmappo train --config configs/{c}.toml --seed S                # S = 1..5: runs/{c}-seedS"),
+            format!("hmappo train --config configs/{c}.toml --algo maddpg --seed S  # S = 1..3: runs/{c}-maddpg-seedS"),
+            format!("hmappo eval --checkpoint runs/{c}-seed1 … --checkpoint runs/{c}-seed5 \\"),
+            format!("            --checkpoint runs/{c}-maddpg-seed1 … --checkpoint runs/{c}-maddpg-seed3 \\"),
+            format!("            --episodes 200 --out runs/{c}-seeds     # docs/results/{c}-seeds-eval.json"),
+            format!("cp runs/{c}-seedS/evals.csv docs/results/{c}-seedS-evals.csv   # and runs/{c}-maddpg-seedS"),
+            "```\n".to_string(),
+        ]
+        .join("\n")
+    }
+}
 
 /// The page's opening.
 pub const INTRO: &str = "# Results
@@ -30,16 +83,6 @@ learner trained on several seeds (the mean of its per-seed means). The metrics a
 
 ";
 
-/// The commands that train the paper runs and evaluate them on the same episodes.
-const PAPER_COMMANDS: &str = "```sh
-hmappo train --config configs/paper.toml --seed S                # S = 1..5: runs/paper-seedS
-hmappo train --config configs/paper.toml --algo maddpg --seed S  # S = 1..3: runs/paper-maddpg-seedS
-hmappo eval --checkpoint runs/paper-seed1 … --checkpoint runs/paper-seed5 \\
-            --checkpoint runs/paper-maddpg-seed1 … --checkpoint runs/paper-maddpg-seed3 \\
-            --episodes 200 --out runs/paper-seeds     # docs/results/paper-seeds-eval.json
-```
-";
-
 /// A learner's label with its seeds, or a baseline's name.
 fn label(doc: &EvalDoc, method: &str) -> String {
     let seeds = doc.runs_of(method).len();
@@ -51,14 +94,15 @@ fn label(doc: &EvalDoc, method: &str) -> String {
     }
 }
 
-/// The headline table: every method of the paper runs' evaluation, the four metrics of the
-/// paper's radar and the team size.
+/// The headline table of one block: every method of its evaluation, the four metrics of the
+/// paper's radar, Eve's mean divergence and the team size.
 fn headline_table(doc: &EvalDoc) -> Result<String> {
     let mut t = Table::new(&[
         "method",
         "cooperation efficiency η (1/s)",
         "completion ratio",
         "covert share of slices",
+        "Eve's mean D (nats)",
         "task efficiency (ς per kJ)",
         "team size",
     ]);
@@ -71,10 +115,11 @@ fn headline_table(doc: &EvalDoc) -> Result<String> {
                 doc.get(method, metric)
             }
         };
-        let (eta, done, covert, task, team) = (
+        let (eta, done, covert, kl, task, team) = (
             get("efficiency")?,
             get("completion_ratio")?,
             get("covertness")?,
+            get("eve_kl_mean")?,
             get("task_efficiency")?,
             get("selected_mean")?,
         );
@@ -83,6 +128,7 @@ fn headline_table(doc: &EvalDoc) -> Result<String> {
             sci_pm(eta.mean, eta.ci95, 2),
             fixed_pm(done.mean, done.ci95, 3),
             fixed_pm(covert.mean, covert.ci95, 4),
+            sci_pm(kl.mean, kl.ci95, 2),
             sci_pm(task.mean, task.ci95, 2),
             format!("{:.2}", team.mean),
         ]);
@@ -90,25 +136,39 @@ fn headline_table(doc: &EvalDoc) -> Result<String> {
     Ok(t.markdown())
 }
 
-/// The README's headline: the table and where it comes from.
+/// The README's headline: both blocks' tables and where they come from.
 pub fn headline(results: &Path) -> Result<String> {
-    let doc = EvalDoc::read(&results.join(PAPER_SEEDS))?;
-    Ok(format!(
-        "{}\n(`configs/paper.toml`, ε = {}, 2000 episodes per run, all evaluated on the same {} \
-         episodes; intervals over seeds for the learners, over episodes for the baselines; \
-         `docs/RESULTS.md` has the commands and the rest.)\n",
-        headline_table(&doc)?,
+    let mut s = String::new();
+    let mut last = None;
+    for b in &BLOCKS {
+        let doc = EvalDoc::read(&results.join(b.eval_file()))?;
+        s += &format!(
+            "**{}** (`configs/{}.toml`):\n\n{}\n",
+            b.title,
+            b.stem,
+            headline_table(&doc)?
+        );
+        last = Some(doc);
+    }
+    let doc = last.ok_or_else(|| anyhow!("no result blocks"))?;
+    s += &format!(
+        "(ε = {}, 2000 episodes per run, every method of a block evaluated on the same {} \
+         episodes; intervals over seeds for the learners, over episodes for the baselines; Eve's \
+         D is the divergence her detector faces in the slices where some AUV transmits, against \
+         the bound 2ε² = {}; `docs/RESULTS.md` has the commands and the rest.)\n",
         doc.epsilon,
-        doc.episodes
-    ))
+        doc.episodes,
+        sci(2.0 * doc.epsilon * doc.epsilon, 1)
+    );
+    Ok(s)
 }
 
-/// The paper configuration: the headline table, each seed's η, and how H-MAPPO stands against
-/// the references.
-pub fn paper(results: &Path) -> Result<String> {
-    let doc = EvalDoc::read(&results.join(PAPER_SEEDS))?;
-    let mut s = String::from("## The paper configuration\n\n");
-    s += PAPER_COMMANDS;
+/// One configuration's block: its table, each seed's η, and where H-MAPPO stands against the
+/// references.
+pub fn block(results: &Path, b: &Block) -> Result<String> {
+    let doc = EvalDoc::read(&results.join(b.eval_file()))?;
+    let mut s = format!("## {}\n\n{}\n\n", b.title, b.about);
+    s += &b.commands();
     s += &format!(
         "\nEvery run and baseline on the same {} episodes (evaluation seed {}, ε = {}); random \
          delegation draws random teams and flies the AUV policy of H-MAPPO's first seed:\n\n",
@@ -143,7 +203,110 @@ pub fn paper(results: &Path) -> Result<String> {
         percent(mean / oracle),
         h.len()
     );
+    s += &convergence(results, b)?;
     Ok(s)
+}
+
+/// The runs of a block that have an evaluation curve in `results`: (name, learner, points).
+fn curves(results: &Path, b: &Block) -> Result<Vec<(String, &'static str, Vec<EvalPoint>)>> {
+    let mut out = Vec::new();
+    for (algo, learner, seeds) in [("", "hmappo", 1..=5), ("-maddpg", "maddpg", 1..=3)] {
+        for seed in seeds {
+            let name = format!("{}{algo}-seed{seed}", b.stem);
+            let points = eval_curve::read(&results.join(format!("{name}-evals.csv")))?;
+            if !points.is_empty() {
+                out.push((name, learner, points));
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The panels of `figures/eval-curves`: one per block, every run's curve in it.
+pub fn curve_panels(results: &Path) -> Result<Vec<CurvePanel>> {
+    BLOCKS
+        .iter()
+        .map(|b| {
+            let runs = curves(results, b)?
+                .into_iter()
+                .map(|(_, learner, points)| RunCurve {
+                    learner: learner.to_string(),
+                    points,
+                })
+                .collect();
+            Ok(CurvePanel {
+                title: format!("{} (configs/{}.toml)", b.title, b.stem),
+                runs,
+            })
+        })
+        .collect()
+}
+
+/// The section that shows every run's evaluation curve.
+pub fn curves_figure() -> String {
+    "## The evaluation curves\n\n\
+     Every run of both blocks, its greedy policy's η at each evaluation over the heuristic's η \
+     on the same episodes (each run evaluates on episodes of its own; `hmappo results` draws the \
+     figure from the `evals.csv` files in `docs/results/`):\n\n\
+     ![Every run's evaluation curve, as a share of the heuristic's η](figures/eval-curves.png)\n\n"
+        .to_string()
+}
+
+/// The runs' evaluation curves: for each run, the greedy policy's η at its first and last
+/// evaluation and how far the last three points before the end lie from the final one.
+fn convergence(results: &Path, b: &Block) -> Result<String> {
+    let mut t = Table::new(&[
+        "run",
+        "evaluations",
+        "first η (1/s)",
+        "final η (1/s)",
+        "rise from the first",
+        "largest gap of the last three to the final",
+        "heuristic η on these episodes",
+    ]);
+    let mut rows = 0;
+    let mut tail_at = String::new();
+    for (name, _, points) in curves(results, b)? {
+        let (Some(first), Some(last)) = (points.first(), points.last()) else {
+            continue;
+        };
+        let final_eta = last.efficiency.mean;
+        let tail = &points[points.len().saturating_sub(4)..points.len() - 1];
+        tail_at = tail
+            .iter()
+            .map(|p| p.episode.to_string())
+            .collect::<Vec<_>>()
+            .join(", ");
+        let gap = tail
+            .iter()
+            .map(|p| (p.efficiency.mean / final_eta - 1.0).abs())
+            .fold(0.0, f64::max);
+        t.row(vec![
+            name,
+            points.len().to_string(),
+            sci(first.efficiency.mean, 3),
+            sci(final_eta, 3),
+            if first.efficiency.mean > 0.0 {
+                format!("{:.2}×", final_eta / first.efficiency.mean)
+            } else {
+                "from 0".to_string()
+            },
+            percent(gap),
+            sci(last.heuristic.mean, 3),
+        ]);
+        rows += 1;
+    }
+    if rows == 0 {
+        return Ok(String::new());
+    }
+    Ok(format!(
+        "While it trained, each run evaluated its greedy policy at intervals and at the end, \
+         always on the same episodes of its own, seeded apart from its training episodes \
+         (`train.eval_every` and `train.eval_episodes` of the config; the run's `evals.csv` and \
+         the right panel of its `figures/convergence.png`). The last three points before the \
+         final one are those at episodes {tail_at}:\n\n{}\n",
+        t.markdown()
+    ))
 }
 
 /// The per-seed documents of one level swapped for the heuristic's, in seed order.
@@ -229,6 +392,8 @@ pub fn tradeoff(results: &Path) -> Result<String> {
         "oracle / heuristic",
         "slots whose best team is not the whole fleet",
         "lowest covert share",
+        "heuristic's Eve mean D (nats)",
+        "oracle's Eve mean D",
     ]);
     for eps in doc.epsilons() {
         let fixed: Vec<_> = doc
@@ -266,6 +431,8 @@ pub fn tradeoff(results: &Path) -> Result<String> {
                 .not_everyone_share
                 .map_or("".into(), |x| format!("{x:.2}")),
             format!("{lowest:.4}"),
+            sci(heur.eve_kl_mean.mean, 2),
+            sci(oracle.eve_kl_mean.mean, 2),
         ]);
     }
     s += &t.markdown();
@@ -300,6 +467,9 @@ pub fn sweep(results: &Path) -> Result<String> {
         "ε",
         "H-MAPPO η (1/s)",
         "H-MAPPO covert share",
+        "H-MAPPO Eve's mean D (nats)",
+        "H-MAPPO Eve's largest D",
+        "bound 2ε²",
         "H-MAPPO team",
         "random η",
         "heuristic η",
@@ -318,6 +488,7 @@ pub fn sweep(results: &Path) -> Result<String> {
             get("hmappo", "covertness")?,
             get("hmappo", "selected_mean")?,
         );
+        let (kl, kl_max) = (get("hmappo", "eve_kl_mean")?, get("hmappo", "eve_kl_max")?);
         let (r, heur, heur_c, o) = (
             get("random", "efficiency")?,
             get("heuristic", "efficiency")?,
@@ -328,6 +499,9 @@ pub fn sweep(results: &Path) -> Result<String> {
             e.to_string(),
             sci_pm(h.mean, h.ci95, 2),
             fixed_pm(hc.mean, hc.ci95, 4),
+            sci_pm(kl.mean, kl.ci95, 2),
+            sci(kl_max.mean, 2),
+            sci(2.0 * e * e, 1),
             format!("{:.2}", ht.mean),
             sci_pm(r.mean, r.ci95, 2),
             sci(heur.mean, 2),
@@ -337,7 +511,7 @@ pub fn sweep(results: &Path) -> Result<String> {
     }
     s += &t.markdown();
     s += &sweep_summary(&eps, &get)?;
-    s += "\n![η and covertness against ε](figures/sweep.png)\n";
+    s += "\n![η, Eve's divergence and the covert share against ε](figures/sweep.png)\n";
     Ok(s)
 }
 
@@ -355,6 +529,10 @@ fn sweep_summary(
         .iter()
         .map(|&e| get(e, "hmappo", "covertness").map(|x| x.mean))
         .collect::<Result<Vec<f64>>>()?;
+    let kl = eps
+        .iter()
+        .map(|&e| get(e, "hmappo", "eve_kl_mean").map(|x| x.mean))
+        .collect::<Result<Vec<f64>>>()?;
     let above = eps
         .iter()
         .zip(&eta)
@@ -363,18 +541,28 @@ fn sweep_summary(
     let (Some(first), Some(last)) = (eta.first(), eta.last()) else {
         return Ok(String::new());
     };
-    let monotone = eta.windows(2).all(|w| w[0] < w[1]);
-    Ok(format!(
-        "\nFrom ε = {} to ε = {}, H-MAPPO's η falls by {} ({}), its covert share is at least {:.5} \
-         at every ε, and it is above the heuristic's η at {above} of the {} values of ε.\n",
-        eps[eps.len() - 1],
-        eps[0],
-        percent(1.0 - first / last),
-        if monotone {
+    let monotone = |xs: &[f64]| {
+        if xs.windows(2).all(|w| w[0] < w[1]) {
             "monotonically"
         } else {
             "not monotonically"
-        },
+        }
+    };
+    let (Some(kl_first), Some(kl_last)) = (kl.first(), kl.last()) else {
+        return Ok(String::new());
+    };
+    Ok(format!(
+        "\nFrom ε = {} to ε = {}, H-MAPPO's η falls by {} ({}) and Eve's mean divergence by {} \
+         ({}), its covert share is at least {:.5} at every ε, and it is above the heuristic's η \
+         at {above} of the {} values of ε. Eve's divergence is the continuous covertness measure \
+         of the paper's Fig. 3 (right): it moves with ε at every value, where the share of \
+         covert slices sits at 1.\n",
+        eps[eps.len() - 1],
+        eps[0],
+        percent(1.0 - first / last),
+        monotone(&eta),
+        percent(1.0 - kl_first / kl_last),
+        monotone(&kl),
         covert.iter().copied().fold(f64::INFINITY, f64::min),
         eps.len()
     ))

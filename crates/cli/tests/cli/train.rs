@@ -5,12 +5,18 @@ use std::process::Command;
 
 use crate::util::{SMOKE, hmappo, ok, whole_and_resumed};
 
-/// metrics.csv without its last column (wall_s).
-pub fn metrics_without_wall(run: &Path) -> Vec<String> {
-    let text = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+/// The lines of `run/file` without their last column (the wall time of metrics.csv and
+/// evals.csv).
+fn without_wall(run: &Path, file: &str) -> Vec<String> {
+    let text = std::fs::read_to_string(run.join(file)).unwrap();
     text.lines()
         .map(|l| l.rsplit_once(',').unwrap().0.to_string())
         .collect()
+}
+
+/// metrics.csv without its last column (wall_s).
+pub fn metrics_without_wall(run: &Path) -> Vec<String> {
+    without_wall(run, "metrics.csv")
 }
 
 #[test]
@@ -117,6 +123,10 @@ fn resume_equals_an_uninterrupted_run() {
     let dir = tempfile::tempdir().unwrap();
     let (whole, parts) = whole_and_resumed(dir.path());
     assert_eq!(metrics_without_wall(&whole), metrics_without_wall(&parts));
+    // The evaluation curve too: the same rows (a header, episodes 8 and 16) but the wall time.
+    let evals = without_wall(&whole, "evals.csv");
+    assert_eq!(evals.len(), 3, "{evals:?}");
+    assert_eq!(evals, without_wall(&parts, "evals.csv"));
     // The final networks act alike: evaluating both checkpoints gives the same document.
     let eval = |run: &Path| {
         let c = run.join("checkpoint");
@@ -344,6 +354,13 @@ fn a_run_killed_with_sigkill_resumes_to_the_uninterrupted_result() {
     resume.push("--resume".into());
     ok(&resume.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(metrics_without_wall(&whole), metrics_without_wall(&killed));
+    let evals = without_wall(&whole, "evals.csv");
+    assert_eq!(
+        evals.len(),
+        5,
+        "a header and episodes 8, 16, 24, 32: {evals:?}"
+    );
+    assert_eq!(evals, without_wall(&killed, "evals.csv"));
     let (cw, ck) = (whole.join("checkpoint"), killed.join("checkpoint"));
     assert_eq!(checkpoint_summary(&cw), checkpoint_summary(&ck));
     // The final networks act identically: the same evaluation to the last bit.

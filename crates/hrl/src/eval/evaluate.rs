@@ -203,20 +203,58 @@ pub fn evaluate(
     method: &mut dyn Method,
     episodes: usize,
     seed: u64,
+    trace: Option<&mut Vec<SlotTrace>>,
+) -> Result<Vec<EpisodeStats>> {
+    evaluate_range(scenario, method, 0..episodes, seed, trace)
+}
+
+/// [`evaluate`] with the episodes shared out over the current thread pool: each worker plays a
+/// contiguous block of them with its own method from `make`, and the rows come back in episode
+/// order, the same bits for any number of threads (each episode is seeded by its index).
+pub fn evaluate_parallel<M: Method>(
+    scenario: &Scenario,
+    make: impl Fn() -> M + Sync,
+    episodes: usize,
+    seed: u64,
+) -> Result<Vec<EpisodeStats>> {
+    use rayon::prelude::*;
+    let workers = rayon::current_num_threads().clamp(1, episodes.max(1));
+    let per = episodes.div_ceil(workers);
+    let blocks: Vec<Result<Vec<EpisodeStats>>> = (0..workers)
+        .into_par_iter()
+        .map(|w| {
+            let range = (w * per).min(episodes)..((w + 1) * per).min(episodes);
+            evaluate_range(scenario, &mut make(), range, seed, None)
+        })
+        .collect();
+    let mut stats = Vec::with_capacity(episodes);
+    for block in blocks {
+        stats.extend(block?);
+    }
+    Ok(stats)
+}
+
+/// Plays the evaluation episodes of `range` (episode e seeded from `seed` and e); with `trace`,
+/// records every slot of episode 0 when the range holds it.
+fn evaluate_range(
+    scenario: &Scenario,
+    method: &mut dyn Method,
+    range: std::ops::Range<usize>,
+    seed: u64,
     mut trace: Option<&mut Vec<SlotTrace>>,
 ) -> Result<Vec<EpisodeStats>> {
     let mut env = Env::new(scenario.clone())?;
     let n = env.num_auvs();
-    let mut stats = Vec::with_capacity(episodes);
+    let mut stats = Vec::with_capacity(range.len());
     let mut actions = vec![AuvAction::default(); n];
-    for e in 0..episodes {
+    for e in range {
         env.reset(derive(seed, Stream::EvalEpisode, e as u64));
         let mut rng = ChaCha8Rng::seed_from_u64(derive(seed, Stream::EvalSampling, e as u64));
         let mut acc = EpisodeAccumulator::default();
         while !env.episode_done() {
             let team = method.team(&env, &mut rng)?;
             env.begin_slot(&team)?;
-            let mut slot = (e == 0).then(|| start_trace(&env));
+            let mut slot = (e == 0 && trace.is_some()).then(|| start_trace(&env));
             while env.in_slot() {
                 method.actions(&env, &mut actions)?;
                 let covert = env.step(&actions)?.info.covert;
@@ -266,6 +304,21 @@ fn start_trace(env: &Env) -> SlotTrace {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    // Shared out over threads, the episodes come back in order and to the bit.
+    #[test]
+    fn a_parallel_evaluation_equals_the_sequential_one() {
+        let s = Scenario::default();
+        let one = evaluate(&s, &mut Heuristic, 5, 9, None).unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(3)
+            .build()
+            .unwrap();
+        let three = pool
+            .install(|| evaluate_parallel(&s, || Heuristic, 5, 9))
+            .unwrap();
+        assert_eq!(one, three);
+    }
 
     #[test]
     fn methods_see_the_same_episodes() {

@@ -8,6 +8,7 @@ use uwsim::Scenario;
 use crate::checkpoint::{self, Meta, Opened};
 use crate::config::{Algo, TrainConfig};
 use crate::error::Result;
+use crate::evaluate::{HmappoMethod, MaddpgMethod, evaluate_parallel};
 use crate::hmappo::Trainer;
 use crate::lockstep::Lockstep;
 use crate::maddpg::trainer::MaddpgTrainer;
@@ -21,6 +22,15 @@ pub trait Learner {
     fn run(&self) -> &Lockstep;
     /// Writes a checkpoint of everything needed to continue exactly to `dir`, atomically.
     fn save_checkpoint(&self, dir: &Path) -> Result<()>;
+    /// Plays the current policy, greedy (no exploration), on `episodes` evaluation episodes
+    /// seeded from `seed`, shared out over the current thread pool (the same bits for any
+    /// number of threads); the learner is left untouched.
+    fn evaluate_greedy(
+        &self,
+        scenario: &Scenario,
+        episodes: usize,
+        seed: u64,
+    ) -> Result<Vec<EpisodeStats>>;
 
     /// Episodes finished so far.
     fn episodes_done(&self) -> usize {
@@ -47,6 +57,14 @@ impl Learner for Trainer {
     fn save_checkpoint(&self, dir: &Path) -> Result<()> {
         checkpoint::hmappo::save(dir, &self.agent, &self.meta())
     }
+    fn evaluate_greedy(
+        &self,
+        s: &Scenario,
+        episodes: usize,
+        seed: u64,
+    ) -> Result<Vec<EpisodeStats>> {
+        evaluate_parallel(s, || HmappoMethod::new(&self.agent), episodes, seed)
+    }
 }
 
 impl Learner for MaddpgTrainer {
@@ -59,6 +77,14 @@ impl Learner for MaddpgTrainer {
     fn save_checkpoint(&self, dir: &Path) -> Result<()> {
         let buffers = (&self.slot_replay, &self.slice_replay);
         checkpoint::maddpg::save(dir, &self.agent, buffers, &self.meta())
+    }
+    fn evaluate_greedy(
+        &self,
+        s: &Scenario,
+        episodes: usize,
+        seed: u64,
+    ) -> Result<Vec<EpisodeStats>> {
+        evaluate_parallel(s, || MaddpgMethod(&self.agent), episodes, seed)
     }
 }
 

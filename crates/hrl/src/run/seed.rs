@@ -15,6 +15,9 @@ pub enum Stream {
     EvalEpisode = 4,
     /// Action sampling during evaluation (index: the episode).
     EvalSampling = 5,
+    /// The seed of the evaluations a run makes while it trains (index 0): their episodes are
+    /// apart from the training episodes and the same at every evaluation of the run.
+    TrainingEval = 6,
 }
 
 /// SplitMix64's finalizer: a bijective scramble of 64 bits.

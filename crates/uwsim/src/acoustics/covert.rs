@@ -24,6 +24,13 @@ pub fn kl_limit(epsilon: f64) -> f64 {
     2.0 * epsilon * epsilon
 }
 
+/// Eve's lowest achievable detection-error probability P_FA + P_MD for a divergence `kl` (nats),
+/// by Pinsker's inequality: 1 − √(D/2), floored at 0. D ≤ 2ε² makes it ≥ 1 − ε, the covert
+/// requirement (15a) read the other way.
+pub fn detection_error_lower_bound(kl: f64) -> f64 {
+    (1.0 - (kl.max(0.0) / 2.0).sqrt()).max(0.0)
+}
+
 /// Whether a team SNR `snr` at Eve is covert for `epsilon`: D(γ) ≤ 2ε².
 pub fn is_covert(snr: f64, epsilon: f64) -> bool {
     kl_divergence(snr) <= kl_limit(epsilon)
@@ -119,6 +126,17 @@ mod tests {
     use proptest::prelude::*;
 
     const SIGMA2: f64 = 0.015_397_5;
+
+    // At the covert limit D = 2ε² the bound is exactly 1 − ε; silence (D = 0) gives 1, and a
+    // divergence beyond 2 nats gives the floor 0.
+    #[test]
+    fn detection_error_bound_at_the_limit() {
+        for eps in [0.01, 0.05, 0.1] {
+            assert!((detection_error_lower_bound(kl_limit(eps)) - (1.0 - eps)).abs() < 1e-15);
+        }
+        assert_eq!(detection_error_lower_bound(0.0), 1.0);
+        assert_eq!(detection_error_lower_bound(3.0), 0.0);
+    }
 
     // Hand-worked: ln(1.1558486) = 0.1448348 and 0.1558486/1.1558486 = 0.1348348, so
     // D = ½·0.0100000 = 0.005 = 2·0.05².

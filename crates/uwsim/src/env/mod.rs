@@ -28,7 +28,7 @@ mod observe;
 pub(crate) mod outcome;
 pub mod reward;
 
-pub use outcome::{AuvAction, AuvSlotRecord, SliceInfo, SlotOutcome, StepResult};
+pub use outcome::{AuvAction, AuvSlotRecord, EveTally, SliceInfo, SlotOutcome, StepResult};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Phase {
@@ -57,6 +57,7 @@ pub struct Env {
     slice: usize,
     slot_covert_slices: usize,
     slot_kl_sum: f64,
+    slot_eve: EveTally,
     low_obs: Vec<f32>,
     high_obs: Vec<f32>,
     rewards: Vec<f64>,
@@ -102,6 +103,7 @@ impl Env {
             slice: 0,
             slot_covert_slices: 0,
             slot_kl_sum: 0.0,
+            slot_eve: EveTally::default(),
             low_obs: vec![0.0; n * LOW_OBS_DIM],
             high_obs: vec![0.0; high_obs_dim(n)],
             rewards: vec![0.0; n],
@@ -205,6 +207,7 @@ impl Env {
         self.slice = 0;
         self.slot_covert_slices = 0;
         self.slot_kl_sum = 0.0;
+        self.slot_eve = EveTally::default();
         self.outcome = None;
         self.rewards.iter_mut().for_each(|r| *r = 0.0);
         self.active.fill(false);
@@ -231,6 +234,7 @@ impl Env {
         self.slice = 0;
         self.slot_covert_slices = 0;
         self.slot_kl_sum = 0.0;
+        self.slot_eve = EveTally::default();
         self.rewards.fill(0.0);
         self.active.fill(false);
         self.write_low_observations();
@@ -289,6 +293,9 @@ impl Env {
         }
         self.slot_covert_slices += usize::from(covert);
         self.slot_kl_sum += kl;
+        if team_snr > 0.0 {
+            self.slot_eve.add(kl);
+        }
         let all_delivered = self
             .auvs
             .iter()
@@ -364,18 +371,11 @@ impl Env {
 
     fn finish_slot(&mut self) {
         let s = &self.scenario;
-        let mut agent_slices = 0usize;
-        let mut reward_total = 0.0;
         for (auv, &sel) in self.auvs.iter_mut().zip(&self.selected) {
-            if !sel {
-                continue;
-            }
-            if !auv.arrived() {
+            if sel && !auv.arrived() {
                 auv.record.move_s =
                     task::move_delay_s(None, s.episode.slice_s, s.episode.slices_per_slot);
             }
-            agent_slices += self.slice;
-            reward_total += auv.record.reward_sum;
         }
         let chosen = || self.auvs.iter().filter(|a| a.record.selected);
         let team = chosen().count();
@@ -384,6 +384,21 @@ impl Env {
             &self.area,
         );
         let task_time_s = task::task_time_s(chosen().map(|a| a.record.total_s()));
+        let bonus = reward::team_efficiency(coverage, task_time_s, &s.reward);
+        let mut agent_slices = 0usize;
+        let mut reward_total = 0.0;
+        for (n, auv) in self.auvs.iter_mut().enumerate() {
+            if !self.selected[n] {
+                continue;
+            }
+            if bonus != 0.0 && self.slice > 0 {
+                self.rewards[n] += bonus;
+                auv.record.reward_sum += bonus;
+            }
+            agent_slices += self.slice;
+            reward_total += auv.record.reward_sum;
+        }
+        let chosen = || self.auvs.iter().filter(|a| a.record.selected);
         let delivered = chosen().filter(|a| a.record.delivered).count();
         let mean_low_reward = reward_total / agent_slices.max(1) as f64;
         let outcome = SlotOutcome {
@@ -405,6 +420,7 @@ impl Env {
             mean_low_reward,
             high_reward: reward::high_level(coverage, task_time_s, mean_low_reward, &s.reward),
             kl_sum: self.slot_kl_sum,
+            eve: self.slot_eve,
             auvs: self.auvs.iter().map(|a| a.record).collect(),
         };
         self.outcome = Some(outcome);

@@ -58,6 +58,52 @@ impl AuvSlotRecord {
     }
 }
 
+/// Eve's divergence over the slices in which at least one AUV transmits (the silent slices, whose
+/// D is 0, are left out, so that the measure does not saturate where the share of covert slices
+/// does). Added up slice by slice within a slot, and merged over slots and episodes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct EveTally {
+    /// Slices in which at least one AUV transmitted.
+    pub transmit_slices: usize,
+    /// Sum of the team's D(P0‖P1) over those slices, nats.
+    pub kl_sum: f64,
+    /// The largest D of those slices, nats (0 when there were none).
+    pub kl_max: f64,
+}
+
+impl EveTally {
+    /// Counts one transmitting slice of divergence `kl`.
+    pub fn add(&mut self, kl: f64) {
+        self.transmit_slices += 1;
+        self.kl_sum += kl;
+        self.kl_max = self.kl_max.max(kl);
+    }
+
+    /// Adds the slices of `other`.
+    pub fn merge(&mut self, other: &EveTally) {
+        self.transmit_slices += other.transmit_slices;
+        self.kl_sum += other.kl_sum;
+        self.kl_max = self.kl_max.max(other.kl_max);
+    }
+
+    /// Mean D over the transmitting slices, nats; 0 when nobody transmitted (silence is
+    /// undetectable).
+    pub fn kl_mean(&self) -> f64 {
+        if self.transmit_slices == 0 {
+            0.0
+        } else {
+            self.kl_sum / self.transmit_slices as f64
+        }
+    }
+
+    /// The smallest detection-error lower bound 1 − √(D/2) over the transmitting slices
+    /// ([`detection_error_lower_bound`](crate::acoustics::covert::detection_error_lower_bound)
+    /// of the largest D); 1 when nobody transmitted.
+    pub fn detection_error_lb_min(&self) -> f64 {
+        crate::acoustics::covert::detection_error_lower_bound(self.kl_max)
+    }
+}
+
 /// The outcome of one finished slot (one task).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct SlotOutcome {
@@ -85,6 +131,8 @@ pub struct SlotOutcome {
     pub high_reward: f64,
     /// Sum over the slot's slices of the team's D, nats (for the mean D).
     pub kl_sum: f64,
+    /// Eve's divergence over the slot's transmitting slices.
+    pub eve: EveTally,
     /// Per-AUV records, indexed by AUV.
     pub auvs: Vec<AuvSlotRecord>,
 }

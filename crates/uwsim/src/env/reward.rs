@@ -59,6 +59,13 @@ pub fn individual(events: &SliceEvents, w: &RewardConfig) -> f64 {
         - w.energy_price_per_kj * events.spent_j / 1000.0
 }
 
+/// The AUVs' share of the slot's outcome, w_η ς·scale/T_task, paid to every selected AUV in the
+/// slot's last slice (an addition; 0 when nobody was selected).
+pub fn team_efficiency(coverage: f64, task_time_s: f64, w: &RewardConfig) -> f64 {
+    let efficiency = crate::task::efficiency_per_s(coverage, task_time_s) * w.task_time_scale_s;
+    w.team_efficiency_bonus * efficiency
+}
+
 /// High-level reward R_global = Δ1 ς + Δ2 T_task/scale + Δ3 avg(R) + Δη ς·scale/T_task, with
 /// avg(R) the mean low-level reward per agent-slice of the slot.
 ///

@@ -206,6 +206,7 @@ impl Scenario {
             ("reward.task_time_weight", r.task_time_weight),
             ("reward.low_reward_weight", r.low_reward_weight),
             ("reward.efficiency_weight", r.efficiency_weight),
+            ("reward.team_efficiency_bonus", r.team_efficiency_bonus),
         ] {
             c.finite(name, v);
         }

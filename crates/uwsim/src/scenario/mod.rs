@@ -361,6 +361,10 @@ pub struct Reward {
     /// (an addition, 10 by default: a term that ranks teams as η does; 0 with Δ1 = 10 and
     /// Δ2 = −4 gives the paper's linear R_global).
     pub efficiency_weight: f64,
+    /// w_η: the slot's efficiency η = ς/T_task, counted per `task_time_scale_s`, paid to every
+    /// selected AUV in the slot's last slice (an addition, 0 by default: it gives the AUVs the
+    /// slot's outcome that R_global gives the central AUV; `configs/paper-scratch.toml` uses it).
+    pub team_efficiency_bonus: f64,
 }
 
 impl Default for Reward {
@@ -379,6 +383,7 @@ impl Default for Reward {
             task_time_scale_s: 100.0,
             low_reward_weight: 1.0,
             efficiency_weight: 10.0,
+            team_efficiency_bonus: 0.0,
         }
     }
 }

@@ -213,3 +213,31 @@ fn an_unfinished_upload_covers_nothing() {
     assert_eq!(out.completion_ratio, 0.0);
     assert!((rec.total_s() - (rec.dispatch_s + 200.0)).abs() < 1e-9);
 }
+
+/// The team-efficiency bonus pays every selected AUV w_η·η·(100 s) in the slot's last slice and
+/// nothing before; the same slot without it differs by exactly that.
+#[test]
+fn the_team_efficiency_bonus_is_paid_in_the_last_slice() {
+    let play = |bonus: f64| {
+        let mut s = still_water();
+        s.reward.team_efficiency_bonus = bonus;
+        let mut env = Env::new(s).unwrap();
+        env.reset(5);
+        env.begin_slot(&[true, true, false, false, false]).unwrap();
+        let mut rewards = Vec::new();
+        while env.in_slot() {
+            env.step(&straight(&env, 3.0, 1.0)).unwrap();
+            rewards.push(env.rewards()[..2].to_vec());
+        }
+        (rewards, env.slot_outcome().unwrap().clone())
+    };
+    let (plain, outcome) = play(0.0);
+    let (paid, _) = play(4.0);
+    let eta_per_100_s = outcome.efficiency_per_s * 100.0;
+    assert!(eta_per_100_s > 0.0, "the slot delivered something");
+    let last = plain.len() - 1;
+    assert_eq!(plain[..last], paid[..last], "nothing before the last slice");
+    for a in 0..2 {
+        assert!((paid[last][a] - plain[last][a] - 4.0 * eta_per_100_s).abs() < 1e-12);
+    }
+}
