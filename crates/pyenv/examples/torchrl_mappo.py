@@ -39,9 +39,10 @@ from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.modules import MultiAgentMLP, ProbabilisticActor, TanhNormal
 from torchrl.objectives import ClipPPOLoss, ValueEstimators
 
+from hmappo_env import SLOT_FIELDS
 from hmappo_env.torchrl import HmappoTorchEnv
 
-EFFICIENCY = 2  # the efficiency_per_s column of "slot" (hmappo_env.SLOT_FIELDS)
+EFFICIENCY = SLOT_FIELDS.index("efficiency_per_s")  # its column of "slot"
 
 
 def make_env(args, num_envs: int, seed: int) -> HmappoTorchEnv:
