@@ -588,6 +588,11 @@ mod tests {
         }
     }
 
+    /// The column of the slot row named `name`.
+    fn col(name: &str) -> usize {
+        SLOT_FIELDS.iter().position(|f| *f == name).unwrap()
+    }
+
     #[test]
     fn a_slot_is_one_selection_step_then_slices() {
         let mut r = Rig::new(1, false);
@@ -605,8 +610,8 @@ mod tests {
             slices += 1;
             if out.slot_end[0] != SlotEnd::None as i8 {
                 assert_eq!(out.slot_end[0], SlotEnd::TimeLimit as i8);
-                assert_eq!(out.slot[5], 2.0, "two AUVs selected");
-                assert_eq!(out.rewards[0], out.slot[7]);
+                assert_eq!(out.slot[col("selected")], 2.0, "two AUVs selected");
+                assert_eq!(out.rewards[0], out.slot[col("high_reward")]);
                 assert!(out.active[0]);
                 break;
             }
@@ -665,8 +670,12 @@ mod tests {
             }
             let out = r.step(&team, &raw).unwrap();
             if out.slot_end[0] != SlotEnd::None as i8 {
-                assert_eq!(out.slot[4], 1.0, "covert in every slice");
-                eta.push(out.slot[2]);
+                assert_eq!(
+                    out.slot[col("covert_fraction")],
+                    1.0,
+                    "covert in every slice"
+                );
+                eta.push(out.slot[col("efficiency_per_s")]);
             }
         }
         let mut env = Env::new(Scenario::default()).unwrap();
