@@ -92,27 +92,36 @@ mod tests {
     }
 
     /// The defaults live in `configs/paper.toml` (the test above holds the Rust defaults to
-    /// it); every other config names only what it changes.
+    /// it); every other config, the scenario family in `configs/scenarios/` included, names only
+    /// what it changes and loads.
     #[test]
     fn every_other_config_extends_the_paper_config() {
         let dir = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs"));
         let mut others = 0;
-        for entry in std::fs::read_dir(dir).unwrap() {
-            let p = entry.unwrap().path();
-            if p.extension().is_none_or(|e| e != "toml") || p.ends_with("paper.toml") {
-                continue;
+        for (folder, parent) in [
+            (dir.to_path_buf(), "paper.toml"),
+            (dir.join("scenarios"), "../paper.toml"),
+        ] {
+            for entry in std::fs::read_dir(&folder).unwrap() {
+                let p = entry.unwrap().path();
+                if p.extension().is_none_or(|e| e != "toml") || p.ends_with("paper.toml") {
+                    continue;
+                }
+                let text = std::fs::read_to_string(&p).unwrap();
+                let table: toml::Table = text.parse().unwrap();
+                assert!(
+                    table.get("extends").and_then(|v| v.as_str()) == Some(parent),
+                    "{} does not extend {parent}",
+                    p.display()
+                );
+                Settings::load(Some(&p), &[]).unwrap();
+                others += 1;
             }
-            let text = std::fs::read_to_string(&p).unwrap();
-            let table: toml::Table = text.parse().unwrap();
-            assert!(
-                table.get("extends").and_then(|v| v.as_str()) == Some("paper.toml"),
-                "{} does not extend paper.toml",
-                p.display()
-            );
-            Settings::load(Some(&p), &[]).unwrap();
-            others += 1;
         }
-        assert!(others >= 1, "no config besides paper.toml");
+        assert!(
+            others >= 8,
+            "the smoke and scratch configs and six scenarios: {others}"
+        );
     }
 
     #[test]
