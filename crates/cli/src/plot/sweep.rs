@@ -8,6 +8,7 @@ use std::path::Path;
 use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use uwsim::acoustics::covert::kl_limit;
 
 use super::{FAMILY, axis_number, both_with, legend, method_colour, range};
 
@@ -136,7 +137,7 @@ where
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the divergence: {e:?}");
     let (lo, hi) = epsilon_axis(mean);
-    let bound = |e: f64| 2.0 * e * e;
+    let bound = kl_limit;
     let ys: Vec<f64> = mean
         .iter()
         .chain(max)

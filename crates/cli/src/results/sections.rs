@@ -7,6 +7,8 @@ use anyhow::{Result, anyhow};
 
 use super::documents::{EvalDoc, TradeoffDoc, read_sweep, sweep_over_seeds};
 use super::table::{Table, fixed_pm, percent, sci, sci_pm};
+use uwsim::acoustics::covert::kl_limit;
+
 use crate::eval_curve::{self, EvalPoint};
 use crate::plot::{CurvePanel, RunCurve};
 
@@ -501,7 +503,7 @@ pub fn sweep(results: &Path) -> Result<String> {
             fixed_pm(hc.mean, hc.ci95, 4),
             sci_pm(kl.mean, kl.ci95, 2),
             sci(kl_max.mean, 2),
-            sci(2.0 * e * e, 1),
+            sci(kl_limit(e), 1),
             format!("{:.2}", ht.mean),
             sci_pm(r.mean, r.ci95, 2),
             sci(heur.mean, 2),
@@ -521,18 +523,17 @@ fn sweep_summary(
     eps: &[f64],
     get: &dyn Fn(f64, &str, &str) -> Result<crate::report::Estimate>,
 ) -> Result<String> {
-    let eta = eps
-        .iter()
-        .map(|&e| get(e, "hmappo", "efficiency").map(|x| x.mean))
-        .collect::<Result<Vec<f64>>>()?;
-    let covert = eps
-        .iter()
-        .map(|&e| get(e, "hmappo", "covertness").map(|x| x.mean))
-        .collect::<Result<Vec<f64>>>()?;
-    let kl = eps
-        .iter()
-        .map(|&e| get(e, "hmappo", "eve_kl_mean").map(|x| x.mean))
-        .collect::<Result<Vec<f64>>>()?;
+    // H-MAPPO's mean of `metric` at each ε.
+    let over_eps = |metric: &str| {
+        eps.iter()
+            .map(|&e| get(e, "hmappo", metric).map(|x| x.mean))
+            .collect::<Result<Vec<f64>>>()
+    };
+    let (eta, covert, kl) = (
+        over_eps("efficiency")?,
+        over_eps("covertness")?,
+        over_eps("eve_kl_mean")?,
+    );
     let above = eps
         .iter()
         .zip(&eta)

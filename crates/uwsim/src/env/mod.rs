@@ -391,7 +391,8 @@ impl Env {
             if !self.selected[n] {
                 continue;
             }
-            if bonus != 0.0 && self.slice > 0 {
+            // At w_η = 0 nothing is added, not even +0.0 (which would turn a −0.0 sum into +0.0).
+            if bonus != 0.0 {
                 self.rewards[n] += bonus;
                 auv.record.reward_sum += bonus;
             }
