@@ -26,6 +26,8 @@ const MIXED_PREFIX: &str = "paper-mixed-seed";
 pub struct Block {
     /// The block's heading.
     pub title: &'static str,
+    /// Its name in the README's one table.
+    pub short: &'static str,
     /// The config file's stem, `configs/<stem>.toml`.
     pub stem: &'static str,
     /// What sets the block apart, a sentence.
@@ -36,6 +38,7 @@ pub struct Block {
 pub const BLOCKS: [Block; 2] = [
     Block {
         title: "As the paper formulates it",
+        short: "from scratch (the paper's)",
         stem: "paper-scratch",
         about: "Both levels learn from nothing, as in the paper: the AUVs their whole action, the \
                 central AUV its teams from random ones (`configs/paper-scratch.toml`: the paper \
@@ -44,6 +47,7 @@ pub const BLOCKS: [Block; 2] = [
     },
     Block {
         title: "With the heuristic as prior",
+        short: "with the prior (ours)",
         stem: "paper",
         about: "Both levels of H-MAPPO (and MADDPG) learn residuals on the heuristic: the AUVs on \
                 its action, the central AUV on its team (`configs/paper.toml`, our improvement on \
@@ -96,73 +100,85 @@ fn label(doc: &EvalDoc, method: &str) -> String {
     }
 }
 
-/// The headline table of one block: every method of its evaluation, the four metrics of the
-/// paper's radar, Eve's mean divergence and the team size.
+/// The columns of the headline tables: the four metrics of the paper's radar, Eve's mean
+/// divergence and the team size.
+const HEADLINE_COLUMNS: [&str; 7] = [
+    "method",
+    "cooperation efficiency η (1/s)",
+    "completion ratio",
+    "covert share of slices",
+    "Eve's mean D (nats)",
+    "task efficiency (ς per kJ)",
+    "team size",
+];
+
+/// One method's row of a headline table, named `name`: a learner over its runs, a baseline over
+/// the episodes.
+fn headline_row(doc: &EvalDoc, method: &str, name: String) -> Result<Vec<String>> {
+    let learner = method == "hmappo" || method == "maddpg";
+    let get = |metric: &str| {
+        if learner {
+            doc.over_runs(method, metric)
+        } else {
+            doc.get(method, metric)
+        }
+    };
+    let (eta, done, covert, kl, task, team) = (
+        get("efficiency")?,
+        get("completion_ratio")?,
+        get("covertness")?,
+        get("eve_kl_mean")?,
+        get("task_efficiency")?,
+        get("selected_mean")?,
+    );
+    Ok(vec![
+        name,
+        sci_pm(eta.mean, eta.ci95, 2),
+        fixed_pm(done.mean, done.ci95, 3),
+        fixed_pm(covert.mean, covert.ci95, 4),
+        sci_pm(kl.mean, kl.ci95, 2),
+        sci_pm(task.mean, task.ci95, 2),
+        format!("{:.2}", team.mean),
+    ])
+}
+
+/// The headline table of one block: every method of its evaluation.
 fn headline_table(doc: &EvalDoc) -> Result<String> {
-    let mut t = Table::new(&[
-        "method",
-        "cooperation efficiency η (1/s)",
-        "completion ratio",
-        "covert share of slices",
-        "Eve's mean D (nats)",
-        "task efficiency (ς per kJ)",
-        "team size",
-    ]);
+    let mut t = Table::new(&HEADLINE_COLUMNS);
     for method in ["hmappo", "maddpg", "random", "heuristic", "oracle"] {
-        let learner = method == "hmappo" || method == "maddpg";
-        let get = |metric: &str| {
-            if learner {
-                doc.over_runs(method, metric)
-            } else {
-                doc.get(method, metric)
-            }
-        };
-        let (eta, done, covert, kl, task, team) = (
-            get("efficiency")?,
-            get("completion_ratio")?,
-            get("covertness")?,
-            get("eve_kl_mean")?,
-            get("task_efficiency")?,
-            get("selected_mean")?,
-        );
-        t.row(vec![
-            label(doc, method),
-            sci_pm(eta.mean, eta.ci95, 2),
-            fixed_pm(done.mean, done.ci95, 3),
-            fixed_pm(covert.mean, covert.ci95, 4),
-            sci_pm(kl.mean, kl.ci95, 2),
-            sci_pm(task.mean, task.ci95, 2),
-            format!("{:.2}", team.mean),
-        ]);
+        t.row(headline_row(doc, method, label(doc, method))?);
     }
     Ok(t.markdown())
 }
 
-/// The README's headline: both blocks' tables and where they come from.
+/// The README's headline: one table of both blocks' learners and random delegation (each block's
+/// flying its own H-MAPPO's AUV policy), then the heuristic and the oracle, which do not learn
+/// and play the same episodes in both.
 pub fn headline(results: &Path) -> Result<String> {
-    let mut s = String::new();
+    let mut t = Table::new(&HEADLINE_COLUMNS);
     let mut last = None;
     for b in &BLOCKS {
         let doc = EvalDoc::read(&results.join(b.eval_file()))?;
-        s += &format!(
-            "**{}** (`configs/{}.toml`):\n\n{}\n",
-            b.title,
-            b.stem,
-            headline_table(&doc)?
-        );
+        for method in ["hmappo", "maddpg", "random"] {
+            let name = format!("{}, {}", label(&doc, method), b.short);
+            t.row(headline_row(&doc, method, name)?);
+        }
         last = Some(doc);
     }
     let doc = last.ok_or_else(|| anyhow!("no result blocks"))?;
-    s += &format!(
-        "(ε = {}, 2000 episodes per run, every method of a block evaluated on the same {} \
-         episodes; intervals over seeds for the learners, over episodes for the baselines; Eve's \
-         D is the divergence her detector faces in the slices where some AUV transmits, against \
-         the bound 2ε² = {}; `docs/RESULTS.md` has the commands and the rest.)\n",
+    for method in ["heuristic", "oracle"] {
+        t.row(headline_row(&doc, method, method.to_string())?);
+    }
+    Ok(format!(
+        "{}\n(ε = {}, 2000 episodes per run, every method on the same {} episodes; intervals over \
+         seeds for the learners, over episodes for the baselines; Eve's D is the divergence her \
+         detector faces where some AUV transmits, against the bound 2ε² = {}; `docs/RESULTS.md` \
+         has the commands and the rest.)\n",
+        t.markdown(),
         doc.epsilon,
         doc.episodes,
-        sci(2.0 * doc.epsilon * doc.epsilon, 1)
-    );
-    Ok(s)
+        sci(kl_limit(doc.epsilon), 1)
+    ))
 }
 
 /// One configuration's block: its table, each seed's η, and where H-MAPPO stands against the
