@@ -86,16 +86,18 @@ pub struct BenchArgs {
 /// `hmappo sweep`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
-    /// Config file (TOML) of every point, e.g. configs/paper.toml.
-    #[arg(long, value_name = "FILE", required_unless_present = "collect")]
-    pub config: Option<PathBuf>,
-    /// Covertness parameters ε, comma-separated, each in (0, 1).
+    /// Config files (TOML), one scenario each, e.g. configs/paper.toml or
+    /// configs/scenarios/*.toml; every point of the sweep is trained on each. A scenario is
+    /// named by its file name, so no two may share one.
+    #[arg(long, value_name = "FILE", num_args = 1.., required_unless_present = "collect")]
+    pub config: Vec<PathBuf>,
+    /// Covertness parameters ε, comma-separated, each in (0, 1) [default: each config's own
+    /// scenario.covert.epsilon].
     #[arg(
         long,
         value_name = "LIST",
         value_delimiter = ',',
-        allow_negative_numbers = true,
-        required_unless_present = "collect"
+        allow_negative_numbers = true
     )]
     pub epsilon: Vec<f64>,
     /// Seeds, comma-separated [default: the config's train.seed].
@@ -119,13 +121,14 @@ pub struct SweepArgs {
     #[arg(long, value_name = "N", default_value_t = 12345)]
     pub eval_seed: u64,
     /// Baselines evaluated at the first learner's points, comma-separated: random, heuristic,
-    /// oracle (the best team of each slot, found by flying all 2^N − 1 with the heuristic), and
+    /// oracle (the best team of each slot, found by flying all 2^N − 1 with the heuristic),
+    /// oracle-greedy (the same found by a greedy add/drop search, for large fleets), and
     /// heuristic-teams / heuristic-flight (one level of the point's learner, the other the
     /// heuristic's).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle", "heuristic-teams", "heuristic-flight"])]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle", "oracle-greedy", "heuristic-teams", "heuristic-flight"])]
     pub baselines: Vec<String>,
     /// Output folder: one run folder per point, sweep.csv, figures/ [default:
-    /// runs/sweep-<config name>].
+    /// runs/sweep-<config name>, or runs/sweep-scenarios for several configs].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     /// Run only the points i with i mod N = I (0-based), e.g. 0/4 … 3/4 for a job array;
@@ -189,10 +192,11 @@ pub struct EvalArgs {
     pub checkpoint: Vec<PathBuf>,
     /// Baselines to run too, comma-separated: random (random teams, the first checkpoint's
     /// AUV policy), heuristic, oracle (the best team of each slot, found by flying all
-    /// 2^N − 1 teams with the heuristic; N ≤ 12), heuristic-teams (the heuristic's teams, the
+    /// 2^N − 1 teams with the heuristic; N ≤ 12), oracle-greedy (the same found by a greedy
+    /// add/drop search from the best teams of one and two, for large fleets), heuristic-teams (the heuristic's teams, the
     /// first checkpoint's AUV policy) and heuristic-flight (the first checkpoint's teams,
     /// flown by the heuristic).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle", "heuristic-teams", "heuristic-flight"])]
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle", "oracle-greedy", "heuristic-teams", "heuristic-flight"])]
     pub baselines: Vec<String>,
     /// Evaluation episodes per method.
     #[arg(long, value_name = "N", default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]

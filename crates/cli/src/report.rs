@@ -68,11 +68,16 @@ pub fn check_epsilons(list: &[f64]) -> Result<()> {
 
 /// `runs/<prefix>-<config file name>`, the default output folder of `sweep` and `tradeoff`.
 pub fn default_out_for(config: &Path, prefix: &str) -> PathBuf {
-    let stem = config
+    PathBuf::from("runs").join(format!("{prefix}-{}", config_name(config)))
+}
+
+/// The name of a config: its file name without the extension (`paper` for configs/paper.toml).
+pub fn config_name(config: &Path) -> String {
+    config
         .file_stem()
         .and_then(|s| s.to_str())
-        .unwrap_or("config");
-    PathBuf::from("runs").join(format!("{prefix}-{stem}"))
+        .unwrap_or("config")
+        .to_string()
 }
 
 /// Writes `doc` as pretty JSON to `path`.

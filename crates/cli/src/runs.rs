@@ -110,6 +110,7 @@ pub fn evaluate_all(
                 Oracle::new(scenario.fleet.num_auvs)
                     .map_err(|e| InputError(format!("--baselines oracle: {e}")))?,
             ),
+            "oracle-greedy" => Box::new(Oracle::greedy()),
             _ => Box::new(Heuristic),
         };
         let stats = evaluate(scenario, method.as_mut(), episodes, seed, None)?;

@@ -22,7 +22,7 @@ import hmappo_env
 _COL = {name: i for i, name in enumerate(hmappo_env.OBS_FEATURES["auv"])}
 DIST_TO_SUBTARGET = _COL["dist_to_subtarget"]  # / 100 m
 CURRENT = [_COL["current_x"], _COL["current_y"], _COL["current_z"]]  # / 1 m/s
-TO_SUBTARGET = [_COL["to_subtarget_x"], _COL["to_subtarget_y"], _COL["to_subtarget_z"]]  # / 100 m
+DIR_TO_SUBTARGET = [_COL["dir_to_subtarget_x"], _COL["dir_to_subtarget_y"], _COL["dir_to_subtarget_z"]]  # unit vector
 MOVING, UPLOADING = _COL["phase_moving"], _COL["phase_uploading"]
 SLICE_S, V_MAX_MPS, CRUISE_MPS = 2.0, 5.0, 1.5  # the paper config's slice and top speed
 
@@ -30,11 +30,12 @@ SLICE_S, V_MAX_MPS, CRUISE_MPS = 2.0, 5.0, 1.5  # the paper config's slice and t
 def auv_action(obs: np.ndarray, upload_power: float) -> np.ndarray:
     """Cruise at the sub-target (slowing for the last slice); raw power -1 (P_min) until
     uploading, then `upload_power`."""
-    to_sub_m = 100.0 * obs[TO_SUBTARGET].astype(np.float64)
+    direction = obs[DIR_TO_SUBTARGET].astype(np.float64)
     dist_m = 100.0 * float(obs[DIST_TO_SUBTARGET])
     ground = np.zeros(3)
-    if obs[MOVING] > 0.5 and dist_m > 1e-6:
-        ground = to_sub_m / dist_m * min(CRUISE_MPS, dist_m / SLICE_S)
+    norm = np.linalg.norm(direction)
+    if obs[MOVING] > 0.5 and norm > 1e-6:
+        ground = direction / norm * min(CRUISE_MPS, dist_m / SLICE_S)
     thrust = np.clip((ground - obs[CURRENT]) / V_MAX_MPS, -1.0, 1.0)
     power = upload_power if obs[UPLOADING] > 0.5 else -1.0
     return np.array([power, *thrust], dtype=np.float32)

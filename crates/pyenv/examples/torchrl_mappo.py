@@ -28,6 +28,7 @@ from __future__ import annotations
 import argparse
 import copy
 import json
+import sys
 import time
 
 import torch
@@ -207,7 +208,7 @@ def train(args) -> dict:
         if args.verbose:
             val = f"  validation eta {row['validation_eta']:.4e}" if "validation_eta" in row else ""
             print(f"iteration {it:4d}  {elapsed:6.0f} s  mean scaled AUV reward per slice "
-                  f"{row['mean_scaled_auv_reward']:+.3f}{val}", flush=True)
+                  f"{row['mean_scaled_auv_reward']:+.3f}{val}", file=sys.stderr, flush=True)
         if last:
             break
     collector.shutdown()
@@ -249,7 +250,8 @@ def main() -> None:
     parser.add_argument("--val-seed", type=int, default=2_000_000, help="validation seeds (apart from evaluation's)")
     parser.add_argument("--threads", type=int, default=1, help="torch threads (the budget is for one core)")
     parser.add_argument("--json", action="store_true", help="print one JSON document at the end")
-    parser.add_argument("--quiet", dest="verbose", action="store_false")
+    parser.add_argument("--quiet", dest="verbose", action="store_false",
+                        help="no progress lines (they go to standard error)")
     args = parser.parse_args()
     args.overrides = dict(args.overrides)
     torch.set_num_threads(args.threads)

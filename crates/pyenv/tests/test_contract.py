@@ -134,8 +134,9 @@ def test_feature_names_describe_the_columns():
     vec = hmappo_env.VecEnv(num_envs=1, seed=2, central="heuristic")
     _, auv, active = vec.reset()
     row = auv[0, np.flatnonzero(active[0, 1:])[0]]
-    to_sub = row[[col["to_subtarget_x"], col["to_subtarget_y"], col["to_subtarget_z"]]]
-    assert np.linalg.norm(to_sub) == pytest.approx(row[col["dist_to_subtarget"]], rel=1e-5)
+    direction = row[[col["dir_to_subtarget_x"], col["dir_to_subtarget_y"], col["dir_to_subtarget_z"]]]
+    dist_m = 100.0 * row[col["dist_to_subtarget"]]
+    assert dist_m > 1.0 and np.linalg.norm(direction) == pytest.approx(1.0, rel=1e-5)
     assert row[col["phase_moving"]] == 1.0
     central = hmappo_env.central_features(vec.num_auvs)
     assert len(central) == vec.central_obs_dim and central[-1] == "slot_clock"

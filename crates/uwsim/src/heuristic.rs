@@ -1,12 +1,13 @@
-//! The heuristic, a hand-written rule for both decisions of the task: the team (every AUV whose
-//! battery covers the trip to the target area at a cruising speed against the current), the
-//! flight (straight at the sub-target at that speed over the ground) and the powers (the
+//! The heuristic, a hand-written rule for both decisions of the task: the team (the nearest
+//! AUVs whose batteries cover the trip to the target area, as many as its estimate of the slot's
+//! η asks for, the uploads sharing one covert budget), the flight (straight at the sub-target at that speed over the ground) and the powers (the
 //! uploaders share the covert budget at Eve). It is a baseline of the learners and the prior
 //! they learn residuals on, and the Python binding exposes it; `docs/ALGORITHMS.md`
 //! ("Baselines") describes it.
 
 use nalgebra::Vector3;
 
+use crate::acoustics::link::{shannon_rate_bps, snr};
 use crate::{AuvAction, Env, TaskPhase};
 
 /// Cruising speed of the heuristic over the ground, m/s (in still water: drag 138 W, 100 m for
@@ -88,11 +89,70 @@ pub fn team_of_size(env: &Env, k: usize) -> Vec<bool> {
     bits
 }
 
-/// The heuristic team: every AUV whose battery covers the trip to the target area at the
-/// cruising speed against the current, and the hold there (at least the nearest one), one
-/// sub-target each.
+/// The heuristic team: of the teams [`team_of_size`] makes (the k nearest AUVs that can afford
+/// the trip, for k = 1 up to all that can), the one of the highest [`estimated_efficiency`],
+/// ties to the larger team. A larger team covers more of the area but shares the covert budget
+/// at Eve among more concurrent uploads, each slower; where covertness binds the estimate stops
+/// adding AUVs before everyone who can afford the trip is sent.
 pub fn heuristic_selection(env: &Env) -> Vec<bool> {
-    team_of_size(env, env.num_auvs())
+    let mut best = (f64::NEG_INFINITY, team_of_size(env, 1));
+    for k in 1..=env.num_auvs() {
+        let team = team_of_size(env, k);
+        if team.iter().filter(|&&g| g).count() < k {
+            break;
+        }
+        let eta = estimated_efficiency(env, &team);
+        if eta >= best.0 {
+            best = (eta, team);
+        }
+    }
+    best.1
+}
+
+/// The heuristic's estimate of the η (Eq. 10 with Eq. 9's coverage) of the slot about to begin,
+/// if `team` flies it as [`heuristic_actions`] does and all of its uploads overlap: the slot's
+/// sub-targets are placed for the team (on a copy of the environment); each member travels
+/// straight to its sub-target at the cruising speed, scans it, then uploads its D′ = φπr² bits
+/// at the Shannon rate to the central AUV that a power putting its SNR at Eve at 1/k of
+/// [`COVERT_MARGIN`]·γ* gives (clamped to [P_min, P_max]); T_task is the slowest member's time.
+/// A team that cannot finish within the slot scores 0. The estimate ignores the current and the
+/// dispatch, and assumes the worst overlap (uploads that start at different times share less).
+pub fn estimated_efficiency(env: &Env, team: &[bool]) -> f64 {
+    let mut slot = env.clone();
+    if slot.begin_slot(team).is_err() {
+        return 0.0;
+    }
+    let s = env.scenario();
+    let members: Vec<usize> = (0..team.len()).filter(|&n| team[n]).collect();
+    let snr_share_at_eve = COVERT_MARGIN * slot.max_covert_snr() / members.len() as f64;
+    let scan_s = std::f64::consts::TAU / s.task.scan_rate_rad_per_s;
+    let task_s = members
+        .iter()
+        .map(|&n| {
+            let travel_s = (slot.subtarget_m(n) - env.position_m(n)).norm() / CRUISE_SPEED_MPS;
+            travel_s + scan_s + upload_time_s(&slot, n, snr_share_at_eve)
+        })
+        .fold(0.0, f64::max);
+    if task_s > s.episode.slice_s * s.episode.slices_per_slot as f64 {
+        return 0.0;
+    }
+    let radii = members.iter().map(|&n| slot.radius_m(n));
+    crate::task::coverage(radii, slot.target_area()) / task_s
+}
+
+/// Seconds AUV `n` of `slot` (begun) needs to upload its sub-target's D′ = φπr² bits from the
+/// sub-target, at the power that puts its SNR at Eve at `snr_at_eve` (within [P_min, P_max]).
+fn upload_time_s(slot: &Env, n: usize, snr_at_eve: f64) -> f64 {
+    let s = slot.scenario();
+    let at = slot.subtarget_m(n);
+    let sigma2 = slot.noise_power_w();
+    let loss_to = |p: [f64; 3]| slot.path_loss_between(&at, &Vector3::from(p));
+    let power_w = (snr_at_eve * loss_to(s.geometry.eavesdropper_m) * sigma2)
+        .clamp(s.fleet.p_min_w, s.fleet.p_max_w);
+    let snr_at_central = snr(power_w, loss_to(s.geometry.central_m), sigma2);
+    let r = slot.radius_m(n);
+    let bits = s.task.data_density_bit_per_m2 * std::f64::consts::PI * r * r;
+    bits / shannon_rate_bps(s.acoustics.bandwidth_hz, snr_at_central)
 }
 
 /// The heuristic control of every AUV for one slice. Flight: head straight for the sub-target
@@ -242,6 +302,50 @@ mod tests {
         );
     }
 
+    /// η of the slot `env` is about to begin, flown by `team` with the heuristic's actions.
+    fn slot_efficiency(env: &Env, team: &[bool]) -> f64 {
+        let mut slot = env.clone();
+        slot.begin_slot(team).unwrap();
+        let mut acts = vec![AuvAction::default(); slot.num_auvs()];
+        while slot.in_slot() {
+            heuristic_actions(&slot, &mut acts);
+            slot.step(&acts).unwrap();
+        }
+        slot.slot_outcome().unwrap().efficiency_per_s
+    }
+
+    /// Where covertness binds (ε = 0.01), sending everyone who can afford the trip makes every
+    /// upload slow: the estimate sends fewer, and those slots deliver more η; at ε = 0.1, where
+    /// it does not bind, the estimate sends nearly everyone.
+    #[test]
+    fn the_estimate_sizes_the_team_to_the_covert_budget() {
+        let count = |team: &[bool]| team.iter().filter(|&&g| g).count();
+        for (epsilon, tight) in [(0.01, true), (0.1, false)] {
+            let mut s = Scenario::default();
+            s.covert.epsilon = epsilon;
+            let mut env = Env::new(s).unwrap();
+            let (mut fewer, mut eta_rule, mut eta_all) = (0, 0.0, 0.0);
+            for seed in 0..6 {
+                env.reset(seed);
+                let all = team_of_size(&env, env.num_auvs());
+                let team = heuristic_selection(&env);
+                assert!(count(&team) <= count(&all), "ε {epsilon}, seed {seed}");
+                fewer += usize::from(count(&team) < count(&all));
+                eta_rule += slot_efficiency(&env, &team);
+                eta_all += slot_efficiency(&env, &all);
+            }
+            if tight {
+                assert!(fewer >= 4, "ε {epsilon}: fewer on {fewer} slots of 6");
+                assert!(
+                    eta_rule > eta_all,
+                    "ε {epsilon}: {eta_rule} against {eta_all}"
+                );
+            } else {
+                assert!(fewer <= 3, "ε {epsilon}: fewer on {fewer} slots of 6");
+            }
+        }
+    }
+
     #[test]
     fn team_of_size_takes_the_nearest_affordable_auvs() {
         let mut env = Env::new(Scenario::default()).unwrap();
@@ -259,6 +363,5 @@ mod tests {
             let farthest = picked.iter().map(|&n| dist(n)).fold(0.0, f64::max);
             assert!((0..5).filter(|n| !team[*n]).all(|n| dist(n) >= farthest));
         }
-        assert_eq!(team_of_size(&env, 5), heuristic_selection(&env));
     }
 }

@@ -1,10 +1,12 @@
-//! `hmappo sweep`: trains and evaluates every (ε, seed, learner) point in its own run folder,
-//! writes each point's evaluation to `point.json`, and merges the finished points into
-//! `sweep.csv` and `figures/sweep.{png,svg}`. A rerun skips finished points and resumes an
-//! interrupted one; `--shard I/N` runs a subset and `--collect DIR` merges afterwards.
+//! `hmappo sweep`: trains and evaluates every (scenario, ε, seed, learner) point in its own run
+//! folder, writes each point's evaluation to `point.json`, and merges the finished points into
+//! `sweep.csv` and a figure: `figures/sweep.{png,svg}` against ε for one scenario, or, for
+//! several, `figures/scenarios.{png,svg}` and the table `scenarios.md` comparing the methods per
+//! scenario. A rerun skips finished points and resumes an interrupted one; `--shard I/N` runs a
+//! subset and `--collect DIR` merges afterwards.
 
 use std::collections::BTreeMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use hrl::config::Algo;
@@ -13,7 +15,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::args::SweepArgs;
 use crate::plot::{self, SweepSeries};
-use crate::report::{Estimate, METRICS, MethodMetrics, check_epsilons, default_out_for};
+use crate::report::{
+    Estimate, METRICS, MethodMetrics, check_epsilons, config_name, default_out_for,
+};
+use crate::results::scenarios;
 use crate::run_lock::RunLock;
 use crate::runs::{Run, evaluate_all, load_run};
 use crate::settings::{InputError, Settings, create_out};
@@ -23,6 +28,10 @@ use crate::training::{Outcome, train_in};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PointDoc {
+    /// The scenario: the name of the point's config file (empty in points written before
+    /// sweeps took several configs).
+    #[serde(default)]
+    pub scenario: String,
     /// ε of the point.
     pub epsilon: f64,
     /// Training seed.
@@ -39,9 +48,18 @@ pub struct PointDoc {
     pub methods: BTreeMap<String, BTreeMap<String, Estimate>>,
 }
 
+/// One scenario of the sweep: its config's name and settings.
+#[derive(Debug, Clone)]
+struct ScenarioConfig {
+    name: String,
+    settings: Settings,
+}
+
 /// What identifies a point.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Point {
+    /// Index into the sweep's scenarios.
+    scenario: usize,
     epsilon: f64,
     seed: u64,
     algo: Algo,
@@ -50,8 +68,14 @@ struct Point {
 }
 
 impl Point {
-    fn folder(&self) -> String {
-        format!("eps{}-seed{}-{}", self.epsilon, self.seed, self.algo.name())
+    /// The point's run folder, under the sweep's, for the scenario named `scenario`.
+    fn folder(&self, scenario: &str) -> String {
+        format!(
+            "{scenario}-eps{}-seed{}-{}",
+            self.epsilon,
+            self.seed,
+            self.algo.name()
+        )
     }
 }
 
@@ -60,16 +84,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     if let Some(dir) = &args.collect {
         return collect(dir);
     }
-    let config = args
-        .config
-        .as_deref()
-        .ok_or_else(|| InputError("--config: required".into()))?;
-    let base = Settings::load(Some(config), &args.overrides.set)?;
-    let points = points(args, &base)?;
+    let scenarios = scenario_configs(args)?;
+    let points = points(args, &scenarios)?;
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| default_out_for(config, "sweep"));
+        .unwrap_or_else(|| default_out(&args.config));
     if out.exists() && !out.is_dir() {
         return Err(InputError(format!(
             "--out {}: exists and is not a folder",
@@ -86,16 +106,18 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .filter(|(i, _)| i % count == index)
         .collect();
     for (k, (i, p)) in mine.iter().enumerate() {
+        let scenario = &scenarios[p.scenario];
         eprintln!(
-            "point {}/{} (#{i} of {}): epsilon {}, seed {}, {}",
+            "point {}/{} (#{i} of {}): {}, epsilon {}, seed {}, {}",
             k + 1,
             mine.len(),
             points.len(),
+            scenario.name,
             p.epsilon,
             p.seed,
             p.algo.name()
         );
-        if run_point(&out, &base, args, p)? == Outcome::Interrupted {
+        if run_point(&out, scenario, args, p)? == Outcome::Interrupted {
             eprintln!("sweep interrupted; rerun the same command to continue");
             return Ok(());
         }
@@ -111,24 +133,66 @@ pub fn run(args: &SweepArgs) -> Result<()> {
     Ok(())
 }
 
-/// Every point of the sweep, ε outermost, then the seed, then the learner.
-fn points(args: &SweepArgs, base: &Settings) -> Result<Vec<Point>> {
+/// The default output folder: `runs/sweep-<config name>` for one config, `runs/sweep-scenarios`
+/// for several.
+fn default_out(configs: &[PathBuf]) -> PathBuf {
+    match configs {
+        [one] => default_out_for(one, "sweep"),
+        _ => PathBuf::from("runs").join("sweep-scenarios"),
+    }
+}
+
+/// Every `--config`, loaded with the overrides; two configs may not share a name.
+fn scenario_configs(args: &SweepArgs) -> Result<Vec<ScenarioConfig>> {
+    if args.config.is_empty() {
+        return Err(InputError("--config: required".into()).into());
+    }
+    let mut out: Vec<ScenarioConfig> = Vec::new();
+    for path in &args.config {
+        let name = config_name(path);
+        if out.iter().any(|s| s.name == name) {
+            return Err(InputError(format!(
+                "--config {}: another config is also named {name}; a sweep names its scenarios by their file names",
+                path.display()
+            ))
+            .into());
+        }
+        let settings = Settings::load(Some(path), &args.overrides.set)?;
+        out.push(ScenarioConfig { name, settings });
+    }
+    Ok(out)
+}
+
+/// Every point of the sweep: the scenario outermost, then ε (`--epsilon`, or the scenario's
+/// own), the seed (`--seeds`, or the scenario's own), the learner.
+fn points(args: &SweepArgs, scenarios: &[ScenarioConfig]) -> Result<Vec<Point>> {
     check_epsilons(&args.epsilon)?;
-    let seeds = if args.seeds.is_empty() {
-        vec![base.train.seed]
-    } else {
-        args.seeds.clone()
-    };
     let mut out = Vec::new();
-    for &epsilon in &args.epsilon {
-        for &seed in &seeds {
-            for (j, &algo) in args.algos.iter().enumerate() {
-                out.push(Point {
-                    epsilon,
-                    seed,
-                    algo,
-                    baselines: j == 0,
-                });
+    for (index, s) in scenarios.iter().enumerate() {
+        let own = |list: &[f64], own: f64| {
+            if list.is_empty() {
+                vec![own]
+            } else {
+                list.to_vec()
+            }
+        };
+        let epsilons = own(&args.epsilon, s.settings.scenario.covert.epsilon);
+        let seeds = if args.seeds.is_empty() {
+            vec![s.settings.train.seed]
+        } else {
+            args.seeds.clone()
+        };
+        for &epsilon in &epsilons {
+            for &seed in &seeds {
+                for (j, &algo) in args.algos.iter().enumerate() {
+                    out.push(Point {
+                        scenario: index,
+                        epsilon,
+                        seed,
+                        algo,
+                        baselines: j == 0,
+                    });
+                }
             }
         }
     }
@@ -149,9 +213,14 @@ fn point_settings(base: &Settings, args: &SweepArgs, p: &Point) -> Result<Settin
 }
 
 /// Trains (or resumes) and evaluates one point unless its `point.json` says it is done.
-fn run_point(out: &Path, base: &Settings, args: &SweepArgs, p: &Point) -> Result<Outcome> {
-    let settings = point_settings(base, args, p)?;
-    let dir = out.join(p.folder());
+fn run_point(
+    out: &Path,
+    scenario: &ScenarioConfig,
+    args: &SweepArgs,
+    p: &Point,
+) -> Result<Outcome> {
+    let settings = point_settings(&scenario.settings, args, p)?;
+    let dir = out.join(p.folder(&scenario.name));
     let _lock = RunLock::acquire(&dir)?;
     let doc_path = dir.join("point.json");
     if let Some(doc) = read_point(&doc_path)? {
@@ -192,6 +261,7 @@ fn run_point(out: &Path, base: &Settings, args: &SweepArgs, p: &Point) -> Result
         None,
     )?;
     let doc = PointDoc {
+        scenario: scenario.name.clone(),
         epsilon: p.epsilon,
         seed: p.seed,
         algo: p.algo,
@@ -226,7 +296,7 @@ fn read_point(path: &Path) -> Result<Option<PointDoc>> {
     Ok(Some(doc))
 }
 
-/// Reads every `*/point.json` under `dir` (sorted by ε, seed, learner).
+/// Reads every `*/point.json` under `dir` (sorted by scenario, ε, seed, learner).
 fn finished_points(dir: &Path) -> Result<Vec<PointDoc>> {
     let entries = std::fs::read_dir(dir)
         .map_err(|e| InputError(format!("--collect {}: {e}", dir.display())))?;
@@ -237,28 +307,60 @@ fn finished_points(dir: &Path) -> Result<Vec<PointDoc>> {
         }
     }
     docs.sort_by(|a, b| {
-        (a.epsilon, a.seed, a.algo.name())
-            .partial_cmp(&(b.epsilon, b.seed, b.algo.name()))
+        (&a.scenario, a.epsilon, a.seed, a.algo.name())
+            .partial_cmp(&(&b.scenario, b.epsilon, b.seed, b.algo.name()))
             .unwrap_or(std::cmp::Ordering::Equal)
     });
     Ok(docs)
 }
 
-/// Writes `dir/sweep.csv` and `dir/figures/sweep.{png,svg}` from the finished points.
+/// Writes `dir/sweep.csv` from the finished points, then the figure: against ε for one
+/// scenario, across the scenarios (with `dir/scenarios.md`) for several.
 fn collect(dir: &Path) -> Result<()> {
     let docs = finished_points(dir)?;
     if docs.is_empty() {
         return Err(InputError(format!("{}: no finished sweep points", dir.display())).into());
     }
-    // After epsilon, seed, algo and method: each metric's mean and 95 % half-width.
-    let mut csv = String::from("epsilon,seed,algo,method");
+    let path = dir.join("sweep.csv");
+    std::fs::write(&path, sweep_csv(&docs))
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    let figures = dir.join("figures");
+    if docs.iter().all(|d| d.scenario == docs[0].scenario) {
+        draw_over_epsilon(&figures, &docs)?;
+    } else {
+        let compared = scenarios::read(&path)?;
+        let table = dir.join("scenarios.md");
+        std::fs::write(&table, scenarios::markdown(&compared))
+            .with_context(|| format!("cannot write {}", table.display()))?;
+        plot::scenarios(&figures.join("scenarios"), &compared)?;
+        print!("{}", scenarios::markdown(&compared));
+    }
+    eprintln!(
+        "{} points: wrote {} and {}",
+        docs.len(),
+        path.display(),
+        figures.display()
+    );
+    Ok(())
+}
+
+/// `sweep.csv`: after the scenario, ε, seed, learner and method, each metric's mean and 95 %
+/// half-width.
+fn sweep_csv(docs: &[PointDoc]) -> String {
+    let mut csv = String::from("scenario,epsilon,seed,algo,method");
     for (m, _) in METRICS {
         csv += &format!(",{m},{m}_ci95");
     }
     csv += "\n";
-    for d in &docs {
+    for d in docs {
         for (method, metrics) in &d.methods {
-            csv += &format!("{},{},{},{method}", d.epsilon, d.seed, d.algo.name());
+            csv += &format!(
+                "{},{},{},{},{method}",
+                d.scenario,
+                d.epsilon,
+                d.seed,
+                d.algo.name()
+            );
             for (m, _) in METRICS {
                 let e = metrics.get(m).copied().unwrap_or(Estimate {
                     mean: f64::NAN,
@@ -269,9 +371,12 @@ fn collect(dir: &Path) -> Result<()> {
             csv += "\n";
         }
     }
-    let path = dir.join("sweep.csv");
-    std::fs::write(&path, csv).with_context(|| format!("cannot write {}", path.display()))?;
-    let series = |metric: &str| over_seeds(&docs, metric);
+    csv
+}
+
+/// `figures/sweep.{png,svg}`: η, Eve's divergence and the covert share against ε.
+fn draw_over_epsilon(figures: &Path, docs: &[PointDoc]) -> Result<()> {
+    let series = |metric: &str| over_seeds(docs, metric);
     let (efficiency, kl_mean) = (series("efficiency"), series("eve_kl_mean"));
     let (kl_max, covertness) = (series("eve_kl_max"), series("covertness"));
     let panels = plot::SweepPanels {
@@ -280,14 +385,7 @@ fn collect(dir: &Path) -> Result<()> {
         kl_max: &kl_max,
         covertness: &covertness,
     };
-    plot::sweep(&dir.join("figures").join("sweep"), panels)?;
-    eprintln!(
-        "{} points: wrote {} and {}",
-        docs.len(),
-        path.display(),
-        dir.join("figures").display()
-    );
-    Ok(())
+    plot::sweep(&figures.join("sweep"), panels)
 }
 
 /// Per method and ε, the mean of the points' means over seeds with a Student-t 95 % interval.
@@ -331,11 +429,12 @@ mod tests {
     #[test]
     fn folders_name_the_point() {
         let p = Point {
+            scenario: 0,
             epsilon: 0.05,
             seed: 2,
             algo: Algo::Maddpg,
             baselines: false,
         };
-        assert_eq!(p.folder(), "eps0.05-seed2-maddpg");
+        assert_eq!(p.folder("paper"), "paper-eps0.05-seed2-maddpg");
     }
 }

@@ -6,6 +6,7 @@ use std::path::Path;
 mod convergence;
 mod eval_curves;
 mod radar;
+mod scenarios;
 mod sweep;
 mod tradeoff;
 mod trajectories;
@@ -13,6 +14,7 @@ mod trajectories;
 pub use convergence::convergence;
 pub use eval_curves::{CurvePanel, RunCurve, eval_curves};
 pub use radar::{RadarMethod, radar};
+pub use scenarios::scenarios;
 use std::sync::Once;
 pub use sweep::{SweepPanels, SweepSeries, sweep};
 pub use tradeoff::{TradeoffAt, TradeoffSeries, tradeoff};
@@ -43,7 +45,7 @@ pub fn method_colour(name: &str) -> RGBColor {
         "maddpg" => RGBColor(213, 94, 0),
         "random" => RGBColor(128, 128, 128),
         "heuristic" => RGBColor(0, 158, 115),
-        "oracle" => RGBColor(230, 159, 0),
+        n if n.starts_with("oracle") => RGBColor(230, 159, 0),
         _ => RGBColor(204, 121, 167),
     }
 }

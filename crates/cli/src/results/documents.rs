@@ -81,9 +81,11 @@ impl EvalDoc {
     }
 }
 
-/// One row of `sweep.csv`: a method evaluated at one (ε, seed) point.
+/// One row of `sweep.csv`: a method evaluated at one (scenario, ε, seed) point.
 #[derive(Debug, Clone)]
 pub struct SweepRow {
+    /// The scenario: the name of the point's config file.
+    pub scenario: String,
     /// ε of the point.
     pub epsilon: f64,
     /// `hmappo`, `maddpg`, `random`, `heuristic`, `oracle`, ….
@@ -104,7 +106,7 @@ pub fn read_sweep(path: &Path) -> Result<Vec<SweepRow>> {
             .position(|h| *h == name)
             .ok_or_else(|| anyhow!("{}: no column {name}", path.display()))
     };
-    let (eps, method) = (col("epsilon")?, col("method")?);
+    let (scenario, eps, method) = (col("scenario")?, col("epsilon")?, col("method")?);
     lines
         .filter(|l| !l.trim().is_empty())
         .enumerate()
@@ -120,6 +122,7 @@ pub fn read_sweep(path: &Path) -> Result<Vec<SweepRow>> {
                 .filter_map(|(h, c)| c.parse::<f64>().ok().map(|x| (h.to_string(), x)))
                 .collect();
             Ok(SweepRow {
+                scenario: cells[scenario].to_string(),
                 epsilon: cells[eps].parse().map_err(|_| bad())?,
                 method: cells[method].to_string(),
                 values,

@@ -4,6 +4,7 @@
 //! `hmappo results --check` fails when the committed pages differ from what it would write.
 
 mod documents;
+pub mod scenarios;
 mod sections;
 mod table;
 

@@ -397,8 +397,9 @@ pub fn tradeoff(results: &Path) -> Result<String> {
          hmappo tradeoff --config configs/paper.toml --epsilon 0.01,0.02,0.05,0.1 --episodes {} \
          --out runs/tradeoff-paper   # docs/results/tradeoff-paper.json\n```\n\n\
          Each policy on the same {} episodes (seed {}) at each ε: `team-k` sends the k nearest AUVs that can \
-         afford the trip and flies them as the heuristic does (the heuristic is the largest such \
-         team), and the oracle flies every team of each slot and keeps the best.\n\n",
+         afford the trip and flies them as the heuristic does (`team-5` sends every AUV that can; the \
+         heuristic picks its k by its estimate of the slot's η), and the oracle flies every team \
+         of each slot and keeps the best.\n\n",
         doc.episodes, doc.episodes, doc.seed
     );
     let mut t = Table::new(&[
@@ -456,8 +457,9 @@ pub fn tradeoff(results: &Path) -> Result<String> {
     s += &t.markdown();
     s += "\nAs ε tightens, the power the team may use at Eve falls and uploads take longer. The \
           returns to team size shrink and then reverse, because concurrent uploads share one \
-          covert budget: where covertness binds, whom to send matters most, and the oracle's \
-          lead over the heuristic grows.\n\n";
+          covert budget: where covertness binds, whom to send matters most. Sending everyone who \
+          can afford the trip then falls far behind the oracle; the heuristic, which sizes its \
+          team by the shared budget, stays near it.\n\n";
     Ok(s)
 }
 

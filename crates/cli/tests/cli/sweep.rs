@@ -29,17 +29,18 @@ fn sweep_then_rerun_then_shards_and_collect() {
     sweep(&whole, &[]);
     let csv = std::fs::read_to_string(whole.join("sweep.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
-    assert!(lines[0].starts_with("epsilon,seed,algo,method,efficiency,efficiency_ci95"));
+    assert!(lines[0].starts_with("scenario,epsilon,seed,algo,method,efficiency,efficiency_ci95"));
     // 2 ε × (hmappo with random, heuristic and oracle, maddpg).
     assert_eq!(lines.len(), 1 + 2 * 5, "{csv}");
-    assert!(lines.iter().any(|l| l.starts_with("0.02,1,hmappo,oracle,")));
-    assert!(lines.iter().any(|l| l.starts_with("0.1,1,maddpg,maddpg,")));
-    assert!(lines.iter().any(|l| l.starts_with("0.02,1,hmappo,hmappo,")));
-    assert!(
-        lines
-            .iter()
-            .any(|l| l.starts_with("0.1,1,hmappo,heuristic,"))
-    );
+    for start in [
+        "smoke,0.02,1,hmappo,oracle,",
+        "smoke,0.1,1,maddpg,maddpg,",
+        "smoke,0.02,1,hmappo,hmappo,",
+        "smoke,0.1,1,hmappo,heuristic,",
+    ] {
+        assert!(lines.iter().any(|l| l.starts_with(start)), "{start}: {csv}");
+    }
+    assert!(!whole.join("scenarios.md").exists());
     for ext in ["png", "svg"] {
         assert!(whole.join(format!("figures/sweep.{ext}")).exists());
     }
@@ -64,6 +65,56 @@ fn sweep_then_rerun_then_shards_and_collect() {
     );
 }
 
+/// Two scenarios in one sweep, each at its own ε: one row per scenario in `scenarios.md`, the
+/// scenario comparison figure, and the points named by their configs.
+#[test]
+fn a_sweep_over_two_configs_compares_the_scenarios() {
+    let dir = tempfile::tempdir().unwrap();
+    let three = dir.path().join("three-auvs.toml");
+    let text = format!(
+        "extends = {SMOKE:?}\n[scenario.fleet]\nnum_auvs = 3\n[scenario.covert]\nepsilon = 0.1\n"
+    );
+    std::fs::write(&three, text).unwrap();
+    let out = dir.path().join("both");
+    let args = [
+        "sweep",
+        "--config",
+        SMOKE,
+        three.to_str().unwrap(),
+        "--episodes",
+        "8",
+        "--eval-episodes",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let run = hmappo(&args);
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    assert!(
+        csv.lines()
+            .any(|l| l.starts_with("smoke,0.05,1,hmappo,oracle,")),
+        "{csv}"
+    );
+    assert!(
+        csv.lines()
+            .any(|l| l.starts_with("three-auvs,0.1,1,hmappo,hmappo,")),
+        "{csv}"
+    );
+    assert!(
+        out.join("three-auvs-eps0.1-seed1-hmappo/point.json")
+            .exists()
+    );
+    let table = std::fs::read_to_string(out.join("scenarios.md")).unwrap();
+    assert!(
+        table.contains("| smoke |") && table.contains("| three-auvs |"),
+        "{table}"
+    );
+    assert_eq!(String::from_utf8_lossy(&run.stdout), table);
+    for ext in ["png", "svg"] {
+        assert!(out.join(format!("figures/scenarios.{ext}")).exists());
+    }
+}
+
 #[test]
 fn bad_sweep_flags_are_named() {
     for (args, needle) in [
@@ -84,6 +135,7 @@ fn bad_sweep_flags_are_named() {
             "--shard",
         ),
         (vec!["sweep", "--collect", "/nonexistent/dir"], "--collect"),
+        (vec!["sweep", "--config", SMOKE, SMOKE], "also named smoke"),
     ] {
         let out = run(&args);
         assert_eq!(out.status.code(), Some(2), "{args:?}");

@@ -144,21 +144,33 @@ impl Method for FixedTeam {
     }
 }
 
-/// The myopic oracle ([`baseline::oracle_selection`]): the best team of each slot, flown by the
-/// heuristic's rule. It counts how often the best team is not the whole fleet.
+/// The myopic oracle: the best team of each slot, flown by the heuristic's rule, found by
+/// flying every team ([`baseline::oracle_selection`]) or, with [`Oracle::greedy`], by the
+/// bounded local search ([`baseline::greedy_oracle_selection`]). It counts how often the best
+/// team is not the whole fleet.
 #[derive(Debug, Default)]
 pub struct Oracle {
     slots: usize,
     not_everyone: usize,
+    greedy: bool,
 }
 
 impl Oracle {
-    /// An oracle for `num_auvs` AUVs; refused above [`baseline::ORACLE_MAX_AUVS`].
+    /// The exhaustive oracle for `num_auvs` AUVs; refused above [`baseline::ORACLE_MAX_AUVS`].
     pub fn new(num_auvs: usize) -> Result<Self> {
         if num_auvs > baseline::ORACLE_MAX_AUVS {
             return Err(baseline::too_many_for_oracle(num_auvs));
         }
         Ok(Self::default())
+    }
+
+    /// The bounded oracle (greedy add/drop search), for fleets where flying all 2^N − 1 teams
+    /// per slot is too slow.
+    pub fn greedy() -> Self {
+        Self {
+            greedy: true,
+            ..Self::default()
+        }
     }
 
     /// Share of the slots played so far whose best team was not all N AUVs (NaN before any).
@@ -169,7 +181,11 @@ impl Oracle {
 
 impl Method for Oracle {
     fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
-        let team = baseline::oracle_selection(env)?;
+        let team = if self.greedy {
+            baseline::greedy_oracle_selection(env)?
+        } else {
+            baseline::oracle_selection(env)?
+        };
         self.slots += 1;
         self.not_everyone += usize::from(!team.iter().all(|&g| g));
         Ok(team)

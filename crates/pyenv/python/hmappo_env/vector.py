@@ -112,8 +112,9 @@ class VecEnv:
 
     def heuristic(self) -> tuple[np.ndarray, np.ndarray]:
         """The heuristic's decisions for the next step, as ``step`` takes them: ``selection``
-        bool [K, N], its team where the central AUV is active (every AUV whose battery covers the
-        trip to the area at 1.5 m/s), and ``actions`` float32 [K, N, 4], every AUV's action in
+        bool [K, N], its team where the central AUV is active (the nearest AUVs whose batteries
+        cover the trip to the area at 1.5 m/s, as many as its estimate of the slot's η under the
+        shared covert budget asks for), and ``actions`` float32 [K, N, 4], every AUV's action in
         raw units where the AUVs are active (straight flight at 1.5 m/s over the ground, the
         uploaders sharing 90 % of the covert budget at Eve; with ``prior="heuristic"`` that is
         the prior itself, whose residual is 0); False and 0 elsewhere.

@@ -11,7 +11,7 @@
 //! | 5–7 | last thrust velocity V_n (through the water) | / V_max |
 //! | 8 | remaining energy E_n | / largest initial energy |
 //! | 9–11 | ocean current V_T at p_n | / 1 m/s |
-//! | 12–14 | vector to the sub-target | / 100 m |
+//! | 12–14 | direction to the sub-target | unit vector (the vector / max(its length, 1 m)) |
 //! | 15–17 | vector to the eavesdropper | / 100 m |
 //! | 18 | distance to the eavesdropper d_{n,e} | / 100 m |
 //! | 19–22 | task phase: moving, scanning, uploading, delivered | one-hot |
@@ -60,9 +60,9 @@ pub const LOW_FEATURES: [(&str, &str); LOW_OBS_DIM] = [
     ("current_x", "/ 1 m/s"),
     ("current_y", "/ 1 m/s"),
     ("current_z", "/ 1 m/s"),
-    ("to_subtarget_x", "/ 100 m"),
-    ("to_subtarget_y", "/ 100 m"),
-    ("to_subtarget_z", "/ 100 m"),
+    ("dir_to_subtarget_x", "unit vector: / max(length, 1 m)"),
+    ("dir_to_subtarget_y", "unit vector: / max(length, 1 m)"),
+    ("dir_to_subtarget_z", "unit vector: / max(length, 1 m)"),
     ("to_eve_x", "/ 100 m"),
     ("to_eve_y", "/ 100 m"),
     ("to_eve_z", "/ 100 m"),
@@ -105,6 +105,10 @@ pub const fn high_obs_dim(num_auvs: usize) -> usize {
 
 /// Distance unit of every distance feature, m.
 pub const DISTANCE_SCALE_M: f64 = 100.0;
+
+/// Length below which the direction to the sub-target shrinks with the distance, m: the unit
+/// vector is the vector over max(its length, this), so it goes smoothly to 0 on arrival.
+pub const DIRECTION_FLOOR_M: f64 = 1.0;
 
 /// Velocity unit of the current feature, m/s.
 pub const CURRENT_SCALE_MPS: f64 = 1.0;
@@ -183,7 +187,11 @@ pub fn write_low(f: &LowFeatures, pos_scale: &PositionScale, v_max_mps: f64, out
     write_scaled(&f.thrust_mps, v_max_mps, &mut out[5..8]);
     out[8] = f.energy_fraction as f32;
     write_scaled(&f.current_mps, CURRENT_SCALE_MPS, &mut out[9..12]);
-    write_scaled(&to_sub, DISTANCE_SCALE_M, &mut out[12..15]);
+    write_scaled(
+        &to_sub,
+        to_sub.norm().max(DIRECTION_FLOOR_M),
+        &mut out[12..15],
+    );
     write_scaled(&to_eve, DISTANCE_SCALE_M, &mut out[15..18]);
     out[18] = (to_eve.norm() / DISTANCE_SCALE_M) as f32;
     out[19..23].fill(0.0);
@@ -233,6 +241,20 @@ mod tests {
         write_low(&moved, &scale, 1.0, &mut out);
         assert_eq!(out[col("current_y")], 0.25);
         assert_eq!(out[col("energy")], 0.75);
+        let far = LowFeatures {
+            subtarget_m: Vector3::new(0.0, 300.0, -400.0),
+            ..base
+        };
+        write_low(&far, &scale, 1.0, &mut out);
+        assert_eq!(out[col("dir_to_subtarget_y")], 0.6);
+        assert_eq!(out[col("dir_to_subtarget_z")], -0.8);
+        assert_eq!(out[col("dist_to_subtarget")], 5.0);
+        let near = LowFeatures {
+            subtarget_m: Vector3::new(0.5, 0.0, 0.0),
+            ..base
+        };
+        write_low(&near, &scale, 1.0, &mut out);
+        assert_eq!(out[col("dir_to_subtarget_x")], 0.5);
         let mut names: Vec<&str> = LOW_FEATURES.iter().map(|f| f.0).collect();
         names.sort_unstable();
         names.dedup();
