@@ -30,14 +30,20 @@ pub fn results_page(results: &Path) -> Result<String> {
     page += &sections::levels(results)?;
     page += &sections::tradeoff(results)?;
     page += &sections::sweep(results)?;
+    page += &sections::scenarios(results)?;
     Ok(page)
 }
 
-/// Draws the page's generated figure, `figures/eval-curves.{png,svg}`, into `figures`.
+/// Draws the page's generated figures into `figures`: `eval-curves.{png,svg}` and
+/// `scenarios.{png,svg}`.
 pub fn draw_figures(results: &Path, figures: &Path) -> Result<()> {
     crate::plot::eval_curves(
         &figures.join("eval-curves"),
         &sections::curve_panels(results)?,
+    )?;
+    crate::plot::scenarios(
+        &figures.join("scenarios"),
+        &scenarios::read(&results.join(sections::SCENARIOS))?,
     )
 }
 

@@ -16,6 +16,8 @@ use crate::plot::{CurvePanel, RunCurve};
 const TRADEOFF: &str = "tradeoff-paper.json";
 /// `hmappo sweep` of the paper configuration over ε.
 const SWEEP: &str = "sweep-paper.csv";
+/// `hmappo sweep` over the paper configuration and the scenario family.
+pub const SCENARIOS: &str = "sweep-scenarios.csv";
 /// The per-seed evaluations with one level swapped for the heuristic's.
 const MIXED_PREFIX: &str = "paper-mixed-seed";
 
@@ -585,4 +587,53 @@ fn sweep_summary(
         covert.iter().copied().fold(f64::INFINITY, f64::min),
         eps.len()
     ))
+}
+
+/// The sweep of the scenario comparison: the scenarios of up to 8 AUVs, where the exhaustive
+/// oracle is affordable, with the greedy one beside it.
+const SCENARIO_COMMANDS: &str = "\
+hmappo sweep --config configs/paper.toml configs/scenarios/n3-eve-central.toml \\
+             configs/scenarios/n5-eps0.02-20khz.toml configs/scenarios/n7-eve-corner-eps0.02.toml \\
+             configs/scenarios/n8-eve-deep-40khz.toml --seeds 1,2,3 --eval-episodes 100 \\
+             --baselines random,heuristic,oracle,oracle-greedy --out runs/sweep-scenarios
+";
+
+/// The learner beyond the paper's scenario: H-MAPPO with the paper configuration's settings on
+/// every scenario of `configs/scenarios/`, against the baselines and the oracle.
+pub fn scenarios(results: &Path) -> Result<String> {
+    let compared = super::scenarios::read(&results.join(SCENARIOS))?;
+    let mut s = String::from("## Beyond the paper's scenario\n\n```sh\n");
+    s += SCENARIO_COMMANDS;
+    s += "# runs/sweep-scenarios/sweep.csv is docs/results/sweep-scenarios.csv\n```\n\n\
+          H-MAPPO trained with `configs/paper.toml`'s learner settings unchanged on the paper's \
+          scenario and on the family's scenarios of up to 8 AUVs (`docs/ALGORITHMS.md`, \"The \
+          scenario family\"), three seeds each, every run evaluated with the baselines and the \
+          exhaustive oracle on the same 100 episodes of its scenario; means over seeds:\n\n";
+    s += &super::scenarios::markdown(&compared);
+    s += &scenarios_summary(&compared);
+    s += "\n![Every method's η as a share of the oracle's, completion, covert share and team size, per scenario](figures/scenarios.png)\n";
+    Ok(s)
+}
+
+/// On how many scenarios H-MAPPO reaches 0.95 of the oracle's η, the heuristic's η, a
+/// completion ratio of 0.9 and a covert share of 0.99.
+fn scenarios_summary(compared: &[super::scenarios::ScenarioAt]) -> String {
+    let count = |test: &dyn Fn(&super::scenarios::ScenarioAt) -> bool| {
+        compared.iter().filter(|s| test(s)).count()
+    };
+    let learner = |s: &super::scenarios::ScenarioAt| s.get("hmappo").copied();
+    let oracle = count(&|s| learner(s).is_some_and(|h| h.oracle_share >= 0.95));
+    let heuristic = count(&|s| {
+        learner(s)
+            .zip(s.get("heuristic"))
+            .is_some_and(|(h, b)| h.efficiency.mean >= b.efficiency.mean)
+    });
+    let completion = count(&|s| learner(s).is_some_and(|h| h.completion >= 0.9));
+    let covert = count(&|s| learner(s).is_some_and(|h| h.covertness >= 0.99));
+    format!(
+        "\nOf the {} scenarios, H-MAPPO reaches 0.95 of the oracle's η on {oracle}, the \
+         heuristic's η on {heuristic}, a completion ratio of 0.9 on {completion} and a covert \
+         share of 0.99 on {covert}.\n",
+        compared.len()
+    )
 }
