@@ -589,13 +589,17 @@ fn sweep_summary(
     ))
 }
 
-/// The sweep of the scenario comparison: the scenarios of up to 8 AUVs, where the exhaustive
-/// oracle is affordable, with the greedy one beside it.
+/// The two sweeps of the scenario comparison: up to 8 AUVs with the exhaustive oracle and the
+/// greedy one beside it, the 10- and 12-AUV scenarios with the greedy one alone.
 const SCENARIO_COMMANDS: &str = "\
 hmappo sweep --config configs/paper.toml configs/scenarios/n3-eve-central.toml \\
              configs/scenarios/n5-eps0.02-20khz.toml configs/scenarios/n7-eve-corner-eps0.02.toml \\
              configs/scenarios/n8-eve-deep-40khz.toml --seeds 1,2,3 --eval-episodes 100 \\
              --baselines random,heuristic,oracle,oracle-greedy --out runs/sweep-scenarios
+hmappo sweep --config configs/scenarios/n10-large-areas-eps0.1.toml \\
+             configs/scenarios/n12-eve-far-small-areas.toml --seeds 1,2,3 --eval-episodes 100 \\
+             --baselines random,heuristic,oracle-greedy --out runs/sweep-scenarios
+hmappo sweep --collect runs/sweep-scenarios
 ";
 
 /// The learner beyond the paper's scenario: H-MAPPO with the paper configuration's settings on
@@ -606,9 +610,11 @@ pub fn scenarios(results: &Path) -> Result<String> {
     s += SCENARIO_COMMANDS;
     s += "# runs/sweep-scenarios/sweep.csv is docs/results/sweep-scenarios.csv\n```\n\n\
           H-MAPPO trained with `configs/paper.toml`'s learner settings unchanged on the paper's \
-          scenario and on the family's scenarios of up to 8 AUVs (`docs/ALGORITHMS.md`, \"The \
-          scenario family\"), three seeds each, every run evaluated with the baselines and the \
-          exhaustive oracle on the same 100 episodes of its scenario; means over seeds:\n\n";
+          scenario and on every scenario of the family (`docs/ALGORITHMS.md`, \"The scenario \
+          family\"), three seeds each, every run evaluated with the baselines on the same 100 \
+          episodes of its scenario; means over seeds. The oracle is the exhaustive one up to 8 \
+          AUVs and the greedy search at 10 and 12 (the label says so; `docs/BENCHMARKS.md`, \
+          \"The oracle at larger N\", has their costs and how close the greedy one comes):\n\n";
     s += &super::scenarios::markdown(&compared);
     s += &scenarios_summary(&compared);
     s += "\n![Every method's η as a share of the oracle's, completion, covert share and team size, per scenario](figures/scenarios.png)\n";
