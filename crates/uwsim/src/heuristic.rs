@@ -70,37 +70,49 @@ fn can_afford_trip(env: &Env, n: usize) -> bool {
     trip_energy_j(env, n).is_some_and(|e| env.energy_j(n) > ENERGY_RESERVE * e)
 }
 
+/// The AUVs that can afford the trip ([`trip_energy_j`] with the [`ENERGY_RESERVE`]), nearest to
+/// the target area's centre first, and the nearest AUV of all.
+fn candidates(env: &Env) -> (Vec<usize>, usize) {
+    let centre = env.target_area().centre_m;
+    let mut order: Vec<usize> = (0..env.num_auvs()).collect();
+    let dist = |i: usize| (env.position_m(i) - centre).norm();
+    order.sort_by(|&a, &b| dist(a).total_cmp(&dist(b)).then(a.cmp(&b)));
+    let nearest = order[0];
+    order.retain(|&i| can_afford_trip(env, i));
+    (order, nearest)
+}
+
+/// The team of the first `k` of `candidates` (the output of [`candidates`]), or of `nearest`
+/// alone when there are none.
+fn team_of_first(env: &Env, (candidates, nearest): &(Vec<usize>, usize), k: usize) -> Vec<bool> {
+    let mut bits = vec![false; env.num_auvs()];
+    for &i in candidates.iter().take(k) {
+        bits[i] = true;
+    }
+    if candidates.is_empty() {
+        bits[*nearest] = true;
+    }
+    bits
+}
+
 /// The team of at most `k` AUVs: the `k` nearest to the target area's centre among those that
 /// can afford the trip ([`trip_energy_j`] with the [`ENERGY_RESERVE`]); the nearest AUV alone
 /// when none can.
 pub fn team_of_size(env: &Env, k: usize) -> Vec<bool> {
-    let n = env.num_auvs();
-    let centre = env.target_area().centre_m;
-    let mut order: Vec<usize> = (0..n).collect();
-    let dist = |i: usize| (env.position_m(i) - centre).norm();
-    order.sort_by(|&a, &b| dist(a).total_cmp(&dist(b)).then(a.cmp(&b)));
-    let mut bits = vec![false; n];
-    for &i in order.iter().filter(|&&i| can_afford_trip(env, i)).take(k) {
-        bits[i] = true;
-    }
-    if !bits.iter().any(|&b| b) {
-        bits[order[0]] = true;
-    }
-    bits
+    team_of_first(env, &candidates(env), k)
 }
 
 /// The heuristic team: of the teams [`team_of_size`] makes (the k nearest AUVs that can afford
 /// the trip, for k = 1 up to all that can), the one of the highest [`estimated_efficiency`],
 /// ties to the larger team. A larger team covers more of the area but shares the covert budget
 /// at Eve among more concurrent uploads, each slower; where covertness binds the estimate stops
-/// adding AUVs before everyone who can afford the trip is sent.
+/// adding AUVs before everyone who can afford the trip is sent. The candidates (and their trip
+/// estimates) are worked out once for every k.
 pub fn heuristic_selection(env: &Env) -> Vec<bool> {
-    let mut best = (f64::NEG_INFINITY, team_of_size(env, 1));
-    for k in 1..=env.num_auvs() {
-        let team = team_of_size(env, k);
-        if team.iter().filter(|&&g| g).count() < k {
-            break;
-        }
+    let found = candidates(env);
+    let mut best = (f64::NEG_INFINITY, team_of_first(env, &found, 1));
+    for k in 1..=found.0.len().max(1) {
+        let team = team_of_first(env, &found, k);
         let eta = estimated_efficiency(env, &team);
         if eta >= best.0 {
             best = (eta, team);
