@@ -26,8 +26,8 @@ pub mod stats;
 pub mod workload;
 
 pub use common::{
-    action, buffer, dense, dist, gae, grad, minibatch, nets, policy, ppo, ppo_config, team_prior,
-    tensor_io, valuenorm,
+    action, buffer, dense, dist, gae, grad, hot_workers, minibatch, nets, policy, ppo, ppo_config,
+    team_prior, tensor_io, valuenorm,
 };
 pub use eval::{baseline, evaluate};
 pub use hmappo::mappo;

@@ -77,8 +77,9 @@ impl LearnerWorkload {
     /// One batched policy call: actor, sampling and critic for `ENVS × AGENTS` rows. Returns a
     /// value so that the work cannot be optimized away.
     pub fn policy_step(&mut self) -> Result<f64> {
+        let live = [true; ENVS * AGENTS];
         self.mappo
-            .act(&self.obs, ENVS, &mut self.rng, &mut self.out)?;
+            .act(&self.obs, &live, &mut self.rng, &mut self.out)?;
         Ok(self.out.values[0])
     }
 

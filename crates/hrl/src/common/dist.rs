@@ -66,14 +66,41 @@ pub fn bernoulli_entropy(logits: Tensor<2>) -> Tensor<1> {
 
 /// Draws a ~ N(mean, σ²) per dimension into `out`, returning its log-density (f64, summed).
 pub fn sample_gaussian(mean: &[f32], log_std: &[f32], rng: &mut impl Rng, out: &mut [f32]) -> f64 {
-    let mut logp = 0.0;
-    for i in 0..mean.len() {
-        let eps: f64 = rng.sample(StandardNormal);
-        let ls = log_std[i] as f64;
-        out[i] = (mean[i] as f64 + ls.exp() * eps) as f32;
-        logp += -0.5 * eps * eps - ls - HALF_LN_2PI;
+    GaussianNoise::new(log_std).sample(mean, rng, out)
+}
+
+/// A Gaussian's log σ per dimension with its σ worked out once, for sampling many rows.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GaussianNoise {
+    log_std: Vec<f64>,
+    std: Vec<f64>,
+}
+
+impl GaussianNoise {
+    /// The noise of log σ `log_std`.
+    pub fn new(log_std: &[f32]) -> Self {
+        let log_std: Vec<f64> = log_std.iter().map(|&l| l as f64).collect();
+        let std = log_std.iter().map(|l| l.exp()).collect();
+        Self { log_std, std }
     }
-    logp
+
+    /// Draws a ~ N(mean, σ²) per dimension into `out`, returning its log-density (f64, summed).
+    pub fn sample(&self, mean: &[f32], rng: &mut impl Rng, out: &mut [f32]) -> f64 {
+        let mut logp = 0.0;
+        for i in 0..mean.len() {
+            let eps: f64 = rng.sample(StandardNormal);
+            out[i] = (mean[i] as f64 + self.std[i] * eps) as f32;
+            logp += -0.5 * eps * eps - self.log_std[i] - HALF_LN_2PI;
+        }
+        logp
+    }
+}
+
+/// Moves `rng` past the draws of one [`sample_gaussian`] of `dim` dimensions.
+pub fn skip_gaussian(dim: usize, rng: &mut impl Rng) {
+    for _ in 0..dim {
+        let _: f64 = rng.sample(StandardNormal);
+    }
 }
 
 /// Log-density of a given `action` (f64, summed): the CPU twin of [`gaussian_log_prob`].

@@ -9,6 +9,7 @@ pub mod dense;
 pub mod dist;
 pub mod gae;
 pub mod grad;
+pub mod hot_workers;
 pub mod minibatch;
 pub mod nets;
 pub mod policy;

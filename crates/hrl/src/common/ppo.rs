@@ -102,15 +102,24 @@ impl Shard {
             &mut self.critic_grads,
         );
     }
+}
 
-    /// Adds another shard's results to this one's.
-    fn absorb(&mut self, other: &Shard) {
-        let add = |to: &mut [f32], from: &[f32]| to.iter_mut().zip(from).for_each(|(t, f)| *t += f);
-        add(&mut self.actor_grads, &other.actor_grads);
-        add(&mut self.critic_grads, &other.critic_grads);
-        add(&mut self.d_head, &other.d_head);
-        self.terms = self.terms.plus(other.terms);
-        self.critic_loss += other.critic_loss;
+/// Adds `from` to `to`, element by element.
+fn add_into(to: &mut [f32], from: &[f32]) {
+    to.iter_mut().zip(from).for_each(|(t, f)| *t += f);
+}
+
+/// One network's loss and gradient norm (before clipping) in a minibatch step.
+#[derive(Debug, Clone, Copy)]
+struct Applied {
+    loss: f64,
+    norm: f64,
+}
+
+impl Applied {
+    /// Whether the step was taken: loss and norm both finite.
+    fn finite(&self) -> bool {
+        self.loss.is_finite() && self.norm.is_finite()
     }
 }
 
@@ -124,6 +133,54 @@ fn shard_ranges(rows: usize) -> [std::ops::Range<usize>; SHARDS] {
         start += len;
         r
     })
+}
+
+/// Where a minibatch's rows come from.
+enum Source<'a> {
+    /// Already gathered into one minibatch (padding rows allowed).
+    Filled(&'a Minibatch),
+    /// Rows of the samples, which each shard gathers for itself, in parallel like its passes.
+    Gather(Gather<'a>),
+}
+
+/// The rows `idx` of `samples`, with the advantages, normalized returns and old values of
+/// every sample: what [`fill_minibatch`] copies.
+struct Gather<'a> {
+    samples: &'a Samples,
+    idx: &'a [usize],
+    adv: &'a [f64],
+    returns: &'a [f32],
+    old_values: &'a [f32],
+}
+
+impl Source<'_> {
+    /// Rows in the minibatch, padding included.
+    fn rows(&self) -> usize {
+        match self {
+            Source::Filled(mb) => mb.rows,
+            Source::Gather(g) => g.idx.len(),
+        }
+    }
+
+    /// Real rows (at least 1): the losses' divisor.
+    fn active(&self) -> f64 {
+        match self {
+            Source::Filled(mb) => mb.mask.iter().map(|&m| m as f64).sum::<f64>().max(1.0),
+            Source::Gather(g) => (g.idx.len() as f64).max(1.0),
+        }
+    }
+
+    /// Rows `range` of the minibatch, gathered into `buffer` if they still have to be.
+    fn rows_of<'s>(&'s self, range: std::ops::Range<usize>, buffer: &'s mut Minibatch) -> Rows<'s> {
+        match self {
+            Source::Filled(mb) => mb.slice(range),
+            Source::Gather(g) => {
+                let idx = &g.idx[range];
+                fill_minibatch(buffer, g.samples, idx, g.adv, g.returns, g.old_values);
+                buffer.all()
+            }
+        }
+    }
 }
 
 /// An actor–critic pair with its optimizers and value normalizer. The networks live on plain
@@ -146,6 +203,7 @@ pub struct ActorCritic<P: DensePolicy> {
     pub value_norm: ValueNorm,
     modules: (P, Critic),
     shards: Vec<Shard>,
+    gathered: Vec<Minibatch>,
     level: &'static str,
 }
 
@@ -190,6 +248,7 @@ impl<P: DensePolicy> ActorCritic<P> {
             value_norm: ValueNorm::new(VALUE_NORM_BETA),
             modules: (actor, critic),
             shards: vec![Shard::default(); SHARDS],
+            gathered: vec![Minibatch::default(); SHARDS],
             level,
         }
     }
@@ -263,62 +322,121 @@ impl<P: DensePolicy> ActorCritic<P> {
         cfg: &PpoConfig,
         episode: usize,
     ) -> Result<UpdateStats> {
-        let active: f64 = mb.mask.iter().map(|&m| m as f64).sum::<f64>().max(1.0);
+        self.step(Source::Filled(mb), cfg, episode)
+    }
+
+    /// One gradient step on the rows of `source` for both networks.
+    fn step(&mut self, source: Source<'_>, cfg: &PpoConfig, episode: usize) -> Result<UpdateStats> {
+        let active = source.active();
         let faults = self.faults();
-        self.backpropagate(mb, cfg, active);
-        let w = &mut self.shards[0];
-        let (terms, critic_loss) = (w.terms, w.critic_loss);
-        faults.loss(terms.surrogate, "actor", episode)?;
-        faults.loss(critic_loss, "critic", episode)?;
-        let actor_norm =
-            clip_global_norm(&mut [&mut w.actor_grads, &mut w.d_head], cfg.max_grad_norm);
-        let critic_norm = clip_global_norm(&mut [&mut w.critic_grads], cfg.max_grad_norm);
-        faults.gradient(actor_norm, "actor", episode)?;
-        faults.gradient(critic_norm, "critic", episode)?;
-        self.actor_adam
-            .step(cfg.lr_actor, &mut self.actor.params, &w.actor_grads);
-        self.head_adam
-            .step(cfg.lr_actor, self.head.params_mut(), &w.d_head);
-        self.critic_adam
-            .step(cfg.lr_critic, &mut self.critic.params, &w.critic_grads);
+        self.backpropagate(source, cfg, active);
+        let (actor, critic) = self.apply_gradients(cfg);
+        faults.loss(actor.loss, "actor", episode)?;
+        faults.loss(critic.loss, "critic", episode)?;
+        faults.gradient(actor.norm, "actor", episode)?;
+        faults.gradient(critic.norm, "critic", episode)?;
+        let terms = self.shards[0].terms;
         Ok(UpdateStats {
             actor_loss: terms.surrogate,
-            critic_loss,
+            critic_loss: critic.loss,
             entropy: Some(terms.entropy),
             approx_kl: Some(terms.kl_sum / active),
             clip_frac: Some(terms.clipped_sum / active),
-            actor_grad_norm: actor_norm,
-            critic_grad_norm: critic_norm,
+            actor_grad_norm: actor.norm,
+            critic_grad_norm: critic.norm,
             // A property of the whole batch: `train` sets it.
             explained_var: None,
             ..UpdateStats::default()
         })
     }
 
-    /// Forward passes, losses and backward passes on `mb` (`active` real rows), shard by shard
-    /// (two at once when the thread pool has two threads): leaves in the first shard the
-    /// actor's terms, the value loss, and the gradients of the actor's total loss (network and
-    /// head) and of the critic's weighted value loss.
-    fn backpropagate(&mut self, mb: &Minibatch, cfg: &PpoConfig, active: f64) {
+    /// After [`backpropagate`](Self::backpropagate): sums the second shard's results into the
+    /// first's, clips each network's gradients to `cfg.max_grad_norm` and takes its Adam step
+    /// (the actor with its head on one thread, the critic on another when the pool has two).
+    /// A network whose loss or gradient norm is not finite is left as it was.
+    fn apply_gradients(&mut self, cfg: &PpoConfig) -> (Applied, Applied) {
+        let (first, rest) = self.shards.split_at_mut(1);
+        let (s0, s1) = (&mut first[0], &rest[0]);
+        let Shard {
+            actor_grads,
+            d_head,
+            critic_grads,
+            terms,
+            critic_loss,
+            ..
+        } = s0;
+        let (head, actor, critic) = (&mut self.head, &mut self.actor, &mut self.critic);
+        let (actor_adam, head_adam) = (&mut self.actor_adam, &mut self.head_adam);
+        let critic_adam = &mut self.critic_adam;
+        rayon::join(
+            || {
+                add_into(actor_grads, &s1.actor_grads);
+                add_into(d_head, &s1.d_head);
+                *terms = terms.plus(s1.terms);
+                head.shared_terms(cfg, terms, d_head);
+                let norm = clip_global_norm(&mut [actor_grads, d_head], cfg.max_grad_norm);
+                let applied = Applied {
+                    loss: terms.surrogate,
+                    norm,
+                };
+                if applied.finite() {
+                    actor_adam.step(cfg.lr_actor, &mut actor.params, actor_grads);
+                    head_adam.step(cfg.lr_actor, head.params_mut(), d_head);
+                }
+                applied
+            },
+            || {
+                add_into(critic_grads, &s1.critic_grads);
+                *critic_loss += s1.critic_loss;
+                let norm = clip_global_norm(&mut [critic_grads], cfg.max_grad_norm);
+                let applied = Applied {
+                    loss: *critic_loss,
+                    norm,
+                };
+                if applied.finite() {
+                    critic_adam.step(cfg.lr_critic, &mut critic.params, critic_grads);
+                }
+                applied
+            },
+        )
+    }
+
+    /// Forward passes, losses and backward passes on the rows of `source` (`active` real
+    /// rows), shard by shard (two at once when the thread pool has two threads; each shard
+    /// gathers its own rows when `source` asks for a gather): leaves in each shard its part of
+    /// the actor's terms, of the value loss, and of the gradients of the actor's loss (network
+    /// and head) and of the critic's weighted value loss.
+    fn backpropagate(&mut self, source: Source<'_>, cfg: &PpoConfig, active: f64) {
         let nets = (&self.actor, &self.head, &self.critic);
-        let [r0, r1] = shard_ranges(mb.rows);
+        let [r0, r1] = shard_ranges(source.rows());
         let (first, rest) = self.shards.split_at_mut(1);
         let (s0, s1) = (&mut first[0], &mut rest[0]);
-        let (m0, m1) = (mb.slice(r0), mb.slice(r1));
+        let (g0, g1) = match &mut self.gathered[..] {
+            [g0, g1] => (g0, g1),
+            _ => unreachable!("one gather buffer per shard"),
+        };
+        let source = &source;
         rayon::join(
-            || s0.run(nets, &m0, cfg, active),
-            || s1.run(nets, &m1, cfg, active),
+            || s0.run(nets, &source.rows_of(r0, g0), cfg, active),
+            || s1.run(nets, &source.rows_of(r1, g1), cfg, active),
         );
-        s0.absorb(s1);
-        self.head.shared_terms(cfg, &mut s0.terms, &mut s0.d_head);
     }
 
     /// The gradients of `mb`'s losses before clipping: the actor's network and head, then the
     /// critic's (for the tests against burn's autodiff).
     #[cfg(test)]
     pub(crate) fn gradients(&mut self, mb: &Minibatch, cfg: &PpoConfig) -> [Vec<f32>; 3] {
-        let active: f64 = mb.mask.iter().map(|&m| m as f64).sum::<f64>().max(1.0);
-        self.backpropagate(mb, cfg, active);
+        let source = Source::Filled(mb);
+        let active = source.active();
+        self.backpropagate(source, cfg, active);
+        let [s0, s1] = &mut self.shards[..] else {
+            unreachable!("two shards")
+        };
+        add_into(&mut s0.actor_grads, &s1.actor_grads);
+        add_into(&mut s0.d_head, &s1.d_head);
+        add_into(&mut s0.critic_grads, &s1.critic_grads);
+        s0.terms = s0.terms.plus(s1.terms);
+        self.head.shared_terms(cfg, &mut s0.terms, &mut s0.d_head);
         let w = &self.shards[0];
         [
             w.actor_grads.clone(),
@@ -357,12 +475,17 @@ impl<P: DensePolicy> ActorCritic<P> {
             .collect();
         let mut order: Vec<usize> = (0..n).collect();
         let mut stats = Vec::new();
-        let mut mb = Minibatch::default();
         for _ in 0..cfg.epochs {
             order.shuffle(rng);
             for chunk in order.chunks(cfg.minibatch.max(1)) {
-                fill_minibatch(&mut mb, samples, chunk, &adv, &returns, &old_values);
-                stats.push(self.update_minibatch(&mb, cfg, episode)?);
+                let gather = Gather {
+                    samples,
+                    idx: chunk,
+                    adv: &adv,
+                    returns: &returns,
+                    old_values: &old_values,
+                };
+                stats.push(self.step(Source::Gather(gather), cfg, episode)?);
             }
         }
         let mut mean = UpdateStats::mean(&stats);
@@ -393,6 +516,38 @@ fn all_finite(values: &[f32]) -> bool {
 }
 
 impl ActorCritic<GaussianActor> {
+    /// Samples one action per row of a batch whose rows `input_of` maps to rows of `obs` (`None`:
+    /// not in `obs`). Rows in `obs` are sampled as [`sample`](Self::sample) does; for the others
+    /// `rng` draws the same numbers and throws them away, and their action and log-probability
+    /// are zeros.
+    pub fn sample_rows(
+        &self,
+        obs: &[f32],
+        input_of: &[Option<usize>],
+        rng: &mut impl Rng,
+        actions: &mut Vec<f32>,
+        log_probs: &mut Vec<f64>,
+    ) -> Result<()> {
+        let built = input_of.iter().flatten().count();
+        let (mean, log_std) = self.mean_action(obs, built)?;
+        let dim = log_std.len();
+        let noise = dist::GaussianNoise::new(&log_std);
+        actions.clear();
+        actions.resize(input_of.len() * dim, 0.0);
+        log_probs.clear();
+        for (r, input) in input_of.iter().enumerate() {
+            let out = &mut actions[r * dim..(r + 1) * dim];
+            log_probs.push(match input {
+                Some(i) => noise.sample(&mean[i * dim..(i + 1) * dim], rng, out),
+                None => {
+                    dist::skip_gaussian(dim, rng);
+                    0.0
+                }
+            });
+        }
+        Ok(())
+    }
+
     /// Samples one action per row of `obs` (`rows × obs_dim`) into `actions` (`rows ×
     /// action_dim`), writing each row's log-probability into `log_probs`.
     pub fn sample(
@@ -403,20 +558,8 @@ impl ActorCritic<GaussianActor> {
         actions: &mut Vec<f32>,
         log_probs: &mut Vec<f64>,
     ) -> Result<()> {
-        let (mean, log_std) = self.mean_action(obs, rows)?;
-        let dim = log_std.len();
-        actions.resize(rows * dim, 0.0);
-        log_probs.clear();
-        for r in 0..rows {
-            let out = &mut actions[r * dim..(r + 1) * dim];
-            log_probs.push(dist::sample_gaussian(
-                &mean[r * dim..(r + 1) * dim],
-                &log_std,
-                rng,
-                out,
-            ));
-        }
-        Ok(())
+        let every: Vec<Option<usize>> = (0..rows).map(Some).collect();
+        self.sample_rows(obs, &every, rng, actions, log_probs)
     }
 
     /// The policy's mean action per row and its log-std (for deterministic evaluation).

@@ -47,7 +47,15 @@ pub struct Mappo {
     shape: MappoShape,
     actor_in: Vec<f32>,
     critic_in: Vec<f32>,
+    /// Per row of the last call: its place among the rows whose inputs were built (`None`:
+    /// not built, its outputs are zeros).
+    input_of: Vec<Option<usize>>,
 }
+
+/// A batch of fewer rows than this is padded up to it with rows whose outputs are not needed:
+/// the matrix products of a row then take the same path, and give the same bits, in a batch of
+/// any size (see `dense::matmul`, whose small-batch path starts at 5 rows).
+const MIN_BATCH_ROWS: usize = 8;
 
 impl Mappo {
     /// New networks on the autodiff `device`, initialized from `rng`.
@@ -74,6 +82,7 @@ impl Mappo {
             shape,
             actor_in: Vec::new(),
             critic_in: Vec::new(),
+            input_of: Vec::new(),
         }
     }
 
@@ -104,39 +113,86 @@ impl Mappo {
 
     /// Builds the actor and critic inputs of every row from `obs` (`envs × agents × obs_dim`).
     pub fn build_inputs(&mut self, obs: &[f32], envs: usize) {
+        self.build_inputs_of(obs, &vec![true; envs * self.shape.agents]);
+    }
+
+    /// Builds the actor and critic inputs of the rows of `obs` that `wanted` marks (one flag per
+    /// row, env-major then agent), padded with the first unmarked rows up to
+    /// [`MIN_BATCH_ROWS`].
+    fn build_inputs_of(&mut self, obs: &[f32], wanted: &[bool]) {
         let (n, d) = (self.shape.agents, self.shape.obs_dim);
         self.actor_in.clear();
         self.critic_in.clear();
-        for k in 0..envs {
-            let global = &obs[k * n * d..(k + 1) * n * d];
-            for a in 0..n {
-                self.actor_in.extend_from_slice(&global[a * d..(a + 1) * d]);
-                push_one_hot(&mut self.actor_in, a, n);
-                self.critic_in.extend_from_slice(global);
-                push_one_hot(&mut self.critic_in, a, n);
+        let shortfall = MIN_BATCH_ROWS.saturating_sub(wanted.iter().filter(|&&w| w).count());
+        let mut padding = shortfall;
+        let mut built = 0;
+        self.input_of.clear();
+        for (row, &want) in wanted.iter().enumerate() {
+            let build = want || padding > 0;
+            padding -= usize::from(build && !want);
+            self.input_of.push(build.then_some(built));
+            if !build {
+                continue;
             }
+            built += 1;
+            let (k, a) = (row / n, row % n);
+            let global = &obs[k * n * d..(k + 1) * n * d];
+            self.actor_in.extend_from_slice(&global[a * d..(a + 1) * d]);
+            push_one_hot(&mut self.actor_in, a, n);
+            self.critic_in.extend_from_slice(global);
+            push_one_hot(&mut self.critic_in, a, n);
         }
     }
 
-    /// One batched call for every row of `obs` (`envs × agents × obs_dim`): actions sampled from
-    /// `rng`, their log-probabilities and the centralized values.
+    /// One batched call for the rows of `obs` (`envs × agents × obs_dim`) that `live` marks
+    /// (one flag per row): actions sampled from `rng`, their log-probabilities and the
+    /// centralized values. The other rows get zeros, but `rng` moves past their draws as if
+    /// they had been sampled, so a row's action depends on neither which rows are live nor the
+    /// batch's size. The actor's part and the critic's run side by side when the thread pool
+    /// has two threads.
     pub fn act(
         &mut self,
         obs: &[f32],
-        envs: usize,
-        rng: &mut impl Rng,
+        live: &[bool],
+        rng: &mut (impl Rng + Send),
         out: &mut ActOutput,
     ) -> Result<()> {
-        self.build_inputs(obs, envs);
-        let rows = envs * self.shape.agents;
-        self.ac.sample(
-            &self.actor_in,
-            rows,
-            rng,
-            &mut out.actions,
-            &mut out.log_probs,
-        )?;
-        out.values = self.ac.values(&self.critic_in, rows)?;
+        self.build_inputs_of(obs, live);
+        let ActOutput {
+            actions,
+            log_probs,
+            values,
+        } = out;
+        let this = &*self;
+        let (sampled, valued) = rayon::join(
+            || this.sample_built(rng, actions, log_probs),
+            || this.values_built(values),
+        );
+        sampled.and(valued)
+    }
+
+    /// Samples the actions of the rows whose inputs the last call built.
+    fn sample_built(
+        &self,
+        rng: &mut impl Rng,
+        actions: &mut Vec<f32>,
+        log_probs: &mut Vec<f64>,
+    ) -> Result<()> {
+        self.ac
+            .sample_rows(&self.actor_in, &self.input_of, rng, actions, log_probs)
+    }
+
+    /// The centralized values of the rows whose inputs the last call built into `values`, one
+    /// per row (zero where the row's inputs were not built).
+    fn values_built(&self, values: &mut Vec<f64>) -> Result<()> {
+        let built = self.input_of.iter().flatten().count();
+        let built_values = self.ac.values(&self.critic_in, built)?;
+        values.clear();
+        values.extend(
+            self.input_of
+                .iter()
+                .map(|i| i.map_or(0.0, |i| built_values[i])),
+        );
         Ok(())
     }
 
@@ -156,13 +212,15 @@ impl Mappo {
     }
 
     /// Records row `row` of the last `act` (or `build_inputs`) call into `buffer` under `key`.
+    /// The row must be one whose inputs were built.
     pub fn record(&self, buffer: &mut TrajectoryBuffer, key: usize, row: usize, out: &ActOutput) {
         let (ad, cd, acd) = (self.actor_dim(), self.critic_dim(), self.shape.action_dim);
+        let input = self.input_of[row].expect("a recorded row's inputs were built");
         buffer.record(
             key,
             Row {
-                actor_obs: &self.actor_in[row * ad..(row + 1) * ad],
-                critic_obs: &self.critic_in[row * cd..(row + 1) * cd],
+                actor_obs: &self.actor_in[input * ad..(input + 1) * ad],
+                critic_obs: &self.critic_in[input * cd..(input + 1) * cd],
                 action: &out.actions[row * acd..(row + 1) * acd],
                 log_prob: out.log_probs[row],
                 value: out.values[row],

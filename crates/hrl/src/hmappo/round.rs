@@ -143,8 +143,8 @@ struct LowLevel<'a> {
 }
 
 impl SlicePolicy for LowLevel<'_> {
-    fn act(&mut self, obs: &[f32], envs: usize) -> Result<&[f32]> {
-        self.low.act(obs, envs, self.rng, &mut self.out)?;
+    fn act(&mut self, obs: &[f32], _envs: usize, live: &[bool]) -> Result<&[f32]> {
+        self.low.act(obs, live, self.rng, &mut self.out)?;
         Ok(&self.out.actions)
     }
 

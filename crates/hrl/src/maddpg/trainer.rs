@@ -235,7 +235,7 @@ struct SliceLevel<'a> {
 }
 
 impl SlicePolicy for SliceLevel<'_> {
-    fn act(&mut self, obs: &[f32], envs: usize) -> Result<&[f32]> {
+    fn act(&mut self, obs: &[f32], envs: usize, _live: &[bool]) -> Result<&[f32]> {
         self.raw = self.agent.motions(
             obs,
             &self.selected,

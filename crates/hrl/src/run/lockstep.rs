@@ -10,6 +10,7 @@ use uwsim::{Env, Scenario};
 
 use crate::config::TrainConfig;
 use crate::error::Result;
+use crate::hot_workers::with_hot_workers;
 use crate::seed::{Stream, derive};
 use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
@@ -94,13 +95,15 @@ impl Lockstep {
     }
 
     /// Plays the next round with `steps`: resets its environments, runs its slots, and returns
-    /// one statistics row per episode, in episode order.
-    pub fn play_round<S: RoundSteps>(&mut self, steps: &mut S) -> Result<Vec<EpisodeStats>> {
+    /// one statistics row per episode, in episode order. The pool's other threads are kept
+    /// awake for the round ([`with_hot_workers`]).
+    pub fn play_round<S: RoundSteps + Send>(&mut self, steps: &mut S) -> Result<Vec<EpisodeStats>> {
         let Round {
             envs: k,
             first,
             mut rng,
         } = self.begin_round();
+        let slots = self.scenario.episode.slots_per_episode;
         let mut ctx = RoundCtx {
             envs: &mut self.envs[..k],
             cfg: &self.cfg,
@@ -109,16 +112,18 @@ impl Lockstep {
             lr_scale: self.cfg.lr_scale(first),
         };
         let mut acc = vec![EpisodeAccumulator::default(); k];
-        let mut round = steps.begin(&mut ctx)?;
-        for slot in 0..self.scenario.episode.slots_per_episode {
-            steps.slot(&mut round, &mut ctx, slot)?;
-            for (a, env) in acc.iter_mut().zip(ctx.envs.iter()) {
-                if let Some(o) = env.slot_outcome() {
-                    a.add(o);
+        let updates = with_hot_workers(|| {
+            let mut round = steps.begin(&mut ctx)?;
+            for slot in 0..slots {
+                steps.slot(&mut round, &mut ctx, slot)?;
+                for (a, env) in acc.iter_mut().zip(ctx.envs.iter()) {
+                    if let Some(o) = env.slot_outcome() {
+                        a.add(o);
+                    }
                 }
             }
-        }
-        let updates = steps.end(round, &mut ctx)?;
+            steps.end(round, &mut ctx)
+        })?;
         self.episodes_done += k;
         Ok(episode_rows(&acc, first, &updates.low, &updates.high))
     }

@@ -12,8 +12,10 @@ use crate::error::Result;
 /// What a learner does in the slice loop.
 pub trait SlicePolicy {
     /// Raw actions in [−1, 1] for every AUV of `envs` environments (`envs × N × 4`), from their
-    /// stacked low-level observations (`envs × N × LOW_OBS_DIM`).
-    fn act(&mut self, obs: &[f32], envs: usize) -> Result<&[f32]>;
+    /// stacked low-level observations (`envs × N × LOW_OBS_DIM`). `live` marks, per AUV (env
+    /// by env), the actions the step will use: the selected AUVs of environments whose slot still
+    /// runs. The others may be left at any value.
+    fn act(&mut self, obs: &[f32], envs: usize, live: &[bool]) -> Result<&[f32]>;
 
     /// Records environment `k`'s slice: its observations before the step (`obs`, `N ×
     /// LOW_OBS_DIM`), the raw actions taken (`raw`, `N × 4`), the environment after the step and
@@ -34,28 +36,30 @@ pub struct SlotEnds {
 pub fn run_slices(
     envs: &mut [Env],
     actuator: &Actuator,
-    policy: &mut impl SlicePolicy,
+    policy: &mut (impl SlicePolicy + Send),
 ) -> Result<SlotEnds> {
     let k_envs = envs.len();
     let n = envs.first().map_or(0, Env::num_auvs);
     let width = n * LOW_OBS_DIM;
     let mut obs = vec![0.0f32; k_envs * width];
-    let mut actions = vec![AuvAction::default(); n];
     // Per environment: None while its slot runs, Some(terminated) once it ended.
     let mut ended: Vec<Option<bool>> = vec![None; k_envs];
     let mut final_obs = vec![0.0f32; k_envs * width];
+    let mut live = vec![false; k_envs * n];
     while ended.iter().any(Option::is_none) {
         for (k, env) in envs.iter().enumerate() {
             obs[k * width..(k + 1) * width].copy_from_slice(env.low_observations());
-        }
-        let raw = policy.act(&obs, k_envs)?.to_vec();
-        for (k, env) in envs.iter_mut().enumerate() {
-            if ended[k].is_some() {
-                continue;
+            for (l, &selected) in live[k * n..(k + 1) * n].iter_mut().zip(env.selection()) {
+                *l = selected && ended[k].is_none();
             }
+        }
+        let raw = policy.act(&obs, k_envs, &live)?.to_vec();
+        let steps = step_all(envs, actuator, &raw, &ended);
+        for (k, (env, step)) in envs.iter().zip(steps).enumerate() {
+            let Some(step) = step.transpose()? else {
+                continue;
+            };
             let raw_k = &raw[k * n * ACTION_DIM..(k + 1) * n * ACTION_DIM];
-            actuator.actions(env, raw_k, &mut actions);
-            let step = env.step(&actions)?.clone();
             policy.record(k, &obs[k * width..(k + 1) * width], raw_k, env, &step);
             if step.terminated || step.truncated {
                 ended[k] = Some(step.terminated);
@@ -67,4 +71,40 @@ pub fn run_slices(
         terminated: ended.into_iter().map(|e| e.unwrap_or(true)).collect(),
         final_obs,
     })
+}
+
+/// Steps every environment whose slot still runs (`ended[k]` is `None`) with its AUVs' physical
+/// actions from the raw ones (`raw`, `K × N × 4`); `None` for the others. The two halves of the
+/// environments are stepped side by side when the pool has two threads (each environment's step
+/// depends on nothing but itself).
+fn step_all(
+    envs: &mut [Env],
+    actuator: &Actuator,
+    raw: &[f32],
+    ended: &[Option<bool>],
+) -> Vec<Option<Result<StepResult>>> {
+    let n = envs.first().map_or(0, Env::num_auvs);
+    let step_each = |envs: &mut [Env], raw: &[f32], ended: &[Option<bool>]| {
+        let mut actions = vec![AuvAction::default(); n];
+        envs.iter_mut()
+            .zip(ended)
+            .zip(raw.chunks_exact((n * ACTION_DIM).max(1)))
+            .map(|((env, end), raw_k)| {
+                end.is_none().then(|| {
+                    actuator.actions(env, raw_k, &mut actions);
+                    Ok(env.step(&actions)?.clone())
+                })
+            })
+            .collect::<Vec<_>>()
+    };
+    let half = envs.len() / 2;
+    let (first, second) = envs.split_at_mut(half);
+    let (raw_first, raw_second) = raw.split_at(half * n * ACTION_DIM);
+    let (ended_first, ended_second) = ended.split_at(half);
+    let (mut steps, rest) = rayon::join(
+        || step_each(first, raw_first, ended_first),
+        || step_each(second, raw_second, ended_second),
+    );
+    steps.extend(rest);
+    steps
 }

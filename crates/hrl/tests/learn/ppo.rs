@@ -284,7 +284,8 @@ fn train_meet(advantages: Advantages) -> (f64, f64) {
         for _ in 0..MEET_STEPS {
             // Each agent observes its own position, then its partner's.
             let obs: Vec<f32> = xs.iter().flat_map(|x| [x[0], x[1], x[1], x[0]]).collect();
-            m.act(&obs, envs, &mut rng, &mut out).unwrap();
+            m.act(&obs, &vec![true; 2 * envs], &mut rng, &mut out)
+                .unwrap();
             for (k, x) in xs.iter_mut().enumerate() {
                 for (i, xi) in x.iter_mut().enumerate() {
                     let row = 2 * k + i;
