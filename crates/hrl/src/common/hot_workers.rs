@@ -40,11 +40,13 @@ impl Drop for Release<'_> {
     }
 }
 
-/// Takes parallel work whenever there is some, until `done` is set.
+/// Takes parallel work whenever there is some, until `done` is set. When there is none it
+/// offers its core to the system (`sched_yield`), which costs a microsecond on an idle machine
+/// and lets another process's threads run on a busy one (two runs side by side on two cores).
 fn spin_until(done: &AtomicBool) {
     while !done.load(Ordering::Acquire) {
         if rayon::yield_now() != Some(rayon::Yield::Executed) {
-            std::hint::spin_loop();
+            std::thread::yield_now();
         }
     }
 }
