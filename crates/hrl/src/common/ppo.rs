@@ -109,6 +109,29 @@ fn add_into(to: &mut [f32], from: &[f32]) {
     to.iter_mut().zip(from).for_each(|(t, f)| *t += f);
 }
 
+/// Adds the second shard's actor parts (`other`) to the first's (its network's gradients
+/// `grads`, its head's `d_head`, its terms), then the head's terms that do not depend on the rows.
+fn sum_actor_parts<H: Head>(
+    grads: &mut [f32],
+    d_head: &mut [f32],
+    terms: &mut ActorTerms,
+    other: &Shard,
+    head: &H,
+    cfg: &PpoConfig,
+) {
+    add_into(grads, &other.actor_grads);
+    add_into(d_head, &other.d_head);
+    *terms = terms.plus(other.terms);
+    head.shared_terms(cfg, terms, d_head);
+}
+
+/// Adds the second shard's critic parts (`other`) to the first's (gradients `grads`, value loss
+/// `loss`).
+fn sum_critic_parts(grads: &mut [f32], loss: &mut f64, other: &Shard) {
+    add_into(grads, &other.critic_grads);
+    *loss += other.critic_loss;
+}
+
 /// One network's loss and gradient norm (before clipping) in a minibatch step.
 #[derive(Debug, Clone, Copy)]
 struct Applied {
@@ -370,10 +393,7 @@ impl<P: DensePolicy> ActorCritic<P> {
         let critic_adam = &mut self.critic_adam;
         rayon::join(
             || {
-                add_into(actor_grads, &s1.actor_grads);
-                add_into(d_head, &s1.d_head);
-                *terms = terms.plus(s1.terms);
-                head.shared_terms(cfg, terms, d_head);
+                sum_actor_parts(actor_grads, d_head, terms, s1, &*head, cfg);
                 let norm = clip_global_norm(&mut [actor_grads, d_head], cfg.max_grad_norm);
                 let applied = Applied {
                     loss: terms.surrogate,
@@ -386,8 +406,7 @@ impl<P: DensePolicy> ActorCritic<P> {
                 applied
             },
             || {
-                add_into(critic_grads, &s1.critic_grads);
-                *critic_loss += s1.critic_loss;
+                sum_critic_parts(critic_grads, critic_loss, s1);
                 let norm = clip_global_norm(&mut [critic_grads], cfg.max_grad_norm);
                 let applied = Applied {
                     loss: *critic_loss,
@@ -432,11 +451,16 @@ impl<P: DensePolicy> ActorCritic<P> {
         let [s0, s1] = &mut self.shards[..] else {
             unreachable!("two shards")
         };
-        add_into(&mut s0.actor_grads, &s1.actor_grads);
-        add_into(&mut s0.d_head, &s1.d_head);
-        add_into(&mut s0.critic_grads, &s1.critic_grads);
-        s0.terms = s0.terms.plus(s1.terms);
-        self.head.shared_terms(cfg, &mut s0.terms, &mut s0.d_head);
+        let Shard {
+            actor_grads,
+            d_head,
+            critic_grads,
+            terms,
+            critic_loss,
+            ..
+        } = s0;
+        sum_actor_parts(actor_grads, d_head, terms, s1, &self.head, cfg);
+        sum_critic_parts(critic_grads, critic_loss, s1);
         let w = &self.shards[0];
         [
             w.actor_grads.clone(),
