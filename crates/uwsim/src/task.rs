@@ -84,15 +84,19 @@ pub fn place_subtargets(
     let mut centres = vec![area.centre_m; n];
     for &i in &order {
         let r = radii_m[i];
-        let best = grid_points(area, r, step)
-            .map(|c| {
-                (
-                    c,
-                    clearance(&c, r, &placed),
-                    (c - auv_positions_m[i]).norm(),
-                )
-            })
-            .reduce(|best, cand| if better(&cand, &best) { cand } else { best });
+        let mut best: Option<(Vector3<f64>, f64, f64)> = None;
+        for c in grid_points(area, r, step) {
+            let dist = (c - auv_positions_m[i]).norm();
+            if best.is_some_and(|b| b.1 >= 0.0 && dist >= b.2) {
+                // A clear point at least as near is held: this one cannot beat it, whatever
+                // its clearance, so that is not worked out.
+                continue;
+            }
+            let cand = (c, clearance(&c, r, &placed), dist);
+            if best.is_none_or(|b| better(&cand, &b)) {
+                best = Some(cand);
+            }
+        }
         let c = best.map_or(area.centre_m, |b| b.0);
         centres[i] = c;
         placed.push((c, r));
@@ -337,6 +341,46 @@ mod tests {
         let c = place_subtargets(&small, &[7.0; 3], &[Vector3::zeros(); 3]);
         assert_eq!(c.len(), 3);
         assert!(c.iter().all(|p| (p - small.centre_m).norm() < 1e-9));
+    }
+
+    /// Skipping the clearance of points that cannot win changes no choice: the placement equals
+    /// the plain search over every grid point, on crowded and roomy areas alike.
+    #[test]
+    fn skipped_points_change_no_placement() {
+        let plain = |area: &TargetArea, radii: &[f64], auvs: &[Vector3<f64>]| {
+            let step = radii.iter().fold(f64::INFINITY, |a, &r| a.min(r)).max(0.5) * 0.5;
+            let mut order: Vec<usize> = (0..radii.len()).collect();
+            let d = |i: usize| (auvs[i] - area.centre_m).norm();
+            order.sort_by(|&a, &b| d(a).total_cmp(&d(b)).then(a.cmp(&b)));
+            let mut placed = Vec::new();
+            let mut centres = vec![area.centre_m; radii.len()];
+            for &i in &order {
+                let best = grid_points(area, radii[i], step)
+                    .map(|c| (c, clearance(&c, radii[i], &placed), (c - auvs[i]).norm()))
+                    .reduce(|b, c| if better(&c, &b) { c } else { b });
+                centres[i] = best.map_or(area.centre_m, |b| b.0);
+                placed.push((centres[i], radii[i]));
+            }
+            centres
+        };
+        for (k, side_m) in [12.0, 30.0, 50.0, 80.0].into_iter().enumerate() {
+            let a = TargetArea {
+                length_m: side_m,
+                width_m: 0.8 * side_m,
+                ..area()
+            };
+            let radii: Vec<f64> = (0..6).map(|i| 5.0 + ((i * 7 + k) % 5) as f64).collect();
+            let auvs: Vec<_> = (0..6)
+                .map(|i| {
+                    let t = 1.3 * (i + k) as f64;
+                    Vector3::new(90.0 * t.cos(), 70.0 * t.sin(), -60.0)
+                })
+                .collect();
+            assert_eq!(
+                place_subtargets(&a, &radii, &auvs),
+                plain(&a, &radii, &auvs)
+            );
+        }
     }
 
     // 5·π·7.02733²/2500 = 0.3103; a huge radius caps at 1.

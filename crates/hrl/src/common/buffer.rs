@@ -82,8 +82,10 @@ pub struct Widths {
 pub struct Row<'a> {
     /// Actor input (`actor_dim` values).
     pub actor_obs: &'a [f32],
-    /// Critic input (`critic_dim` values).
+    /// Critic input (`critic_dim` values), or its first part when `critic_one_hot` follows.
     pub critic_obs: &'a [f32],
+    /// The rest of the critic input, a one-hot code written out: `(hot index, width)`.
+    pub critic_one_hot: Option<(usize, usize)>,
     /// Raw action (`action_dim` values).
     pub action: &'a [f32],
     /// Its log-probability when sampled.
@@ -113,11 +115,16 @@ impl TrajectoryBuffer {
     pub fn record(&mut self, key: usize, row: Row<'_>) {
         let s = &mut self.samples;
         debug_assert_eq!(row.actor_obs.len(), s.actor_dim);
-        debug_assert_eq!(row.critic_obs.len(), s.critic_dim);
+        let code_width = row.critic_one_hot.map_or(0, |(_, w)| w);
+        debug_assert_eq!(row.critic_obs.len() + code_width, s.critic_dim);
         debug_assert_eq!(row.action.len(), s.action_dim);
         let index = s.len();
         s.actor_obs.extend_from_slice(row.actor_obs);
         s.critic_obs.extend_from_slice(row.critic_obs);
+        if let Some((hot, width)) = row.critic_one_hot {
+            s.critic_obs
+                .extend((0..width).map(|i| if i == hot { 1.0 } else { 0.0 }));
+        }
         s.actions.extend_from_slice(row.action);
         s.log_prob.push(row.log_prob as f32);
         s.value.push(row.value);
@@ -189,6 +196,7 @@ mod tests {
         Row {
             actor_obs: &[0.0],
             critic_obs: &[0.0],
+            critic_one_hot: None,
             action: &[0.0],
             log_prob: 0.0,
             value: v,

@@ -13,7 +13,7 @@ use rand::seq::SliceRandom;
 use crate::buffer::Samples;
 use crate::dense::adam::clip_global_norm;
 use crate::dense::heads::{self, ActorTerms, HeadPass};
-use crate::dense::{Activations, Adam, DenseNet, Head};
+use crate::dense::{Activations, Adam, CodedRows, DenseNet, Head};
 use crate::dist;
 use crate::error::Result;
 use crate::grad::Faults;
@@ -280,11 +280,23 @@ impl<P: DensePolicy> ActorCritic<P> {
     pub fn values(&self, states: &[f32], rows: usize) -> Result<Vec<f64>> {
         let mut acts = Activations::default();
         self.critic.forward(states, rows, &mut acts);
-        Ok(acts
-            .output()
+        Ok(self.denormalized(&acts))
+    }
+
+    /// [`values`](Self::values) of rows that share prefixes (`DenseNet::forward_coded`, the same
+    /// bits).
+    pub fn values_coded(&self, rows: &CodedRows<'_>) -> Result<Vec<f64>> {
+        let mut acts = Activations::default();
+        self.critic.forward_coded(rows, &mut acts);
+        Ok(self.denormalized(&acts))
+    }
+
+    /// The critic's outputs in `acts`, de-normalized.
+    fn denormalized(&self, acts: &Activations) -> Vec<f64> {
+        acts.output()
             .iter()
             .map(|&x| self.value_norm.denormalize(x as f64))
-            .collect())
+            .collect()
     }
 
     /// The networks and their Adam moments as burn modules, for a checkpoint.

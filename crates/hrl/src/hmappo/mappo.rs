@@ -7,6 +7,7 @@ use burn::tensor::Device;
 use rand::Rng;
 
 use crate::buffer::{Row, TrajectoryBuffer, Widths};
+use crate::dense::CodedRows;
 use crate::error::Result;
 use crate::nets::{Critic, GaussianActor};
 use crate::ppo::{ActorCritic, PpoConfig};
@@ -46,10 +47,15 @@ pub struct Mappo {
     pub ac: ActorCritic<GaussianActor>,
     shape: MappoShape,
     actor_in: Vec<f32>,
-    critic_in: Vec<f32>,
+    /// The joint observations of the last call (`envs × agents × obs_dim`): each critic input
+    /// is its environment's row followed by the agent's one-hot code.
+    joint_obs: Vec<f32>,
     /// Per row of the last call: its place among the rows whose inputs were built (`None`:
     /// not built, its outputs are zeros).
     input_of: Vec<Option<usize>>,
+    /// Per built row of the last call: its environment and agent, which is how the critic
+    /// sees its input (the environment's joint observation, then the agent's one-hot code).
+    critic_codes: Vec<(usize, usize)>,
 }
 
 /// A batch of fewer rows than this is padded up to it with rows whose outputs are not needed:
@@ -81,8 +87,9 @@ impl Mappo {
             ac: ActorCritic::new(actor, critic, cfg, device, level),
             shape,
             actor_in: Vec::new(),
-            critic_in: Vec::new(),
+            joint_obs: Vec::new(),
             input_of: Vec::new(),
+            critic_codes: Vec::new(),
         }
     }
 
@@ -122,11 +129,13 @@ impl Mappo {
     fn build_inputs_of(&mut self, obs: &[f32], wanted: &[bool]) {
         let (n, d) = (self.shape.agents, self.shape.obs_dim);
         self.actor_in.clear();
-        self.critic_in.clear();
+        self.joint_obs.clear();
+        self.joint_obs.extend_from_slice(obs);
         let shortfall = MIN_BATCH_ROWS.saturating_sub(wanted.iter().filter(|&&w| w).count());
         let mut padding = shortfall;
         let mut built = 0;
         self.input_of.clear();
+        self.critic_codes.clear();
         for (row, &want) in wanted.iter().enumerate() {
             let build = want || padding > 0;
             padding -= usize::from(build && !want);
@@ -136,11 +145,10 @@ impl Mappo {
             }
             built += 1;
             let (k, a) = (row / n, row % n);
+            self.critic_codes.push((k, a));
             let global = &obs[k * n * d..(k + 1) * n * d];
             self.actor_in.extend_from_slice(&global[a * d..(a + 1) * d]);
             push_one_hot(&mut self.actor_in, a, n);
-            self.critic_in.extend_from_slice(global);
-            push_one_hot(&mut self.critic_in, a, n);
         }
     }
 
@@ -185,8 +193,7 @@ impl Mappo {
     /// The centralized values of the rows whose inputs the last call built into `values`, one
     /// per row (zero where the row's inputs were not built).
     fn values_built(&self, values: &mut Vec<f64>) -> Result<()> {
-        let built = self.input_of.iter().flatten().count();
-        let built_values = self.ac.values(&self.critic_in, built)?;
+        let built_values = self.critic_values()?;
         values.clear();
         values.extend(
             self.input_of
@@ -194,6 +201,18 @@ impl Mappo {
                 .map(|i| i.map_or(0.0, |i| built_values[i])),
         );
         Ok(())
+    }
+
+    /// The critic's values of the rows the last call built. Each environment's joint
+    /// observation goes through the critic's first layer once, not once per agent
+    /// (`DenseNet::forward_coded`: the same bits as the rows in full).
+    fn critic_values(&self) -> Result<Vec<f64>> {
+        let rows = CodedRows {
+            prefixes: &self.joint_obs,
+            code_width: self.shape.agents,
+            codes: &self.critic_codes,
+        };
+        self.ac.values_coded(&rows)
     }
 
     /// The policy's mean actions for every row (deterministic evaluation).
@@ -208,19 +227,22 @@ impl Mappo {
     /// Centralized values of every row of `obs` (for bootstrapping a cut trajectory).
     pub fn values(&mut self, obs: &[f32], envs: usize) -> Result<Vec<f64>> {
         self.build_inputs(obs, envs);
-        self.ac.values(&self.critic_in, envs * self.shape.agents)
+        self.critic_values()
     }
 
     /// Records row `row` of the last `act` (or `build_inputs`) call into `buffer` under `key`.
     /// The row must be one whose inputs were built.
     pub fn record(&self, buffer: &mut TrajectoryBuffer, key: usize, row: usize, out: &ActOutput) {
-        let (ad, cd, acd) = (self.actor_dim(), self.critic_dim(), self.shape.action_dim);
+        let (ad, acd) = (self.actor_dim(), self.shape.action_dim);
+        let joint = self.shape.agents * self.shape.obs_dim;
         let input = self.input_of[row].expect("a recorded row's inputs were built");
+        let (env, agent) = self.critic_codes[input];
         buffer.record(
             key,
             Row {
                 actor_obs: &self.actor_in[input * ad..(input + 1) * ad],
-                critic_obs: &self.critic_in[input * cd..(input + 1) * cd],
+                critic_obs: &self.joint_obs[env * joint..(env + 1) * joint],
+                critic_one_hot: Some((agent, self.shape.agents)),
                 action: &out.actions[row * acd..(row + 1) * acd],
                 log_prob: out.log_probs[row],
                 value: out.values[row],

@@ -98,6 +98,7 @@ impl Hmappo {
                 Row {
                     actor_obs: &actor_obs[k * ad..(k + 1) * ad],
                     critic_obs: &obs[k * cd..(k + 1) * cd],
+                    critic_one_hot: None,
                     action: &action,
                     log_prob: lp.iter().sum::<f64>(),
                     value: values[k],

@@ -100,6 +100,7 @@ fn train_reach(advantages: Advantages) -> (f64, f64) {
                     Row {
                         actor_obs: o,
                         critic_obs: o,
+                        critic_one_hot: None,
                         action: a,
                         log_prob: logp[k],
                         value: values[k],
@@ -190,6 +191,7 @@ fn train_bandit(advantages: Advantages) -> f64 {
                 Row {
                     actor_obs: &obs[..1],
                     critic_obs: &obs[..1],
+                    critic_one_hot: None,
                     action: &a,
                     log_prob: lp,
                     value: values[k],

@@ -16,6 +16,9 @@ type ViewMut<'a> = Matrix<f32, Dyn, Dyn, ViewStorageMut<'a, f32, Dyn, Dyn, Dyn, 
 /// assumes contiguous columns and must not see a strided view.
 const SMALL_DIM: usize = 5;
 
+/// The fewest rows whose products go to matrixmultiply's kernel.
+pub const SMALLEST_KERNEL_ROWS: usize = SMALL_DIM + 1;
+
 /// An operand: a slice and the strides of its rows and columns (element (i, j) is at
 /// `i·row_stride + j·col_stride`).
 #[derive(Clone, Copy)]
@@ -175,6 +178,19 @@ pub fn forward(y: &mut [f32], x: &[f32], w: &[f32], rows: usize, d_in: usize, d_
         Operand::rows_of(x, rows, d_in),
         Operand::rows_of(w, d_in, d_out),
     );
+}
+
+/// How many inputs matrixmultiply's f32 kernel sums in one pass (its `kc`, 256 unless the build
+/// sets `MATMUL_SGEMM_KC`); a product over more sums them in blocks and adds the blocks' sums.
+const KERNEL_DEPTH: usize = 256;
+
+/// Whether [`forward`] of `rows × d_in` into `d_out` goes to matrixmultiply's kernel in a single
+/// pass over the inputs. The kernel then sums each output's products one input after the other,
+/// from zero, in one accumulator (fused or not), so that a product over the first inputs, plus
+/// the later inputs' terms added one by one, gives the full product's bits.
+/// `DenseNet::forward_coded` relies on it.
+pub fn forward_sums_in_input_order(rows: usize, d_in: usize, d_out: usize) -> bool {
+    rows > SMALL_DIM && d_in > SMALL_DIM && d_out > SMALL_DIM && d_in <= KERNEL_DEPTH
 }
 
 /// `dw = xᵀ·δ`: `x` is `rows × d_in`, `δ` is `rows × d_out`, `dw` (`d_in × d_out`) is

@@ -29,6 +29,35 @@ impl LayerShape {
     }
 }
 
+/// Input rows that share prefixes, for [`DenseNet::forward_coded`].
+#[derive(Debug, Clone, Copy)]
+pub struct CodedRows<'a> {
+    /// The distinct prefixes, one row after another.
+    pub prefixes: &'a [f32],
+    /// Width of the one-hot code after the prefix.
+    pub code_width: usize,
+    /// Per input row: its prefix's index and its code's hot index.
+    pub codes: &'a [(usize, usize)],
+}
+
+impl CodedRows<'_> {
+    /// Width of a prefix.
+    fn prefix_dim(&self, input_dim: usize) -> usize {
+        input_dim - self.code_width
+    }
+
+    /// The rows written out, `codes.len() × input_dim`.
+    fn written_out(&self, input_dim: usize) -> Vec<f32> {
+        let p = self.prefix_dim(input_dim);
+        let mut full = Vec::with_capacity(self.codes.len() * input_dim);
+        for &(g, h) in self.codes {
+            full.extend_from_slice(&self.prefixes[g * p..(g + 1) * p]);
+            full.extend((0..self.code_width).map(|i| if i == h { 1.0 } else { 0.0 }));
+        }
+        full
+    }
+}
+
 /// The network: its layer shapes and parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DenseNet {
@@ -96,24 +125,97 @@ impl DenseNet {
     pub fn forward(&self, x: &[f32], rows: usize, acts: &mut Activations) {
         acts.rows = rows;
         acts.outputs.resize_with(self.layers.len(), Vec::new);
-        let last = self.layers.len() - 1;
-        for (i, l) in self.layers.iter().enumerate() {
-            let (done, rest) = acts.outputs.split_at_mut(i);
-            let input = if i == 0 { x } else { &done[i - 1] };
-            let y = &mut rest[0];
-            y.resize(rows * l.d_out, 0.0);
-            matmul::forward(y, input, &self.params[l.weight()], rows, l.d_in, l.d_out);
-            let bias = &self.params[l.bias()];
-            for row in y.chunks_exact_mut(l.d_out) {
-                for (v, b) in row.iter_mut().zip(bias) {
-                    *v += b;
-                }
-                if i < last {
-                    for v in row.iter_mut() {
-                        *v = v.max(0.0);
-                    }
+        let l = self.layers[0];
+        let y = &mut acts.outputs[0];
+        y.resize(rows * l.d_out, 0.0);
+        matmul::forward(y, x, &self.params[l.weight()], rows, l.d_in, l.d_out);
+        self.finish_layer(0, acts);
+        for i in 1..self.layers.len() {
+            self.layer_forward(i, acts);
+        }
+    }
+
+    /// Layer `i > 0` of a forward pass, from layer `i − 1`'s output in `acts`.
+    fn layer_forward(&self, i: usize, acts: &mut Activations) {
+        let l = self.layers[i];
+        let rows = acts.rows;
+        let (done, rest) = acts.outputs.split_at_mut(i);
+        let y = &mut rest[0];
+        y.resize(rows * l.d_out, 0.0);
+        matmul::forward(
+            y,
+            &done[i - 1],
+            &self.params[l.weight()],
+            rows,
+            l.d_in,
+            l.d_out,
+        );
+        self.finish_layer(i, acts);
+    }
+
+    /// Adds layer `i`'s bias to its product in `acts` and, below the last layer, applies the
+    /// ReLU.
+    fn finish_layer(&self, i: usize, acts: &mut Activations) {
+        let l = self.layers[i];
+        let hidden = i + 1 < self.layers.len();
+        let bias = &self.params[l.bias()];
+        for row in acts.outputs[i].chunks_exact_mut(l.d_out) {
+            for (v, b) in row.iter_mut().zip(bias) {
+                *v += b;
+            }
+            if hidden {
+                for v in row.iter_mut() {
+                    *v = v.max(0.0);
                 }
             }
+        }
+    }
+
+    /// The same as [`forward`](Self::forward), bit for bit, of rows that are each a shared
+    /// prefix followed by a one-hot code: row r is `rows.prefixes[g]` then the one-hot code of
+    /// `h`, for `(g, h) = rows.codes[r]`. The first layer multiplies each prefix once and adds
+    /// the code's weight row to it, instead of multiplying every row in full: the centralized
+    /// critic's rows repeat one environment's state for each agent.
+    ///
+    /// The bits are those of the full rows because the kernel sums a row's products in input
+    /// order (`matmul::forward_sums_in_input_order`): the code's zeros add nothing and its one
+    /// adds its weight to the prefix's sum. Where a shape would leave the kernel, the rows are
+    /// written out and go through [`forward`](Self::forward).
+    pub fn forward_coded(&self, rows: &CodedRows<'_>, acts: &mut Activations) {
+        let n = rows.codes.len();
+        let first = self.layers[0];
+        let prefix_dim = rows.prefix_dim(first.d_in);
+        let prefix_rows = rows.prefixes.len() / prefix_dim.max(1);
+        let padded = prefix_rows.max(matmul::SMALLEST_KERNEL_ROWS);
+        if !matmul::forward_sums_in_input_order(n, first.d_in, first.d_out)
+            || !matmul::forward_sums_in_input_order(padded, prefix_dim, first.d_out)
+        {
+            return self.forward(&rows.written_out(first.d_in), n, acts);
+        }
+        let mut prefixes = std::borrow::Cow::Borrowed(&rows.prefixes[..prefix_rows * prefix_dim]);
+        if padded > prefix_rows {
+            prefixes.to_mut().resize(padded * prefix_dim, 0.0);
+        }
+        let w = &self.params[first.weight()];
+        let width = first.d_out;
+        let mut sums = vec![0.0f32; padded * width];
+        matmul::forward(&mut sums, &prefixes, w, padded, prefix_dim, width);
+        acts.rows = n;
+        acts.outputs.resize_with(self.layers.len(), Vec::new);
+        let y = &mut acts.outputs[0];
+        y.clear();
+        for &(g, h) in rows.codes {
+            let code_w = &w[(prefix_dim + h) * width..(prefix_dim + h + 1) * width];
+            y.extend(
+                sums[g * width..(g + 1) * width]
+                    .iter()
+                    .zip(code_w)
+                    .map(|(s, c)| s + c),
+            );
+        }
+        self.finish_layer(0, acts);
+        for i in 1..self.layers.len() {
+            self.layer_forward(i, acts);
         }
     }
 
@@ -159,6 +261,72 @@ impl DenseNet {
                 *d = if *h > 0.0 { *d } else { 0.0 };
             }
             std::mem::swap(delta, delta_in);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A network of `sizes` with varied parameters of both signs.
+    fn net(sizes: &[(usize, usize)]) -> DenseNet {
+        let mut n = DenseNet::zeros(sizes);
+        for (i, p) in n.params.iter_mut().enumerate() {
+            *p = (((i * 7919) % 211) as f32 - 105.0) / 97.0;
+        }
+        n
+    }
+
+    /// Prefixes with zero stretches (AUVs not selected observe zeros) and signs mixed.
+    fn prefixes(rows: usize, dim: usize) -> Vec<f32> {
+        (0..rows * dim)
+            .map(|i| {
+                if (i / 7) % 3 == 0 {
+                    0.0
+                } else {
+                    (((i * 104_729) % 1009) as f32 - 504.0) / 113.0
+                }
+            })
+            .collect()
+    }
+
+    /// The coded forward pass gives the full rows' bits: on the critic's shape, with fewer
+    /// prefixes than the kernel takes (padded), and on shapes that leave the kernel.
+    #[test]
+    fn coded_rows_give_the_bits_of_the_rows_in_full() {
+        // (layer sizes, code width, prefixes)
+        type Case = (&'static [(usize, usize)], usize, usize);
+        let cases: [Case; 4] = [
+            (&[(145, 64), (64, 64), (64, 1)], 5, 16),
+            (&[(145, 64), (64, 64), (64, 1)], 5, 2),
+            (&[(290, 64), (64, 64), (64, 1)], 10, 16),
+            (&[(12, 4), (4, 1)], 3, 4),
+        ];
+        for (sizes, code_width, groups) in cases {
+            let n = net(sizes);
+            let dim = sizes[0].0 - code_width;
+            let pre = prefixes(groups, dim);
+            let codes: Vec<(usize, usize)> = (0..groups * code_width)
+                .filter(|r| r % 4 != 1)
+                .map(|r| (r / code_width, (r * 3) % code_width))
+                .collect();
+            let rows = CodedRows {
+                prefixes: &pre,
+                code_width,
+                codes: &codes,
+            };
+            let mut coded = Activations::default();
+            n.forward_coded(&rows, &mut coded);
+            let mut full = Activations::default();
+            n.forward(&rows.written_out(sizes[0].0), codes.len(), &mut full);
+            let bits = |a: &Activations| a.output().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(&coded),
+                bits(&full),
+                "shape {sizes:?}, {groups} prefixes"
+            );
+            assert_eq!(coded.output().len(), codes.len());
         }
     }
 }
