@@ -85,16 +85,20 @@ pub fn place_subtargets(
     for &i in &order {
         let r = radii_m[i];
         let mut best: Option<(Vector3<f64>, f64, f64)> = None;
+        // The squared distance of the best point while it is clear (+∞ until one is).
+        let mut clear_best_sq_m2 = f64::INFINITY;
         for c in grid_points(area, r, step) {
-            let dist = (c - auv_positions_m[i]).norm();
-            if best.is_some_and(|b| b.1 >= 0.0 && dist >= b.2) {
-                // A clear point at least as near is held: this one cannot beat it, whatever
-                // its clearance, so that is not worked out.
+            let sq_m2 = (c - auv_positions_m[i]).norm_squared();
+            if sq_m2 >= clear_best_sq_m2 {
+                // A clear point at least as near is held (√ is monotone, so the distances
+                // compare as their squares do): this one cannot beat it, whatever its
+                // clearance, so neither that nor its distance is worked out.
                 continue;
             }
-            let cand = (c, clearance(&c, r, &placed), dist);
+            let cand = (c, clearance(&c, r, &placed), sq_m2.sqrt());
             if best.is_none_or(|b| better(&cand, &b)) {
                 best = Some(cand);
+                clear_best_sq_m2 = if cand.1 >= 0.0 { sq_m2 } else { f64::INFINITY };
             }
         }
         let c = best.map_or(area.centre_m, |b| b.0);
