@@ -36,13 +36,45 @@ struct Shard {
     actor: Activations,
     critic: Activations,
     d_output: Vec<f32>,
-    d_head: Vec<f32>,
     d_value: Vec<f32>,
-    actor_grads: Vec<f32>,
-    critic_grads: Vec<f32>,
     scratch: Vec<f32>,
+    actor_share: ActorShare,
+    critic_share: CriticShare,
+}
+
+/// A shard's part of the actor's step: the gradients of its loss (network and head) and its
+/// terms.
+#[derive(Debug, Clone, Default)]
+struct ActorShare {
+    grads: Vec<f32>,
+    d_head: Vec<f32>,
     terms: ActorTerms,
-    critic_loss: f64,
+}
+
+impl ActorShare {
+    /// Adds the second shard's part (`other`) to this, the first's, then the head's terms that
+    /// do not depend on the rows.
+    fn add<H: Head>(&mut self, other: &ActorShare, head: &H, cfg: &PpoConfig) {
+        add_into(&mut self.grads, &other.grads);
+        add_into(&mut self.d_head, &other.d_head);
+        self.terms = self.terms.plus(other.terms);
+        head.shared_terms(cfg, &mut self.terms, &mut self.d_head);
+    }
+}
+
+/// A shard's part of the critic's step: the gradients of its weighted value loss, and the loss.
+#[derive(Debug, Clone, Default)]
+struct CriticShare {
+    grads: Vec<f32>,
+    loss: f64,
+}
+
+impl CriticShare {
+    /// Adds the second shard's part (`other`) to this, the first's.
+    fn add(&mut self, other: &CriticShare) {
+        add_into(&mut self.grads, &other.grads);
+        self.loss += other.loss;
+    }
 }
 
 impl Shard {
@@ -56,31 +88,32 @@ impl Shard {
         active: f64,
     ) {
         let (actor, head, critic) = nets;
-        self.actor_grads.resize(actor.params.len(), 0.0);
-        self.critic_grads.resize(critic.params.len(), 0.0);
-        self.d_head.resize(head.params().len(), 0.0);
+        let (a, c) = (&mut self.actor_share, &mut self.critic_share);
+        a.grads.resize(actor.params.len(), 0.0);
+        c.grads.resize(critic.params.len(), 0.0);
+        a.d_head.resize(head.params().len(), 0.0);
         if mb.rows == 0 {
-            self.actor_grads.fill(0.0);
-            self.critic_grads.fill(0.0);
-            self.d_head.fill(0.0);
-            self.terms = ActorTerms::default();
-            self.critic_loss = 0.0;
+            a.grads.fill(0.0);
+            c.grads.fill(0.0);
+            a.d_head.fill(0.0);
+            a.terms = ActorTerms::default();
+            c.loss = 0.0;
             return;
         }
         actor.forward(mb.actor_obs, mb.rows, &mut self.actor);
         self.d_output.resize(mb.rows * actor.output_dim(), 0.0);
-        self.terms = head.terms(HeadPass {
+        self.actor_share.terms = head.terms(HeadPass {
             mb,
             cfg,
             active,
             output: self.actor.output(),
             scratch: &mut self.scratch,
             d_output: &mut self.d_output,
-            d_params: &mut self.d_head,
+            d_params: &mut self.actor_share.d_head,
         });
         critic.forward(mb.critic_obs, mb.rows, &mut self.critic);
         self.d_value.resize(mb.rows, 0.0);
-        self.critic_loss = heads::value(
+        self.critic_share.loss = heads::value(
             self.critic.output(),
             mb,
             cfg.value_clip,
@@ -93,13 +126,13 @@ impl Shard {
             mb.actor_obs,
             &mut self.actor,
             &self.d_output,
-            &mut self.actor_grads,
+            &mut self.actor_share.grads,
         );
         critic.backward(
             mb.critic_obs,
             &mut self.critic,
             &self.d_value,
-            &mut self.critic_grads,
+            &mut self.critic_share.grads,
         );
     }
 }
@@ -107,29 +140,6 @@ impl Shard {
 /// Adds `from` to `to`, element by element.
 fn add_into(to: &mut [f32], from: &[f32]) {
     to.iter_mut().zip(from).for_each(|(t, f)| *t += f);
-}
-
-/// Adds the second shard's actor parts (`other`) to the first's (its network's gradients
-/// `grads`, its head's `d_head`, its terms), then the head's terms that do not depend on the rows.
-fn sum_actor_parts<H: Head>(
-    grads: &mut [f32],
-    d_head: &mut [f32],
-    terms: &mut ActorTerms,
-    other: &Shard,
-    head: &H,
-    cfg: &PpoConfig,
-) {
-    add_into(grads, &other.actor_grads);
-    add_into(d_head, &other.d_head);
-    *terms = terms.plus(other.terms);
-    head.shared_terms(cfg, terms, d_head);
-}
-
-/// Adds the second shard's critic parts (`other`) to the first's (gradients `grads`, value loss
-/// `loss`).
-fn sum_critic_parts(grads: &mut [f32], loss: &mut f64, other: &Shard) {
-    add_into(grads, &other.critic_grads);
-    *loss += other.critic_loss;
 }
 
 /// One network's loss and gradient norm (before clipping) in a minibatch step.
@@ -370,7 +380,7 @@ impl<P: DensePolicy> ActorCritic<P> {
         faults.loss(critic.loss, "critic", episode)?;
         faults.gradient(actor.norm, "actor", episode)?;
         faults.gradient(critic.norm, "critic", episode)?;
-        let terms = self.shards[0].terms;
+        let terms = self.shards[0].actor_share.terms;
         Ok(UpdateStats {
             actor_loss: terms.surrogate,
             critic_loss: critic.loss,
@@ -392,40 +402,36 @@ impl<P: DensePolicy> ActorCritic<P> {
     fn apply_gradients(&mut self, cfg: &PpoConfig) -> (Applied, Applied) {
         let (first, rest) = self.shards.split_at_mut(1);
         let (s0, s1) = (&mut first[0], &rest[0]);
-        let Shard {
-            actor_grads,
-            d_head,
-            critic_grads,
-            terms,
-            critic_loss,
-            ..
-        } = s0;
+        let (actor_share, critic_share) = (&mut s0.actor_share, &mut s0.critic_share);
         let (head, actor, critic) = (&mut self.head, &mut self.actor, &mut self.critic);
         let (actor_adam, head_adam) = (&mut self.actor_adam, &mut self.head_adam);
         let critic_adam = &mut self.critic_adam;
         rayon::join(
             || {
-                sum_actor_parts(actor_grads, d_head, terms, s1, &*head, cfg);
-                let norm = clip_global_norm(&mut [actor_grads, d_head], cfg.max_grad_norm);
+                actor_share.add(&s1.actor_share, &*head, cfg);
+                let norm = clip_global_norm(
+                    &mut [&mut actor_share.grads, &mut actor_share.d_head],
+                    cfg.max_grad_norm,
+                );
                 let applied = Applied {
-                    loss: terms.surrogate,
+                    loss: actor_share.terms.surrogate,
                     norm,
                 };
                 if applied.finite() {
-                    actor_adam.step(cfg.lr_actor, &mut actor.params, actor_grads);
-                    head_adam.step(cfg.lr_actor, head.params_mut(), d_head);
+                    actor_adam.step(cfg.lr_actor, &mut actor.params, &actor_share.grads);
+                    head_adam.step(cfg.lr_actor, head.params_mut(), &actor_share.d_head);
                 }
                 applied
             },
             || {
-                sum_critic_parts(critic_grads, critic_loss, s1);
-                let norm = clip_global_norm(&mut [critic_grads], cfg.max_grad_norm);
+                critic_share.add(&s1.critic_share);
+                let norm = clip_global_norm(&mut [&mut critic_share.grads], cfg.max_grad_norm);
                 let applied = Applied {
-                    loss: *critic_loss,
+                    loss: critic_share.loss,
                     norm,
                 };
                 if applied.finite() {
-                    critic_adam.step(cfg.lr_critic, &mut critic.params, critic_grads);
+                    critic_adam.step(cfg.lr_critic, &mut critic.params, &critic_share.grads);
                 }
                 applied
             },
@@ -463,21 +469,12 @@ impl<P: DensePolicy> ActorCritic<P> {
         let [s0, s1] = &mut self.shards[..] else {
             unreachable!("two shards")
         };
-        let Shard {
-            actor_grads,
-            d_head,
-            critic_grads,
-            terms,
-            critic_loss,
-            ..
-        } = s0;
-        sum_actor_parts(actor_grads, d_head, terms, s1, &self.head, cfg);
-        sum_critic_parts(critic_grads, critic_loss, s1);
-        let w = &self.shards[0];
+        s0.actor_share.add(&s1.actor_share, &self.head, cfg);
+        s0.critic_share.add(&s1.critic_share);
         [
-            w.actor_grads.clone(),
-            w.d_head.clone(),
-            w.critic_grads.clone(),
+            s0.actor_share.grads.clone(),
+            s0.actor_share.d_head.clone(),
+            s0.critic_share.grads.clone(),
         ]
     }
 
