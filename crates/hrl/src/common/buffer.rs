@@ -6,6 +6,7 @@
 //! one row per slice). AUVs not selected in a slot add no rows, so nothing masked reaches a loss,
 //! an entropy or an advantage statistic.
 
+use crate::dense::push_one_hot;
 use crate::gae::{GaeStep, gae};
 
 /// Collected rows, flat and row-major.
@@ -122,8 +123,7 @@ impl TrajectoryBuffer {
         s.actor_obs.extend_from_slice(row.actor_obs);
         s.critic_obs.extend_from_slice(row.critic_obs);
         if let Some((hot, width)) = row.critic_one_hot {
-            s.critic_obs
-                .extend((0..width).map(|i| if i == hot { 1.0 } else { 0.0 }));
+            push_one_hot(&mut s.critic_obs, hot, width);
         }
         s.actions.extend_from_slice(row.action);
         s.log_prob.push(row.log_prob as f32);

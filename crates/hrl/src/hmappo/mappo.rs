@@ -7,7 +7,7 @@ use burn::tensor::Device;
 use rand::Rng;
 
 use crate::buffer::{Row, TrajectoryBuffer, Widths};
-use crate::dense::CodedRows;
+use crate::dense::{CodedRows, push_one_hot};
 use crate::error::Result;
 use crate::nets::{Critic, GaussianActor};
 use crate::ppo::{ActorCritic, PpoConfig};
@@ -249,9 +249,4 @@ impl Mappo {
             },
         );
     }
-}
-
-/// Appends the one-hot code of `index` among `n`.
-pub fn push_one_hot(out: &mut Vec<f32>, index: usize, n: usize) {
-    out.extend((0..n).map(|i| if i == index { 1.0 } else { 0.0 }));
 }

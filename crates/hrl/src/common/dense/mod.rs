@@ -17,4 +17,4 @@ mod autodiff_check;
 
 pub use adam::Adam;
 pub use heads::{BernoulliHead, GaussianHead, Head};
-pub use net::{Activations, CodedRows, DenseNet};
+pub use net::{Activations, CodedRows, DenseNet, push_one_hot};

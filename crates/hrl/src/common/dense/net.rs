@@ -40,6 +40,11 @@ pub struct CodedRows<'a> {
     pub codes: &'a [(usize, usize)],
 }
 
+/// Appends the one-hot code of `hot` among `width`: the code a [`CodedRows`] row ends with.
+pub fn push_one_hot(out: &mut Vec<f32>, hot: usize, width: usize) {
+    out.extend((0..width).map(|i| if i == hot { 1.0 } else { 0.0 }));
+}
+
 impl CodedRows<'_> {
     /// Width of a prefix.
     fn prefix_dim(&self, input_dim: usize) -> usize {
@@ -52,7 +57,7 @@ impl CodedRows<'_> {
         let mut full = Vec::with_capacity(self.codes.len() * input_dim);
         for &(g, h) in self.codes {
             full.extend_from_slice(&self.prefixes[g * p..(g + 1) * p]);
-            full.extend((0..self.code_width).map(|i| if i == h { 1.0 } else { 0.0 }));
+            push_one_hot(&mut full, h, self.code_width);
         }
         full
     }
