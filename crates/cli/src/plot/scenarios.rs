@@ -57,19 +57,34 @@ fn methods_on(scenarios: &[ScenarioAt], panel: &Panel) -> Vec<&'static str> {
         .collect()
 }
 
+/// Width of the bars of the first panel, px (the other panels share what is left).
+const FIRST_BARS_PX: i32 = 430;
+
+/// Room for the longest scenario label left of the first panel's axis, px: about 8.5 px per
+/// character of the 15-point labels.
+fn names_px(scenarios: &[ScenarioAt]) -> i32 {
+    let chars = scenarios
+        .iter()
+        .map(|s| s.label.chars().count())
+        .max()
+        .unwrap_or(0);
+    24 + (chars as f64 * 8.5).ceil() as i32
+}
+
 /// One panel: scenario i's bars fill the band (i, i + 1) of the y axis, top to bottom. The
-/// first panel (`with_names`) also carries the scenario names and the legend, in room left
-/// for it right of the bars.
+/// first panel (`names_px` wide room for them) also carries the scenario names and the legend,
+/// in room left for it right of the bars.
 fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     scenarios: &[ScenarioAt],
     p: &Panel,
-    with_names: bool,
+    names_px: Option<i32>,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing {}: {e:?}", p.title);
+    let with_names = names_px.is_some();
     let methods = methods_on(scenarios, p);
     let n = scenarios.len() as f64;
     let x_hi = scenarios
@@ -83,7 +98,7 @@ where
         .caption(p.title, (FAMILY, 22))
         .margin(12)
         .x_label_area_size(45)
-        .y_label_area_size(if with_names { 230 } else { 10 })
+        .y_label_area_size(names_px.unwrap_or(10))
         .build_cartesian_2d(0.0..x_hi, 0.0..n)
         .map_err(err)?;
     chart
@@ -149,10 +164,11 @@ pub fn scenarios(stem: &Path, scenarios: &[ScenarioAt]) -> Result<()> {
     where
         DB::ErrorType: 'static,
     {
-        let (names, rest) = root.split_horizontally(root.dim_in_pixel().0 as i32 * 3 / 10);
-        panel(&names, s, &PANELS[0], true)?;
+        let label_px = names_px(s);
+        let (names, rest) = root.split_horizontally(label_px + FIRST_BARS_PX);
+        panel(&names, s, &PANELS[0], Some(label_px))?;
         for (area, p) in rest.split_evenly((1, 3)).iter().zip(&PANELS[1..]) {
-            panel(area, s, p, false)?;
+            panel(area, s, p, None)?;
         }
         Ok(())
     }
