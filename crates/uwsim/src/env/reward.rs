@@ -97,8 +97,8 @@ mod tests {
             deficit_j: 0.0,
             spent_j: 3000.0,
         };
-        // 0 + 0.2·4 + 5 + 5·0.25 − 0.45·3 = 5.7
-        assert!((low_level(&e, &w) - 5.7).abs() < 1e-12);
+        // 0 + 0.2·4 + 5 + 5·0.25 − 0.3·3 = 6.15
+        assert!((low_level(&e, &w) - 6.15).abs() < 1e-12);
         let with_bonus = RewardConfig {
             covert_bonus: 0.05,
             energy_price_per_kj: 0.0,

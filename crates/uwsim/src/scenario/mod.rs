@@ -344,7 +344,7 @@ pub struct Reward {
     pub upload_bonus: f64,
     /// w_e: penalty per kJ of energy below zero, ReLU(−E).
     pub deficit_per_kj: f64,
-    /// w_s: price per kJ spent, charged every slice (an addition; 0.45; 0 leaves energy
+    /// w_s: price per kJ spent, charged every slice (an addition; 0.3; 0 leaves energy
     /// unpriced until the battery is empty).
     pub energy_price_per_kj: f64,
     /// Δ1: weight of the coverage ς in the high-level reward (0 by default: η's term replaces
@@ -377,7 +377,7 @@ impl Default for Reward {
             arrival_bonus: 5.0,
             upload_bonus: 5.0,
             deficit_per_kj: 1.0,
-            energy_price_per_kj: 0.45,
+            energy_price_per_kj: 0.3,
             coverage_weight: 0.0,
             task_time_weight: 0.0,
             task_time_scale_s: 100.0,
