@@ -14,6 +14,9 @@ the loss; a slot's end is terminal for the AUVs' sub-episode (the slice clock is
 observation). Rewards are scaled by 1/10, and the step that ends a slot adds ``--eta-bonus``
 x the slot's eta to the reward of each AUV that flew it: the low-level reward alone stops
 tracking eta once the flight is near the heuristic's (``docs/EXPERIMENTS.md``, entry 15).
+The envs charge ``--energy-price`` per kJ spent, 0.45, where the recipe was tuned, rather than
+the scenario's default of 0.3: at 0.3 it learned below the heuristic on four of its six runs
+(entry 21).
 
 Every ``--validate-every`` iterations the greedy policy (the distribution's mode) flies
 ``--val-envs`` validation episodes, and the actor of the best validation eta is kept (early
@@ -49,7 +52,7 @@ EFFICIENCY = SLOT_FIELDS.index("efficiency_per_s")  # its column of "slot"
 def make_env(args, num_envs: int, seed: int) -> HmappoTorchEnv:
     return HmappoTorchEnv(
         config=args.config, num_envs=num_envs, seed=seed, central="heuristic", prior="heuristic",
-        **args.overrides,
+        **{"energy_price_per_kj": args.energy_price, **args.overrides},
     )
 
 
@@ -237,6 +240,8 @@ def main() -> None:
     parser.add_argument("--gamma", type=float, default=0.99)
     parser.add_argument("--lmbda", type=float, default=0.95)
     parser.add_argument("--reward-scale", type=float, default=0.1)
+    parser.add_argument("--energy-price", type=float, default=0.45,
+                        help="the envs' price per kJ spent (the scenario's default is 0.3); a --set energy_price_per_kj wins")
     parser.add_argument("--eta-bonus", type=float, default=1000.0,
                         help="adds this x the slot's eta (1/s) to the scaled reward of the AUVs flying its last step")
     parser.add_argument("--max-grad-norm", type=float, default=1.0)
@@ -275,6 +280,7 @@ def main() -> None:
         "seed": args.seed,
         "config": args.config,
         "overrides": args.overrides,
+        "energy_price_per_kj": args.energy_price,
     }
     if args.json:
         print(json.dumps(doc))
