@@ -67,22 +67,10 @@ pub fn place_subtargets(
     auv_positions_m: &[Vector3<f64>],
 ) -> Vec<Vector3<f64>> {
     let n = radii_m.len().min(auv_positions_m.len());
-    let step = radii_m
-        .iter()
-        .take(n)
-        .fold(f64::INFINITY, |a, &r| a.min(r))
-        .max(0.5)
-        * 0.5;
-    let mut order: Vec<usize> = (0..n).collect();
-    let dist_to_centre = |i: usize| (auv_positions_m[i] - area.centre_m).norm();
-    order.sort_by(|&a, &b| {
-        dist_to_centre(a)
-            .total_cmp(&dist_to_centre(b))
-            .then(a.cmp(&b))
-    });
+    let step = grid_step_m(&radii_m[..n]);
     let mut placed: Vec<(Vector3<f64>, f64)> = Vec::with_capacity(n);
     let mut centres = vec![area.centre_m; n];
-    for &i in &order {
+    for i in service_order(area, &auv_positions_m[..n]) {
         let r = radii_m[i];
         let mut best: Option<(Vector3<f64>, f64, f64)> = None;
         // The squared distance of the best point while it is clear (+∞ until one is).
@@ -106,6 +94,28 @@ pub fn place_subtargets(
         placed.push((c, r));
     }
     centres
+}
+
+/// The placement grid's step, m: half the smallest radius (at least 0.25 m).
+fn grid_step_m(radii_m: &[f64]) -> f64 {
+    radii_m
+        .iter()
+        .fold(f64::INFINITY, |a, &r| a.min(r))
+        .max(0.5)
+        * 0.5
+}
+
+/// The order in which the AUVs choose their sub-targets: nearest to the area's centre first,
+/// ties by index.
+fn service_order(area: &TargetArea, auv_positions_m: &[Vector3<f64>]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..auv_positions_m.len()).collect();
+    let dist_to_centre = |i: usize| (auv_positions_m[i] - area.centre_m).norm();
+    order.sort_by(|&a, &b| {
+        dist_to_centre(a)
+            .total_cmp(&dist_to_centre(b))
+            .then(a.cmp(&b))
+    });
+    order
 }
 
 /// Whether candidate `a` (point, clearance, distance to the AUV) beats `b`: any non-overlapping
@@ -352,13 +362,10 @@ mod tests {
     #[test]
     fn skipped_points_change_no_placement() {
         let plain = |area: &TargetArea, radii: &[f64], auvs: &[Vector3<f64>]| {
-            let step = radii.iter().fold(f64::INFINITY, |a, &r| a.min(r)).max(0.5) * 0.5;
-            let mut order: Vec<usize> = (0..radii.len()).collect();
-            let d = |i: usize| (auvs[i] - area.centre_m).norm();
-            order.sort_by(|&a, &b| d(a).total_cmp(&d(b)).then(a.cmp(&b)));
+            let step = grid_step_m(radii);
             let mut placed = Vec::new();
             let mut centres = vec![area.centre_m; radii.len()];
-            for &i in &order {
+            for i in service_order(area, auvs) {
                 let best = grid_points(area, radii[i], step)
                     .map(|c| (c, clearance(&c, radii[i], &placed), (c - auvs[i]).norm()))
                     .reduce(|b, c| if better(&c, &b) { c } else { b });
