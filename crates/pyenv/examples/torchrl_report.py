@@ -25,8 +25,10 @@ def scenario(run: dict) -> str:
 
 
 def command(run: dict) -> str:
+    price = run.get("energy_price_per_kj")
+    price_flag = "" if price is None else f" --energy-price {price}"
     sets = "".join(f" --set {k}={json.dumps(v).replace(' ', '')}" for k, v in sorted(run.get("overrides", {}).items()))
-    return f"taskset -c 0 python crates/pyenv/examples/torchrl_mappo.py --seed {run['seed']}{sets} --json"
+    return f"taskset -c 0 python crates/pyenv/examples/torchrl_mappo.py --seed {run['seed']}{price_flag}{sets} --json"
 
 
 def table(runs: list[dict]) -> str:
@@ -43,13 +45,11 @@ def table(runs: list[dict]) -> str:
         )
     commands = list(dict.fromkeys(command(r) for r in runs))
     ratios = [r["ratio_to_heuristic"] for r in runs]
-    prices = sorted({r.get("energy_price_per_kj") for r in runs}, key=str)
-    price = f"{prices[0]} per kJ" if len(prices) == 1 and prices[0] is not None else "as recorded"
     lines = [
-        "Each row is one run of `torchrl_mappo.py` with its defaults (500 iterations, on one core,",
-        f"the envs' energy price {price}), η in 1/s over the 32 evaluation episodes, the ratio the",
-        "trained greedy policy's η over the heuristic's, the training time that of this machine",
-        "(2 vCPUs; a rerun here gives the same numbers, not the same duration);",
+        "Each row is one run of `torchrl_mappo.py` with its defaults (500 iterations, on one core;",
+        "its command names the envs' energy price), η in 1/s over the 32 evaluation episodes, the",
+        "ratio the trained greedy policy's η over the heuristic's, the training time that of this",
+        "machine (2 vCPUs; a rerun here gives the same numbers, not the same duration);",
         "`python crates/pyenv/examples/torchrl_report.py` writes this table from",
         "`crates/pyenv/results/torchrl/`. The runs:",
         "",
