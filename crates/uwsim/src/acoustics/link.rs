@@ -5,6 +5,7 @@
 /// `power_w` in W, `path_loss` linear (≥ 1), `noise_power_w` the receiver noise power σ² in
 /// W-equivalent. Deviation from Eq. 5: the paper divides by the noise PSD 𝒩_e (µPa²/Hz), which
 /// leaves a unit; the calibrated σ² replaces it (see `docs/MODEL.md`).
+#[inline]
 pub fn snr(power_w: f64, path_loss: f64, noise_power_w: f64) -> f64 {
     power_w / (path_loss * noise_power_w)
 }
@@ -24,6 +25,7 @@ pub fn team_snr(links: impl IntoIterator<Item = (f64, f64)>, noise_power_w: f64)
 ///
 /// Deviation: the paper sums every AUV's power inside the log, which contradicts its own
 /// interference-free orthogonal access; each link carries only its own transmitter.
+#[inline]
 pub fn shannon_rate_bps(bandwidth_hz: f64, snr: f64) -> f64 {
     bandwidth_hz * snr.ln_1p() / std::f64::consts::LN_2
 }

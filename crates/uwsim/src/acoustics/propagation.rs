@@ -54,6 +54,7 @@ pub fn path_loss(distance_m: f64, freq_khz: f64, spreading_k: f64) -> f64 {
 ///
 /// Computed as exp(k ln d + α d ln10 / 10⁴) = d^k · 10^{α d /10⁴}: one `ln` and one `exp`, on
 /// the hot path of the environment.
+#[inline]
 pub fn path_loss_with_alpha(distance_m: f64, alpha_db_per_km: f64, spreading_k: f64) -> f64 {
     let d = distance_m.max(REFERENCE_DISTANCE_M);
     (spreading_k * d.ln() + alpha_db_per_km * d * (std::f64::consts::LN_10 / 10_000.0)).exp()

@@ -132,6 +132,7 @@ impl PositionScale {
     }
 
     /// Writes the scaled position into `out[0..3]`.
+    #[inline]
     pub fn write(&self, p: &Vector3<f64>, out: &mut [f32]) {
         for i in 0..3 {
             out[i] = ((p[i] - self.centre[i]) / self.half[i]) as f32;
@@ -140,6 +141,7 @@ impl PositionScale {
 }
 
 /// Writes `v / scale` into `out[0..3]`.
+#[inline]
 pub fn write_scaled(v: &Vector3<f64>, scale: f64, out: &mut [f32]) {
     for i in 0..3 {
         out[i] = (v[i] / scale) as f32;
@@ -178,6 +180,7 @@ pub struct LowFeatures {
 }
 
 /// Writes one low-level observation into `out` (length [`LOW_OBS_DIM`]).
+#[inline]
 pub fn write_low(f: &LowFeatures, pos_scale: &PositionScale, v_max_mps: f64, out: &mut [f32]) {
     let to_sub = f.subtarget_m - f.position_m;
     let to_eve = f.eve_m - f.position_m;

@@ -23,6 +23,7 @@ impl Vortex {
     /// Horizontal velocity (u, v) in m/s at (x, y):
     /// u = −Γ (y − y₀)/(2π r²)·(1 − e^{−r²/δ²}), v = +Γ (x − x₀)/(2π r²)·(1 − e^{−r²/δ²}).
     /// At the centre the velocity is 0 (the limit of the formula).
+    #[inline]
     pub fn velocity_mps(&self, x_m: f64, y_m: f64) -> (f64, f64) {
         let dx = x_m - self.x_m;
         let dy = y_m - self.y_m;
@@ -84,6 +85,7 @@ impl OceanCurrent {
     }
 
     /// Current velocity V_T at `p` (m), m/s. The vertical component is 0.
+    #[inline]
     pub fn velocity_mps(&self, p: &Vector3<f64>) -> Vector3<f64> {
         let (mut u, mut v) = (0.0, 0.0);
         for vortex in &self.vortices {

@@ -116,6 +116,7 @@ impl AuvState {
     }
 
     /// One slice of a selected AUV. `action` is already checked finite.
+    #[inline]
     pub fn step(&mut self, action: &AuvAction, ctx: &SliceContext) -> SliceOutput {
         if self.phase == TaskPhase::Delivered {
             self.thrust_mps = Vector3::zeros();
@@ -167,6 +168,7 @@ impl AuvState {
 
     /// Moves one slice with `thrust_mps` through the water (limited to V_max; none on an empty
     /// battery), updates the observed current and returns the mobility energy, J.
+    #[inline]
     fn fly(&mut self, thrust_mps: Vector3<f64>, ctx: &SliceContext) -> f64 {
         let s = ctx.scenario;
         let thrust = if self.battery.is_empty() {
@@ -188,6 +190,7 @@ impl AuvState {
 
     /// After a moving slice: the progress made and, on arrival within r_n, the start of the
     /// scan (T^m fixed, E^d charged). Returns the energy charged, J.
+    #[inline]
     fn check_arrival(&mut self, ctx: &SliceContext, events: &mut SliceEvents) -> f64 {
         let s = ctx.scenario;
         let dist = (self.subtarget_m - self.position_m).norm();
@@ -211,6 +214,7 @@ impl AuvState {
 
     /// One upload slice at `power_w` from where the AUV is now; returns the seconds spent
     /// transmitting data.
+    #[inline]
     fn upload(&mut self, power_w: f64, ctx: &SliceContext, events: &mut SliceEvents) -> f64 {
         let s = ctx.scenario;
         let d = ctx.derived;

@@ -11,6 +11,7 @@ use crate::scenario::Energy as EnergyConfig;
 /// Deviation from Eq. 13: the paper uses positions p_x, p_y where velocities are meant and drops
 /// the inner square root (which makes the expression dimensionally wrong). At hover this gives
 /// G^{3/2}/√(2ρA), the momentum-theory value.
+#[inline]
 pub fn induced_power_w(horizontal_speed_mps: f64, cfg: &EnergyConfig) -> f64 {
     let g = cfg.net_weight_n;
     if g == 0.0 {
@@ -23,12 +24,14 @@ pub fn induced_power_w(horizontal_speed_mps: f64, cfg: &EnergyConfig) -> f64 {
 }
 
 /// Climb power G·V_z, W, clamped at 0 when `clamp_climb` (thrusters do not regenerate).
+#[inline]
 pub fn climb_power_w(vertical_speed_mps: f64, cfg: &EnergyConfig) -> f64 {
     let p = cfg.net_weight_n * vertical_speed_mps;
     if cfg.clamp_climb { p.max(0.0) } else { p }
 }
 
 /// Drag power ½ ρ C_d A ‖V′‖³, W, with V′ the velocity relative to the water.
+#[inline]
 pub fn drag_power_w(speed_through_water_mps: f64, cfg: &EnergyConfig) -> f64 {
     0.5 * cfg.water_density_kg_per_m3
         * cfg.drag_coefficient
@@ -39,6 +42,7 @@ pub fn drag_power_w(speed_through_water_mps: f64, cfg: &EnergyConfig) -> f64 {
 /// Mobility energy of one slice, J (Eq. 13 corrected):
 /// E^m = Δτ·[P_ind(‖V′_h‖) + G·max(0, V′_z) + ½ ρ C_d A ‖V′‖³], with `relative_velocity_mps`
 /// the velocity through the water.
+#[inline]
 pub fn mobility_energy_j(
     relative_velocity_mps: &Vector3<f64>,
     slice_s: f64,
@@ -59,6 +63,7 @@ pub fn exploration_energy_j(radius_m: f64, cfg: &EnergyConfig) -> f64 {
 
 /// Transmit energy (P/Υ)·t, J, for `duration_s` seconds at `power_w` radiated.
 /// The upload energy is E^u = (P/Υ)·D′/R, i.e. this with t = T^up.
+#[inline]
 pub fn transmit_energy_j(power_w: f64, duration_s: f64, cfg: &EnergyConfig) -> f64 {
     power_w / cfg.transmit_efficiency * duration_s
 }
@@ -82,6 +87,7 @@ impl Battery {
 
     /// Draws `energy_j` (negative or non-finite draws are ignored). The charge may go below
     /// zero: the deficit is what the ReLU(−E) penalty measures.
+    #[inline]
     pub fn draw(&mut self, energy_j: f64) {
         if energy_j.is_finite() && energy_j > 0.0 {
             self.remaining_j -= energy_j;
@@ -89,6 +95,7 @@ impl Battery {
     }
 
     /// Remaining charge, J (negative when overdrawn).
+    #[inline]
     pub fn remaining_j(&self) -> f64 {
         self.remaining_j
     }
@@ -99,11 +106,13 @@ impl Battery {
     }
 
     /// Whether any charge is left.
+    #[inline]
     pub fn is_empty(&self) -> bool {
         self.remaining_j <= 0.0
     }
 
     /// How far the battery is overdrawn, J: ReLU(−E).
+    #[inline]
     pub fn deficit_j(&self) -> f64 {
         (-self.remaining_j).max(0.0)
     }

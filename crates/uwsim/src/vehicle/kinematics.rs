@@ -7,6 +7,7 @@ use crate::scenario::Geometry;
 /// Scales `thrust_mps` down so that its norm is at most `v_max_mps` (direction kept).
 ///
 /// Huge finite components whose norm overflows are pre-scaled, so the direction survives.
+#[inline]
 pub fn limit_speed(thrust_mps: Vector3<f64>, v_max_mps: f64) -> Vector3<f64> {
     let largest = thrust_mps.amax();
     if largest > 1e150 {
@@ -21,6 +22,7 @@ pub fn limit_speed(thrust_mps: Vector3<f64>, v_max_mps: f64) -> Vector3<f64> {
 }
 
 /// Clamps `p` into the box of `geometry`, component by component.
+#[inline]
 pub fn clip_to_box(p: Vector3<f64>, geometry: &Geometry) -> Vector3<f64> {
     Vector3::new(
         p.x.clamp(geometry.box_min_m[0], geometry.box_max_m[0]),
@@ -34,6 +36,7 @@ pub fn clip_to_box(p: Vector3<f64>, geometry: &Geometry) -> Vector3<f64> {
 /// The thrust velocity `thrust_mps` is relative to the water; the ground velocity adds the
 /// current `current_mps` taken at the start of the slice. Deviation from the paper: its update
 /// p + τ v multiplies by the slice *index* τ and leaves the current out; we use Δτ and add V_T.
+#[inline]
 pub fn advance(
     position_m: Vector3<f64>,
     thrust_mps: Vector3<f64>,
