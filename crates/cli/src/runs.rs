@@ -29,6 +29,18 @@ pub struct Run {
 pub fn load_run(dir: &Path, sets: &[String]) -> Result<(Settings, Agent)> {
     let (run, ckpt) = run_and_checkpoint(dir);
     let cfg = run.join("config.toml");
+    if !dir.is_dir() || !cfg.is_file() {
+        let why = if dir.is_dir() {
+            "neither it nor the folder above holds the run's config.toml"
+        } else {
+            "no such folder"
+        };
+        return Err(InputError(format!(
+            "--checkpoint {}: {why} (give the folder `hmappo train --out` wrote, or its checkpoint/)",
+            dir.display()
+        ))
+        .into());
+    }
     let settings = Settings::load(Some(&cfg), sets)
         .with_context(|| format!("--checkpoint {}: the run's config", dir.display()))?;
     let (agent, opened) = checkpoint::load_agent(&ckpt, &settings.scenario, &settings.train)

@@ -100,6 +100,15 @@ pub struct TrainConfig {
     /// fraction of them at the last of `episodes` (1: constant, as Table II gives them). A
     /// resumed run continues the same schedule.
     pub lr_end_fraction: f64,
+    /// H-MAPPO only: whether an AUV's trajectory of a slot ends when it has delivered (false:
+    /// it runs to the slot's end). Once delivered, an AUV's actions change nothing; with this on,
+    /// its later slices are not trained on, and the rewards it still gets there (the team's η
+    /// bonus of the last slice) are added to its last row, discounted by γ per slice, so every
+    /// row's return is the same sum as before. MAPPO's "active masks" do the like for agents
+    /// that have left the game. Left out of the written settings when false, so that runs from
+    /// before the setting keep their settings hash and resume.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub end_at_delivery: bool,
     /// PPO of the central AUV; its minibatch is Table II's batch size (c), 16 slots.
     pub high: PpoConfig,
     /// MAPPO of the AUVs; its minibatch is Table II's batch size (AUV), 512 slices.
@@ -130,6 +139,7 @@ impl Default for TrainConfig {
             eval_every: 100,
             eval_episodes: 50,
             lr_end_fraction: 0.0,
+            end_at_delivery: false,
             high: PpoConfig {
                 minibatch: 16,
                 epochs: 5,
@@ -242,6 +252,12 @@ impl TrainConfig {
                 "the central AUV's choices have no transmit power; set it in [train.low]",
             );
         }
+        if self.end_at_delivery && self.algo == Algo::Maddpg {
+            c.fail(
+                "end_at_delivery",
+                "ends H-MAPPO's trajectories; MADDPG stores transitions, not trajectories (algo = \"hmappo\")",
+            );
+        }
     }
 }
 
@@ -316,5 +332,12 @@ mod tests {
             e.contains("low.power_mean_reg") && e.contains("high.power_mean_reg"),
             "{e}"
         );
+        let c = TrainConfig {
+            algo: Algo::Maddpg,
+            end_at_delivery: true,
+            ..TrainConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("end_at_delivery"), "{e}");
     }
 }

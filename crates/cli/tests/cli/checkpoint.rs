@@ -1,5 +1,6 @@
 //! Corrupt checkpoints from the command line: `eval` refuses one with exit 2 naming the file,
-//! and `--resume` takes the previous checkpoint when the newest is corrupt.
+//! or a folder that is no run, and `--resume` takes the previous checkpoint when the newest is
+//! corrupt.
 
 use std::path::Path;
 
@@ -43,6 +44,29 @@ fn eval_of_a_checkpoint_with_flipped_weights_exits_2_naming_the_file() {
         "{stderr}"
     );
     assert!(!dir.path().join("e/eval.json").exists());
+}
+
+// A missing folder, and one that holds no run, are refused by name before anything is read.
+#[test]
+fn eval_of_a_folder_that_is_no_run_exits_2_saying_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing");
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    for (folder, why) in [(&missing, "no such folder"), (&empty, "config.toml")] {
+        let out = hmappo(&[
+            "eval",
+            "--checkpoint",
+            folder.to_str().unwrap(),
+            "--episodes",
+            "2",
+        ]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{stderr}");
+        assert_eq!(stderr.trim().lines().count(), 1, "{stderr}");
+        let named = format!("--checkpoint {}", folder.display());
+        assert!(stderr.contains(&named) && stderr.contains(why), "{stderr}");
+    }
 }
 
 #[test]

@@ -140,6 +140,13 @@ impl TrajectoryBuffer {
         }
     }
 
+    /// Adds `reward` to the reward of trajectory `key`'s last row.
+    pub fn add_reward(&mut self, key: usize, reward: f64) {
+        if let Some(last) = self.open[key].last_mut() {
+            last.1 += reward;
+        }
+    }
+
     /// Whether trajectory `key` has rows waiting for GAE.
     pub fn is_open(&self, key: usize) -> bool {
         !self.open[key].is_empty()
@@ -189,10 +196,11 @@ impl TrajectoryBuffer {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    fn row(v: f64) -> Row<'static> {
+    /// A one-wide row with critic value `v`, for the tests of trajectories.
+    pub(crate) fn row(v: f64) -> Row<'static> {
         Row {
             actor_obs: &[0.0],
             critic_obs: &[0.0],

@@ -6,7 +6,7 @@
 //! [`Lockstep::play_round`]: crate::lockstep::Lockstep::play_round
 
 use rand_chacha::ChaCha8Rng;
-use uwsim::{Env, StepResult, high_obs_dim};
+use uwsim::{Env, StepResult, TaskPhase, high_obs_dim};
 
 use super::Hmappo;
 use crate::buffer::{Row, TrajectoryBuffer, Widths};
@@ -118,13 +118,20 @@ impl Hmappo {
             buf: &mut *buf,
             rng: &mut *ctx.rng,
             out: ActOutput::default(),
+            ended: ctx.cfg.end_at_delivery.then(|| EndedTrajectories {
+                gamma: ctx.cfg.gamma,
+                discount: vec![None; ctx.envs.len() * n],
+            }),
         };
         let ends = run_slices(ctx.envs, &self.actuator, &mut policy)?;
+        let ended = policy.ended.map(|e| e.discount).unwrap_or_default();
         let bootstrap = self.low.values(&ends.final_obs, ctx.envs.len())?;
         for (k, &terminated) in ends.terminated.iter().enumerate() {
             for a in 0..n {
                 let key = k * n + a;
                 if buf.is_open(key) {
+                    // An AUV whose trajectory ended at its delivery has nothing to bootstrap.
+                    let terminated = terminated || ended.get(key).is_some_and(Option::is_some);
                     let v = if terminated { 0.0 } else { bootstrap[key] };
                     buf.finish(key, terminated, v, ctx.cfg.gamma, ctx.cfg.gae_lambda);
                 }
@@ -141,6 +148,36 @@ struct LowLevel<'a> {
     buf: &'a mut TrajectoryBuffer,
     rng: &'a mut ChaCha8Rng,
     out: ActOutput,
+    /// With `train.end_at_delivery`: which trajectories ended at their AUV's delivery.
+    ended: Option<EndedTrajectories>,
+}
+
+/// The trajectories of a slot that ended when their AUV delivered (`train.end_at_delivery`).
+struct EndedTrajectories {
+    gamma: f64,
+    /// Per trajectory key: `None` while its AUV is at work; once it delivered, γ^j for the
+    /// reward of the j-th slice after its last recorded one (that slice's reward is added to the
+    /// last row, so the row's return is the same discounted sum).
+    discount: Vec<Option<f64>>,
+}
+
+impl EndedTrajectories {
+    /// Whether `key`'s trajectory ended; if so, `reward` goes to its last row, discounted.
+    fn fold(&mut self, buf: &mut TrajectoryBuffer, key: usize, reward: f64) -> bool {
+        let Some(d) = &mut self.discount[key] else {
+            return false;
+        };
+        *d *= self.gamma;
+        buf.add_reward(key, *d * reward);
+        true
+    }
+
+    /// Marks `key`'s trajectory ended after the row just recorded when its AUV has delivered.
+    fn end_if_delivered(&mut self, key: usize, delivered: bool) {
+        if delivered {
+            self.discount[key] = Some(1.0);
+        }
+    }
 }
 
 impl SlicePolicy for LowLevel<'_> {
@@ -152,8 +189,66 @@ impl SlicePolicy for LowLevel<'_> {
     fn record(&mut self, k: usize, _obs: &[f32], _raw: &[f32], env: &Env, _step: &StepResult) {
         let n = env.num_auvs();
         for a in (0..n).filter(|&a| env.selection()[a]) {
-            self.low.record(self.buf, k * n + a, k * n + a, &self.out);
-            self.buf.reward(k * n + a, env.rewards()[a]);
+            let key = k * n + a;
+            let reward = env.rewards()[a];
+            if let Some(ended) = &mut self.ended {
+                if ended.fold(self.buf, key, reward) {
+                    continue;
+                }
+                ended.end_if_delivered(key, env.task_phase(a) == TaskPhase::Delivered);
+            }
+            self.low.record(self.buf, key, key, &self.out);
+            self.buf.reward(key, reward);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::buffer::tests::row;
+
+    fn buffer() -> TrajectoryBuffer {
+        let widths = Widths {
+            actor: 1,
+            critic: 1,
+            action: 1,
+        };
+        TrajectoryBuffer::new(1, widths)
+    }
+
+    // A trajectory that ends at delivery (the second slice) and folds the two later slices'
+    // rewards into its last row gives its rows the returns of the whole trajectory.
+    #[test]
+    fn an_ended_trajectory_keeps_its_returns() {
+        let (gamma, lambda) = (0.9, 1.0);
+        let rewards = [1.0, 2.0, 3.0, 4.0];
+        let mut full = buffer();
+        for r in rewards {
+            full.record(0, row(0.0));
+            full.reward(0, r);
+        }
+        full.finish(0, true, 0.0, gamma, lambda);
+
+        let mut ended = EndedTrajectories {
+            gamma,
+            discount: vec![None],
+        };
+        let mut short = buffer();
+        for (t, r) in rewards.into_iter().enumerate() {
+            if ended.fold(&mut short, 0, r) {
+                continue;
+            }
+            ended.end_if_delivered(0, t == 1);
+            short.record(0, row(0.0));
+            short.reward(0, r);
+        }
+        short.finish(0, true, 0.0, gamma, lambda);
+
+        assert_eq!(short.samples.len(), 2);
+        for t in 0..2 {
+            let (a, b) = (short.samples.returns[t], full.samples.returns[t]);
+            assert!((a - b).abs() < 1e-12, "row {t}: {a} vs {b}");
         }
     }
 }
