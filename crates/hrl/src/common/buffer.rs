@@ -199,6 +199,16 @@ impl TrajectoryBuffer {
 pub(crate) mod tests {
     use super::*;
 
+    /// A buffer of `keys` trajectories of one-wide rows, for the tests of trajectories.
+    pub(crate) fn one_wide(keys: usize) -> TrajectoryBuffer {
+        let widths = Widths {
+            actor: 1,
+            critic: 1,
+            action: 1,
+        };
+        TrajectoryBuffer::new(keys, widths)
+    }
+
     /// A one-wide row with critic value `v`, for the tests of trajectories.
     pub(crate) fn row(v: f64) -> Row<'static> {
         Row {
@@ -214,14 +224,7 @@ pub(crate) mod tests {
     // Two interleaved trajectories give the same advantages as each alone.
     #[test]
     fn interleaved_trajectories_are_independent() {
-        let mut b = TrajectoryBuffer::new(
-            2,
-            Widths {
-                actor: 1,
-                critic: 1,
-                action: 1,
-            },
-        );
+        let mut b = one_wide(2);
         for t in 0..3 {
             b.record(0, row(t as f64));
             b.reward(0, 1.0);
@@ -230,14 +233,7 @@ pub(crate) mod tests {
         }
         b.finish(0, true, 0.0, 0.9, 0.95);
         b.finish(1, false, 2.0, 0.9, 0.95);
-        let mut alone = TrajectoryBuffer::new(
-            1,
-            Widths {
-                actor: 1,
-                critic: 1,
-                action: 1,
-            },
-        );
+        let mut alone = one_wide(1);
         for t in 0..3 {
             alone.record(0, row(t as f64));
             alone.reward(0, 1.0);

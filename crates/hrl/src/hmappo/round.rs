@@ -124,14 +124,14 @@ impl Hmappo {
             }),
         };
         let ends = run_slices(ctx.envs, &self.actuator, &mut policy)?;
-        let ended = policy.ended.map(|e| e.discount).unwrap_or_default();
+        let ended = policy.ended;
         let bootstrap = self.low.values(&ends.final_obs, ctx.envs.len())?;
         for (k, &terminated) in ends.terminated.iter().enumerate() {
             for a in 0..n {
                 let key = k * n + a;
                 if buf.is_open(key) {
                     // An AUV whose trajectory ended at its delivery has nothing to bootstrap.
-                    let terminated = terminated || ended.get(key).is_some_and(Option::is_some);
+                    let terminated = terminated || ended.as_ref().is_some_and(|e| e.has_ended(key));
                     let v = if terminated { 0.0 } else { bootstrap[key] };
                     buf.finish(key, terminated, v, ctx.cfg.gamma, ctx.cfg.gae_lambda);
                 }
@@ -172,11 +172,14 @@ impl EndedTrajectories {
         true
     }
 
-    /// Marks `key`'s trajectory ended after the row just recorded when its AUV has delivered.
-    fn end_if_delivered(&mut self, key: usize, delivered: bool) {
-        if delivered {
-            self.discount[key] = Some(1.0);
-        }
+    /// Ends `key`'s trajectory after the row about to be recorded (its AUV delivered in it).
+    fn end(&mut self, key: usize) {
+        self.discount[key] = Some(1.0);
+    }
+
+    /// Whether `key`'s trajectory ended at its AUV's delivery.
+    fn has_ended(&self, key: usize) -> bool {
+        self.discount[key].is_some()
     }
 }
 
@@ -195,7 +198,9 @@ impl SlicePolicy for LowLevel<'_> {
                 if ended.fold(self.buf, key, reward) {
                     continue;
                 }
-                ended.end_if_delivered(key, env.task_phase(a) == TaskPhase::Delivered);
+                if env.task_phase(a) == TaskPhase::Delivered {
+                    ended.end(key);
+                }
             }
             self.low.record(self.buf, key, key, &self.out);
             self.buf.reward(key, reward);
@@ -206,16 +211,7 @@ impl SlicePolicy for LowLevel<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::buffer::tests::row;
-
-    fn buffer() -> TrajectoryBuffer {
-        let widths = Widths {
-            actor: 1,
-            critic: 1,
-            action: 1,
-        };
-        TrajectoryBuffer::new(1, widths)
-    }
+    use crate::buffer::tests::{one_wide, row};
 
     // A trajectory that ends at delivery (the second slice) and folds the two later slices'
     // rewards into its last row gives its rows the returns of the whole trajectory.
@@ -223,7 +219,7 @@ mod tests {
     fn an_ended_trajectory_keeps_its_returns() {
         let (gamma, lambda) = (0.9, 1.0);
         let rewards = [1.0, 2.0, 3.0, 4.0];
-        let mut full = buffer();
+        let mut full = one_wide(1);
         for r in rewards {
             full.record(0, row(0.0));
             full.reward(0, r);
@@ -234,12 +230,14 @@ mod tests {
             gamma,
             discount: vec![None],
         };
-        let mut short = buffer();
+        let mut short = one_wide(1);
         for (t, r) in rewards.into_iter().enumerate() {
             if ended.fold(&mut short, 0, r) {
                 continue;
             }
-            ended.end_if_delivered(0, t == 1);
+            if t == 1 {
+                ended.end(0);
+            }
             short.record(0, row(0.0));
             short.reward(0, r);
         }
