@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::action::FlightPrior;
 use crate::backend::Backend;
+use crate::hmappo::selector::SelectorNet;
 use crate::team_prior::TeamPrior;
 use uwsim::validate::Checker;
 
@@ -83,6 +84,14 @@ pub struct TrainConfig {
     /// The logit offset of the team prior (σ(2) ≈ 0.88: an untrained selector keeps each of the
     /// heuristic's choices with that probability).
     pub high_prior_logit: f64,
+    /// H-MAPPO only: the shape of the central AUV's selector network, one network over the
+    /// whole observation (`"joint"`, the default) or one shared by the AUVs, each AUV's logit
+    /// from its own row (`"per_auv"`; see `hmappo::selector`). MADDPG has no central AUV and
+    /// ignores it: its participation actors read one AUV's view each already. Left out of the
+    /// written settings when joint, so that runs from before the setting keep their settings
+    /// hash and resume.
+    #[serde(skip_serializing_if = "SelectorNet::is_joint")]
+    pub high_selector: SelectorNet,
     /// Initial log σ of the AUVs' Gaussian policy on the three thrust components.
     pub log_std_init: f64,
     /// Initial log σ of the AUVs' Gaussian policy on the (raw, log-scale) transmit power.
@@ -133,6 +142,7 @@ impl Default for TrainConfig {
             low_prior: FlightPrior::Heuristic,
             high_prior: TeamPrior::Heuristic,
             high_prior_logit: 2.0,
+            high_selector: SelectorNet::Joint,
             log_std_init: -2.5,
             power_log_std_init: -1.0,
             checkpoint_every: 100,
@@ -252,6 +262,12 @@ impl TrainConfig {
                 "the central AUV's choices have no transmit power; set it in [train.low]",
             );
         }
+        if !self.high_selector.is_joint() && self.high_prior != TeamPrior::None {
+            c.fail(
+                "high_selector",
+                "\"per_auv\" takes no team prior (set high_prior = \"none\")",
+            );
+        }
         if self.end_at_delivery && self.algo == Algo::Maddpg {
             c.fail(
                 "end_at_delivery",
@@ -339,5 +355,20 @@ mod tests {
         };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("end_at_delivery"), "{e}");
+        let c = TrainConfig {
+            high_selector: SelectorNet::PerAuv,
+            ..TrainConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("high_selector") && e.contains("high_prior"),
+            "{e}"
+        );
+        let c = TrainConfig {
+            high_selector: SelectorNet::PerAuv,
+            high_prior: TeamPrior::None,
+            ..TrainConfig::default()
+        };
+        c.validate().unwrap();
     }
 }

@@ -1,8 +1,11 @@
 //! Both learners across crates: determinism per seed, and checkpoints that resume bit for bit.
 
 use hrl::checkpoint;
-use hrl::config::Algo;
+use hrl::config::{Algo, TrainConfig};
+use hrl::hmappo::selector::SelectorNet;
 use hrl::learner::{new_learner, resume_learner};
+use hrl::team_prior::TeamPrior;
+use uwsim::Scenario;
 
 use crate::tiny::{bits, run, tiny, train_all};
 
@@ -76,7 +79,14 @@ fn maddpg_bits_do_not_depend_on_the_thread_count() {
 
 fn resumed_equals_uninterrupted(algo: Algo) {
     let (s, c) = tiny(algo);
-    let whole = run(algo, c.seed);
+    resumed_run_equals_uninterrupted(&s, &c);
+}
+
+/// A run of `c` checkpointed after its first round and resumed ends with the same bits as
+/// the run of `c` uninterrupted.
+fn resumed_run_equals_uninterrupted(s: &Scenario, c: &TrainConfig) {
+    let (s, c, algo) = (s.clone(), c.clone(), c.algo);
+    let whole = train_all(&s, &c);
     let dir = tempfile::tempdir().unwrap();
     let ckpt = dir.path().join("checkpoint");
     let mut t = new_learner(&s, &c).unwrap();
@@ -103,6 +113,18 @@ fn hmappo_resumed_run_ends_where_an_uninterrupted_one_does() {
 #[test]
 fn maddpg_resumed_run_ends_where_an_uninterrupted_one_does() {
     resumed_equals_uninterrupted(Algo::Maddpg);
+}
+
+// The per-AUV selector (the scratch configuration's) has its own network shape; it resumes
+// bit for bit too, and learns otherwise than the joint one.
+#[test]
+fn the_per_auv_selector_resumes_bit_for_bit() {
+    let (s, mut c) = tiny(Algo::Hmappo);
+    c.high_prior = TeamPrior::None;
+    let joint = train_all(&s, &c);
+    c.high_selector = SelectorNet::PerAuv;
+    assert_ne!(bits(&train_all(&s, &c)), bits(&joint));
+    resumed_run_equals_uninterrupted(&s, &c);
 }
 
 #[test]

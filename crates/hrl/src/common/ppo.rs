@@ -82,12 +82,12 @@ impl Shard {
     /// rows): this shard's part of the actor's terms, of the value loss and of every gradient.
     fn run<H: Head>(
         &mut self,
-        nets: (&DenseNet, &H, &DenseNet),
+        nets: (&DenseNet, &H, &DenseNet, usize),
         mb: &Rows<'_>,
         cfg: &PpoConfig,
         active: f64,
     ) {
-        let (actor, head, critic) = nets;
+        let (actor, head, critic, actor_rows) = nets;
         let (a, c) = (&mut self.actor_share, &mut self.critic_share);
         a.grads.resize(actor.params.len(), 0.0);
         c.grads.resize(critic.params.len(), 0.0);
@@ -100,8 +100,9 @@ impl Shard {
             c.loss = 0.0;
             return;
         }
-        actor.forward(mb.actor_obs, mb.rows, &mut self.actor);
-        self.d_output.resize(mb.rows * actor.output_dim(), 0.0);
+        actor.forward(mb.actor_obs, mb.rows * actor_rows, &mut self.actor);
+        self.d_output
+            .resize(mb.rows * actor_rows * actor.output_dim(), 0.0);
         self.actor_share.terms = head.terms(HeadPass {
             mb,
             cfg,
@@ -235,6 +236,9 @@ pub struct ActorCritic<P: DensePolicy> {
     /// Normalizer of the critic's targets.
     pub value_norm: ValueNorm,
     modules: (P, Critic),
+    /// Network rows per sample (1; N for the per-AUV selector, whose sample of a slot is N
+    /// rows laid end to end).
+    actor_rows: usize,
     shards: Vec<Shard>,
     gathered: Vec<Minibatch>,
     level: &'static str,
@@ -280,10 +284,19 @@ impl<P: DensePolicy> ActorCritic<P> {
             critic: critic_net,
             value_norm: ValueNorm::new(VALUE_NORM_BETA),
             modules: (actor, critic),
+            actor_rows: 1,
             shards: vec![Shard::default(); SHARDS],
             gathered: vec![Minibatch::default(); SHARDS],
             level,
         }
+    }
+
+    /// This pair with `rows` network rows per sample: each sample's actor input is `rows`
+    /// rows of the network's input laid end to end, and its output the `rows` rows' outputs
+    /// (the per-AUV selector, `hmappo::selector`).
+    pub fn with_actor_rows(mut self, rows: usize) -> Self {
+        self.actor_rows = rows.max(1);
+        self
     }
 
     /// Values of critic inputs `states` (`rows × dim`), de-normalized.
@@ -444,7 +457,7 @@ impl<P: DensePolicy> ActorCritic<P> {
     /// the actor's terms, of the value loss, and of the gradients of the actor's loss (network
     /// and head) and of the critic's weighted value loss.
     fn backpropagate(&mut self, source: Source<'_>, cfg: &PpoConfig, active: f64) {
-        let nets = (&self.actor, &self.head, &self.critic);
+        let nets = (&self.actor, &self.head, &self.critic, self.actor_rows);
         let [r0, r1] = shard_ranges(source.rows());
         let (first, rest) = self.shards.split_at_mut(1);
         let (s0, s1) = (&mut first[0], &mut rest[0]);
@@ -533,7 +546,7 @@ impl<P: DensePolicy> ActorCritic<P> {
     /// The policy network's output per row of `obs` (`rows × obs_dim`).
     fn actor_output(&self, obs: &[f32], rows: usize) -> Vec<f32> {
         let mut acts = Activations::default();
-        self.actor.forward(obs, rows, &mut acts);
+        self.actor.forward(obs, rows * self.actor_rows, &mut acts);
         acts.output().to_vec()
     }
 
@@ -602,13 +615,14 @@ impl ActorCritic<GaussianActor> {
 }
 
 impl ActorCritic<BernoulliActor> {
-    /// Logits per row of `obs` (`rows × obs_dim`), `rows × choices`: the network's output
-    /// offset towards the prior's choices in the last `choices` inputs.
+    /// Logits per sample of `obs` (`rows` samples of the actor's input), `rows × choices`: the
+    /// network's output (of each sample's network rows, in order) offset towards the prior's
+    /// choices in the last `choices` inputs.
     pub fn logits(&self, obs: &[f32], rows: usize) -> Result<Vec<f32>> {
         let mut logits = self.actor_output(obs, rows);
         let g = self.head.prior_logit as f32;
         if g != 0.0 {
-            let choices = self.actor.output_dim();
+            let choices = self.actor.output_dim() * self.actor_rows;
             let dim = obs.len() / rows.max(1);
             for (r, row) in logits.chunks_exact_mut(choices).enumerate() {
                 let prior = &obs[r * dim + dim - choices..(r + 1) * dim];

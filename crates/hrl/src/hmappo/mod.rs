@@ -9,6 +9,7 @@
 
 pub mod mappo;
 pub mod round;
+pub mod selector;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -25,6 +26,7 @@ use crate::ppo::ActorCritic;
 use crate::seed::{Stream, derive};
 use crate::stats::EpisodeStats;
 use crate::team_prior::TeamPrior;
+use selector::SelectorNet;
 
 /// Both levels' networks.
 #[derive(Clone)]
@@ -37,6 +39,8 @@ pub struct Hmappo {
     pub actuator: Actuator,
     /// What the selector's logits are offset towards.
     pub team_prior: TeamPrior,
+    /// The selector network's shape.
+    pub selector: SelectorNet,
     num_auvs: usize,
 }
 
@@ -47,10 +51,18 @@ impl Hmappo {
         let device = cfg.backend.device();
         let mut rng = ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::Init, 0));
         let offset = cfg.high_prior.logit_offset(cfg.high_prior_logit);
-        let actor_dim = cfg.high_prior.actor_obs_dim(n);
-        let actor = BernoulliActor::new(actor_dim, &cfg.actor_hidden, n, offset, &mut rng, &device);
+        let selector = cfg.high_selector;
+        let actor = BernoulliActor::new(
+            selector.net_input_dim(cfg.high_prior, n),
+            &cfg.actor_hidden,
+            selector.net_outputs(n),
+            offset,
+            &mut rng,
+            &device,
+        );
         let critic = Critic::new(high_obs_dim(n), &cfg.critic_hidden, &mut rng, &device);
-        let high = ActorCritic::new(actor, critic, &cfg.high, device.clone(), "high");
+        let high = ActorCritic::new(actor, critic, &cfg.high, device.clone(), "high")
+            .with_actor_rows(selector.rows_per_slot(n));
         let shape = MappoShape {
             agents: n,
             obs_dim: LOW_OBS_DIM,
@@ -65,6 +77,7 @@ impl Hmappo {
             low,
             actuator: Actuator::new(ActionMap::new(scenario), cfg.low_prior),
             team_prior: cfg.high_prior,
+            selector,
             num_auvs: n,
         }
     }
@@ -74,13 +87,18 @@ impl Hmappo {
         self.num_auvs
     }
 
-    /// The selector's inputs in `envs`, concatenated (see [`TeamPrior::actor_obs`]).
+    /// The selector's inputs in `envs`, concatenated (see [`SelectorNet::write`]).
     pub fn selector_obs<'e>(&self, envs: impl IntoIterator<Item = &'e Env>) -> Vec<f32> {
         let mut out = Vec::new();
         for env in envs {
-            self.team_prior.actor_obs(env, &mut out);
+            self.selector.write(self.team_prior, env, &mut out);
         }
         out
+    }
+
+    /// Width of one slot's selector input.
+    pub fn selector_obs_dim(&self) -> usize {
+        self.selector.slot_input_dim(self.team_prior, self.num_auvs)
     }
 
     /// Selections for `envs` selector inputs ([`selector_obs`](Self::selector_obs)): sampled from `rng`, or the most likely

@@ -31,7 +31,7 @@ impl RoundSteps for Hmappo {
     fn begin(&mut self, ctx: &mut RoundCtx) -> Result<HmappoRound> {
         let (k, n) = (ctx.envs.len(), self.num_auvs());
         let widths = Widths {
-            actor: self.team_prior.actor_obs_dim(n),
+            actor: self.selector_obs_dim(),
             critic: high_obs_dim(n),
             action: n,
         };

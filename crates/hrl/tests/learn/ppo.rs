@@ -159,28 +159,53 @@ fn subset_reward(bits: &[bool]) -> f64 {
     v - if picked >= 4 { 1.0 } else { 0.0 }
 }
 
-fn train_bandit(advantages: Advantages) -> f64 {
+/// The selector's network shape in the bandit: one network over the (constant) observation
+/// with five logits, or one network shared by the five items, each item's logit from a row of
+/// its own that holds its value (the per-AUV selector's layout).
+#[derive(Clone, Copy)]
+enum Layout {
+    Joint,
+    PerItem,
+}
+
+impl Layout {
+    /// The selector's input of one sample.
+    fn sample_obs(self) -> Vec<f32> {
+        match self {
+            Self::Joint => vec![1.0],
+            Self::PerItem => VALUES.iter().map(|&v| v as f32).collect(),
+        }
+    }
+}
+
+fn train_bandit(advantages: Advantages, layout: Layout) -> f64 {
     let device = Backend::Flex.device();
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     let cfg = test_cfg(128, 4);
-    let actor = BernoulliActor::new(1, &[16], 5, 0.0, &mut rng, &device);
+    let one = layout.sample_obs();
+    let (input, outputs, rows) = match layout {
+        Layout::Joint => (1, 5, 1),
+        Layout::PerItem => (1, 1, 5),
+    };
+    let actor = BernoulliActor::new(input, &[16], outputs, 0.0, &mut rng, &device);
     let critic = Critic::new(1, &[16], &mut rng, &device);
-    let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test");
+    let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test").with_actor_rows(rows);
     let batch = 128;
     let mut buf = TrajectoryBuffer::new(
         batch,
         Widths {
-            actor: 1,
+            actor: one.len(),
             critic: 1,
             action: 5,
         },
     );
-    let obs = vec![1.0f32; batch];
+    let obs: Vec<f32> = (0..batch).flat_map(|_| one.iter().copied()).collect();
+    let state = vec![1.0f32; batch];
     let mut bits = vec![false; 5];
     for iter in 0..30 {
         buf.clear();
         let logits = ac.logits(&obs, batch).unwrap();
-        let values = ac.values(&obs, batch).unwrap();
+        let values = ac.values(&state, batch).unwrap();
         for k in 0..batch {
             let l = &logits[5 * k..5 * k + 5];
             dist::sample_bernoulli(l, &mut rng, &mut bits);
@@ -189,8 +214,8 @@ fn train_bandit(advantages: Advantages) -> f64 {
             buf.record(
                 k,
                 Row {
-                    actor_obs: &obs[..1],
-                    critic_obs: &obs[..1],
+                    actor_obs: &one,
+                    critic_obs: &state[..1],
                     critic_one_hot: None,
                     action: &a,
                     log_prob: lp,
@@ -203,12 +228,12 @@ fn train_bandit(advantages: Advantages) -> f64 {
         advantages.apply(&mut buf.samples.advantage);
         ac.train(&buf.samples, &cfg, &mut rng, iter).unwrap();
     }
-    best_subset_probability(&ac)
+    best_subset_probability(&ac, &one)
 }
 
 /// The probability that the trained selector picks [`BEST`].
-fn best_subset_probability(ac: &ActorCritic<BernoulliActor>) -> f64 {
-    let logits = ac.logits(&[1.0], 1).unwrap();
+fn best_subset_probability(ac: &ActorCritic<BernoulliActor>, obs: &[f32]) -> f64 {
+    let logits = ac.logits(obs, 1).unwrap();
     logits
         .iter()
         .zip(BEST)
@@ -218,14 +243,30 @@ fn best_subset_probability(ac: &ActorCritic<BernoulliActor>) -> f64 {
 
 #[test]
 fn learn_bernoulli_selector_finds_the_best_subset() {
-    let p = train_bandit(Advantages::True);
+    let p = train_bandit(Advantages::True, Layout::Joint);
     assert!(p > 0.8, "P(best subset) = {p:.3}");
 }
 
 #[test]
 fn learn_bernoulli_selector_fails_with_a_broken_advantage_sign() {
-    let p = train_bandit(Advantages::Negated);
+    let p = train_bandit(Advantages::Negated, Layout::Joint);
     // Uniform choice gives 1/32.
+    assert!(p < 0.05, "P(best subset) = {p:.3}");
+}
+
+// The shared per-item network must learn to pick the items of positive value from their own
+// rows: one function of the item's value serves all five. It has to place its threshold
+// between the values 0.3 and −0.4 of the two closest items, so in the same 30 iterations it is
+// less sure of those than the joint network (uniform choice gives 1/32).
+#[test]
+fn learn_per_item_selector_finds_the_best_subset() {
+    let p = train_bandit(Advantages::True, Layout::PerItem);
+    assert!(p > 0.5, "P(best subset) = {p:.3}");
+}
+
+#[test]
+fn learn_per_item_selector_fails_with_a_broken_advantage_sign() {
+    let p = train_bandit(Advantages::Negated, Layout::PerItem);
     assert!(p < 0.05, "P(best subset) = {p:.3}");
 }
 

@@ -1,0 +1,153 @@
+//! The shape of the central AUV's selector network (`train.high_selector`).
+//!
+//! - **Joint** (the default): one network reads the slot's whole high-level observation (and the
+//!   team prior's N bits) and puts out N logits, one per AUV. Each AUV's logit has its own
+//!   output unit and its own input columns, so what the network learns about AUV 0 teaches it
+//!   nothing about AUV 3.
+//! - **Per AUV**: one network, shared by the N AUVs, puts out AUV i's logit from a row of its
+//!   own: AUV i's block of the observation, the task's block and the fleet's mean block (a
+//!   "deep sets" encoding: the same function of every AUV, invariant to their order). Every
+//!   slot then trains the network N times, once per AUV, and a rule such as "send the AUVs near
+//!   the area that can afford the trip" is learned once for all of them.
+//!
+//! Either way the policy is N independent Bernoulli choices; only the network's shape differs.
+//! Per AUV, one slot's input is N rows of [`PER_AUV_INPUT`] features laid end to end, which is
+//! the same buffer as N network rows.
+
+use serde::{Deserialize, Serialize};
+use uwsim::{Env, HIGH_OBS_PER_AUV, HIGH_OBS_TASK};
+
+use crate::team_prior::TeamPrior;
+
+/// Features of one AUV's row in the per-AUV selector: its own block, the task's block, and the
+/// mean of the N AUVs' blocks.
+pub const PER_AUV_INPUT: usize = 2 * HIGH_OBS_PER_AUV + HIGH_OBS_TASK;
+
+/// The selector network's shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SelectorNet {
+    /// One network over the whole observation, N logits.
+    #[default]
+    Joint,
+    /// One network shared by the AUVs, one logit per AUV from that AUV's row.
+    PerAuv,
+}
+
+impl SelectorNet {
+    /// Whether this is the default, joint network (left out of the written settings then).
+    pub fn is_joint(&self) -> bool {
+        *self == Self::Joint
+    }
+
+    /// Network rows per slot for `n` AUVs: 1 (joint) or N (per AUV).
+    pub fn rows_per_slot(self, n: usize) -> usize {
+        match self {
+            Self::Joint => 1,
+            Self::PerAuv => n,
+        }
+    }
+
+    /// The network's input width.
+    pub fn net_input_dim(self, prior: TeamPrior, n: usize) -> usize {
+        match self {
+            Self::Joint => prior.actor_obs_dim(n),
+            Self::PerAuv => PER_AUV_INPUT,
+        }
+    }
+
+    /// The network's outputs per row: N logits (joint) or one (per AUV).
+    pub fn net_outputs(self, n: usize) -> usize {
+        match self {
+            Self::Joint => n,
+            Self::PerAuv => 1,
+        }
+    }
+
+    /// Width of one slot's selector input (what the central AUV's buffer stores per slot).
+    pub fn slot_input_dim(self, prior: TeamPrior, n: usize) -> usize {
+        self.rows_per_slot(n) * self.net_input_dim(prior, n)
+    }
+
+    /// Appends the selector's input in `env` to `out`: the prior's input (joint), or the N
+    /// AUVs' rows (per AUV; validation refuses it with a team prior).
+    pub fn write(self, prior: TeamPrior, env: &Env, out: &mut Vec<f32>) {
+        match self {
+            Self::Joint => prior.actor_obs(env, out),
+            Self::PerAuv => write_per_auv(env.high_observation(), env.num_auvs(), out),
+        }
+    }
+}
+
+/// Appends the `n` per-AUV rows of a high-level observation `obs` (N blocks of
+/// [`HIGH_OBS_PER_AUV`], then the task's [`HIGH_OBS_TASK`]) to `out`.
+fn write_per_auv(obs: &[f32], n: usize, out: &mut Vec<f32>) {
+    let (blocks, task) = obs.split_at(n * HIGH_OBS_PER_AUV);
+    let mut mean = [0.0_f32; HIGH_OBS_PER_AUV];
+    for block in blocks.chunks_exact(HIGH_OBS_PER_AUV) {
+        mean.iter_mut().zip(block).for_each(|(m, &x)| *m += x);
+    }
+    mean.iter_mut().for_each(|m| *m /= n as f32);
+    for block in blocks.chunks_exact(HIGH_OBS_PER_AUV) {
+        out.extend_from_slice(block);
+        out.extend_from_slice(task);
+        out.extend_from_slice(&mean);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use uwsim::{Scenario, high_obs_dim};
+
+    // Each row holds its AUV's block, the task's and the fleet's mean; permuting the AUVs
+    // permutes the rows and nothing else.
+    #[test]
+    fn each_auv_row_holds_its_block_the_task_and_the_mean() {
+        let mut env = Env::new(Scenario::default()).unwrap();
+        env.reset(3);
+        let n = env.num_auvs();
+        let obs = env.high_observation().to_vec();
+        assert_eq!(obs.len(), high_obs_dim(n));
+        let mut out = Vec::new();
+        SelectorNet::PerAuv.write(TeamPrior::None, &env, &mut out);
+        assert_eq!(
+            out.len(),
+            SelectorNet::PerAuv.slot_input_dim(TeamPrior::None, n)
+        );
+        let b = HIGH_OBS_PER_AUV;
+        for i in 0..n {
+            let row = &out[i * PER_AUV_INPUT..(i + 1) * PER_AUV_INPUT];
+            assert_eq!(&row[..b], &obs[i * b..(i + 1) * b]);
+            assert_eq!(&row[b..b + HIGH_OBS_TASK], &obs[n * b..]);
+            for j in 0..b {
+                let mean = (0..n).map(|k| obs[k * b + j]).sum::<f32>() / n as f32;
+                assert!((row[b + HIGH_OBS_TASK + j] - mean).abs() < 1e-6);
+            }
+        }
+        let mut swapped = obs.clone();
+        for j in 0..b {
+            swapped.swap(j, b + j);
+        }
+        let mut out2 = Vec::new();
+        write_per_auv(&swapped, n, &mut out2);
+        assert_eq!(out2[..PER_AUV_INPUT], out[PER_AUV_INPUT..2 * PER_AUV_INPUT]);
+        assert_eq!(out2[PER_AUV_INPUT..2 * PER_AUV_INPUT], out[..PER_AUV_INPUT]);
+        assert_eq!(out2[2 * PER_AUV_INPUT..], out[2 * PER_AUV_INPUT..]);
+    }
+
+    #[test]
+    fn the_joint_selector_reads_the_prior_input() {
+        let mut env = Env::new(Scenario::default()).unwrap();
+        env.reset(1);
+        let (mut a, mut b) = (Vec::new(), Vec::new());
+        SelectorNet::Joint.write(TeamPrior::Heuristic, &env, &mut a);
+        TeamPrior::Heuristic.actor_obs(&env, &mut b);
+        assert_eq!(a, b);
+        let n = env.num_auvs();
+        assert_eq!(
+            SelectorNet::Joint.slot_input_dim(TeamPrior::Heuristic, n),
+            a.len()
+        );
+    }
+}
