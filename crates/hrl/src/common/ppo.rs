@@ -543,7 +543,10 @@ impl<P: DensePolicy> ActorCritic<P> {
         Ok(mean)
     }
 
-    /// The policy network's output per row of `obs` (`rows × obs_dim`).
+    /// The policy network's output for `rows` samples of `obs`, each [`actor_rows`] network
+    /// rows.
+    ///
+    /// [`actor_rows`]: Self::with_actor_rows
     fn actor_output(&self, obs: &[f32], rows: usize) -> Vec<f32> {
         let mut acts = Activations::default();
         self.actor.forward(obs, rows * self.actor_rows, &mut acts);
