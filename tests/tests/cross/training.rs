@@ -127,6 +127,17 @@ fn the_per_auv_selector_resumes_bit_for_bit() {
     resumed_run_equals_uninterrupted(&s, &c);
 }
 
+// MADDPG with one actor and one critic per level for all AUVs (the scratch configuration's)
+// resumes bit for bit too, and learns otherwise than with networks of its own for each AUV.
+#[test]
+fn maddpg_with_shared_networks_resumes_bit_for_bit() {
+    let (s, mut c) = tiny(Algo::Maddpg);
+    let own = train_all(&s, &c);
+    c.maddpg.share_parameters = true;
+    assert_ne!(bits(&train_all(&s, &c)), bits(&own));
+    resumed_run_equals_uninterrupted(&s, &c);
+}
+
 #[test]
 fn a_checkpoint_for_another_team_or_learner_is_refused() {
     let (s, c) = tiny(Algo::Hmappo);

@@ -50,6 +50,17 @@ pub struct MaddpgConfig {
     /// Weight of the squared pre-tanh outputs in each actor's loss (keeps tanh unsaturated,
     /// as the reference code does).
     pub action_reg: f64,
+    /// The regularizer's weight on the slice actors' first output, the transmit power, when set
+    /// (`action_reg` otherwise): as H-MAPPO's `power_mean_reg`, a raw power of 0 is the
+    /// geometric mean of the power range, at which an upload takes minutes. Left out of the
+    /// written settings when unset.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub power_action_reg: Option<f64>,
+    /// One actor and one critic per decision level, shared by all AUVs (each AUV's critic
+    /// input put in its own order: its block first), instead of one of each per AUV. Left out
+    /// of the written settings when false, so older runs keep their settings hash.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub share_parameters: bool,
 }
 
 impl Default for MaddpgConfig {
@@ -72,6 +83,8 @@ impl Default for MaddpgConfig {
             slot_noise_scale: 3.0,
             max_grad_norm: 0.5,
             action_reg: 100.0,
+            power_action_reg: None,
+            share_parameters: false,
         }
     }
 }
@@ -114,6 +127,7 @@ impl MaddpgConfig {
             ("noise_end", self.noise_end),
             ("action_reg", self.action_reg),
             ("slot_noise_scale", self.slot_noise_scale),
+            ("power_action_reg", self.power_action_reg.unwrap_or(0.0)),
         ] {
             c.non_negative(&f(name), v);
         }
@@ -167,11 +181,14 @@ mod tests {
         let c = MaddpgConfig {
             tau: 1.5,
             batch: 100_000,
+            power_action_reg: Some(-1.0),
             ..MaddpgConfig::default()
         };
         let e = issues(&c);
         assert!(
-            e.contains("maddpg.tau") && e.contains("maddpg.batch"),
+            e.contains("maddpg.tau")
+                && e.contains("maddpg.batch")
+                && e.contains("maddpg.power_action_reg"),
             "{e}"
         );
     }

@@ -7,6 +7,11 @@
 //! tanh output, ±1, and its gradient is that of the tanh (the straight-through estimator).
 //! Agents masked out of a transition contribute zero actions to every critic input and no rows
 //! to their own losses.
+//!
+//! With `shared` networks one actor and one critic serve every agent (parameter sharing, as
+//! for homogeneous agents in EPyMARL's MADDPG): agent i's critic input is the joint observation
+//! and action with agent i's blocks moved to the front, so the one critic knows whose value it
+//! gives, and every agent's rows train the same two networks.
 
 use burn::module::{Module, ModuleMapper, ModuleVisitor, Param};
 use burn::optim::{AdamConfig, ModuleOptimizer};
@@ -35,14 +40,19 @@ pub struct GroupShape {
     /// positive, an agent's last observation column holds the prior's choice (0/1) and its
     /// output is `tanh(z + prior_logit·(2·prior − 1))`, z the network's.
     pub prior_logit: f64,
+    /// One actor and one critic for all agents (see the module's doc), instead of one each.
+    pub shared: bool,
+    /// Whether the first action column is the transmit power (the slice level), which
+    /// `MaddpgConfig::power_action_reg` weighs apart.
+    pub power_first: bool,
 }
 
 /// Actors, critics, their targets and optimizers for N agents.
 #[derive(Clone)]
 pub struct AgentGroup {
-    /// Each agent's actor (autodiff device).
+    /// Each agent's actor (autodiff device); one for all with shared networks.
     pub actors: Vec<Mlp>,
-    /// Each agent's centralized critic (autodiff device).
+    /// Each agent's centralized critic (autodiff device); one for all with shared networks.
     pub critics: Vec<Mlp>,
     /// Target actors (inference device).
     pub target_actors: Vec<Mlp>,
@@ -64,13 +74,14 @@ impl AgentGroup {
     pub fn new(shape: GroupShape, rng: &mut impl Rng, device: Device, level: &'static str) -> Self {
         let t = shape.transition;
         let critic_in = t.agents * (t.obs_dim + t.action_dim);
-        let actors: Vec<Mlp> = (0..t.agents)
+        let networks = if shape.shared { 1 } else { t.agents };
+        let actors: Vec<Mlp> = (0..networks)
             .map(|_| {
                 let h = &shape.actor_hidden;
                 Mlp::new(t.obs_dim, h, t.action_dim, POLICY_HEAD_GAIN, rng, &device)
             })
             .collect();
-        let critics: Vec<Mlp> = (0..t.agents)
+        let critics: Vec<Mlp> = (0..networks)
             .map(|_| {
                 Mlp::new(
                     critic_in,
@@ -87,8 +98,8 @@ impl AgentGroup {
             target_actors: actors.iter().map(|m| m.valid()).collect(),
             target_critics: critics.iter().map(|m| m.valid()).collect(),
             infer_actors: actors.iter().map(|m| m.valid()).collect(),
-            actor_opts: vec![adam.clone(); t.agents],
-            critic_opts: vec![adam; t.agents],
+            actor_opts: vec![adam.clone(); networks],
+            critic_opts: vec![adam; networks],
             actors,
             critics,
             shape,
@@ -100,6 +111,43 @@ impl AgentGroup {
     /// The group's sizes.
     pub fn shape(&self) -> &GroupShape {
         &self.shape
+    }
+
+    /// The index of agent `agent`'s actor and critic: 0 for all with shared networks.
+    pub(super) fn net(&self, agent: usize) -> usize {
+        if self.shape.shared { 0 } else { agent }
+    }
+
+    /// The networks that have an active agent in `active` (each agent's count of active rows).
+    pub(super) fn active_nets(&self, active: &[f32]) -> Vec<usize> {
+        let mut nets: Vec<usize> = (0..active.len())
+            .filter(|&i| active[i] > 0.0)
+            .map(|i| self.net(i))
+            .collect();
+        nets.dedup();
+        nets
+    }
+
+    /// Agent `agent`'s critic input from the joint observations and actions (`rows × N·obs_dim`
+    /// and `rows × N·action_dim`): both side by side, with shared networks each in the agent's
+    /// own order (its block first, the others in index order after it).
+    pub(super) fn critic_input(
+        &self,
+        obs: Tensor<2>,
+        actions: Tensor<2>,
+        agent: usize,
+    ) -> Tensor<2> {
+        if !self.shape.shared {
+            return Tensor::cat(vec![obs, actions], 1);
+        }
+        let t = self.shape.transition;
+        Tensor::cat(
+            vec![
+                own_first(obs, agent, t.obs_dim, t.agents),
+                own_first(actions, agent, t.action_dim, t.agents),
+            ],
+            1,
+        )
     }
 
     /// The autodiff device the networks live on.
@@ -122,7 +170,7 @@ impl AgentGroup {
     pub fn act(&self, agent: usize, obs: &[f32], rows: usize) -> Result<Vec<f32>> {
         let od = self.shape.transition.obs_dim;
         let x = Tensor::<2>::from_data(TensorData::new(obs.to_vec(), [rows, od]), &self.inner());
-        let z = self.infer_actors[agent].forward(x.clone());
+        let z = self.infer_actors[self.net(agent)].forward(x.clone());
         read_f32(self.with_prior(z, x).tanh(), "MADDPG action")
     }
 
@@ -162,16 +210,17 @@ impl AgentGroup {
         let next_actions: Vec<Tensor<2>> = (0..n)
             .map(|j| {
                 let o = next_obs.clone().narrow(1, j * t.obs_dim, t.obs_dim);
-                let z = self.with_prior(self.target_actors[j].forward(o.clone()), o);
+                let z = self.with_prior(self.target_actors[self.net(j)].forward(o.clone()), o);
                 let a = Self::policy_output(self.shape.hard, z);
                 a * mask.clone().narrow(1, j, 1)
             })
             .collect();
-        let input = Tensor::cat(vec![next_obs, Tensor::cat(next_actions, 1)], 1);
-        let q_next: Vec<Tensor<2>> = self
-            .target_critics
-            .iter()
-            .map(|c| c.forward(input.clone()))
+        let next_actions = Tensor::cat(next_actions, 1);
+        let q_next: Vec<Tensor<2>> = (0..n)
+            .map(|i| {
+                let input = self.critic_input(next_obs.clone(), next_actions.clone(), i);
+                self.target_critics[self.net(i)].forward(input)
+            })
             .collect();
         let q_next = Tensor::cat(q_next, 1);
         let r = Tensor::<2>::from_data(TensorData::new(b.rewards.clone(), [rows, n]), &d);
@@ -215,6 +264,17 @@ impl AgentGroup {
             *target = blend(target.clone(), &online.valid(), tau);
         }
     }
+}
+
+/// The `n` blocks of `width` columns of `x` with block `first` moved to the front.
+fn own_first(x: Tensor<2>, first: usize, width: usize, n: usize) -> Tensor<2> {
+    let order = std::iter::once(first).chain((0..n).filter(|&j| j != first));
+    Tensor::cat(
+        order
+            .map(|j| x.clone().narrow(1, j * width, width))
+            .collect(),
+        1,
+    )
 }
 
 /// Collects a module's float parameters, flattened, in visiting order.
@@ -285,6 +345,8 @@ mod tests {
             critic_hidden: hidden.to_vec(),
             hard: false,
             prior_logit: 0.0,
+            shared: false,
+            power_first: false,
         };
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         AgentGroup::new(shape, &mut rng, Backend::Flex.device(), "test")
@@ -355,6 +417,58 @@ mod tests {
         for (got, want) in y.iter().zip(want) {
             assert!((got - want).abs() < 1e-5, "{y:?}");
         }
+    }
+
+    fn row(x: Tensor<2>) -> Vec<f32> {
+        x.into_data().try_to_vec::<f32>().unwrap()
+    }
+
+    #[test]
+    fn shared_networks_are_one_actor_and_one_critic_fed_in_each_agents_order() {
+        let g = group(3, &[4]);
+        let own = g.critic_input(obs3(), act3(), 2);
+        assert_eq!(g.actors.len(), 3);
+        // Networks of their own: every agent's critic sees the joint input as stored.
+        assert_eq!(row(own), vec![1.0, 2.0, 3.0, 10.0, 20.0, 30.0]);
+        let shape = GroupShape {
+            shared: true,
+            ..g.shape.clone()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let shared = AgentGroup::new(shape, &mut rng, Backend::Flex.device(), "test");
+        assert_eq!((shared.actors.len(), shared.critics.len()), (1, 1));
+        assert_eq!((shared.net(0), shared.net(2)), (0, 0));
+        // Shared: the agent's own blocks first, the others in index order.
+        assert_eq!(
+            row(shared.critic_input(obs3(), act3(), 0)),
+            vec![1.0, 2.0, 3.0, 10.0, 20.0, 30.0]
+        );
+        assert_eq!(
+            row(shared.critic_input(obs3(), act3(), 1)),
+            vec![2.0, 1.0, 3.0, 20.0, 10.0, 30.0]
+        );
+        assert_eq!(
+            row(shared.critic_input(obs3(), act3(), 2)),
+            vec![3.0, 1.0, 2.0, 30.0, 10.0, 20.0]
+        );
+        assert_eq!(shared.active_nets(&[0.0, 4.0, 1.0]), vec![0]);
+        assert!(shared.active_nets(&[0.0, 0.0, 0.0]).is_empty());
+        assert_eq!(g.active_nets(&[2.0, 0.0, 1.0]), vec![0, 2]);
+    }
+
+    /// One row of three agents' observations (width 1) and of their actions (width 1).
+    fn obs3() -> Tensor<2> {
+        Tensor::from_data(
+            TensorData::new(vec![1.0f32, 2.0, 3.0], [1, 3]),
+            &Backend::Flex.device(),
+        )
+    }
+
+    fn act3() -> Tensor<2> {
+        Tensor::from_data(
+            TensorData::new(vec![10.0f32, 20.0, 30.0], [1, 3]),
+            &Backend::Flex.device(),
+        )
     }
 
     #[test]

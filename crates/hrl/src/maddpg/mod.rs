@@ -47,7 +47,7 @@ impl Maddpg {
     pub fn new(scenario: &Scenario, cfg: &TrainConfig) -> Self {
         let n = scenario.fleet.num_auvs;
         let mut rng = ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::Init, 0));
-        let shape = |obs_dim, action_dim, hard, prior_logit| GroupShape {
+        let shape = |obs_dim, action_dim, hard, prior_logit, power_first| GroupShape {
             transition: TransitionShape {
                 agents: n,
                 obs_dim,
@@ -57,19 +57,21 @@ impl Maddpg {
             critic_hidden: cfg.critic_hidden.clone(),
             hard,
             prior_logit,
+            shared: cfg.maddpg.share_parameters,
+            power_first,
         };
         let device = cfg.backend.device();
         let offset = cfg.high_prior.logit_offset(cfg.high_prior_logit);
         let slot_dim = slot_obs_dim(cfg.high_prior);
         Self {
             slot: AgentGroup::new(
-                shape(slot_dim, 1, true, offset),
+                shape(slot_dim, 1, true, offset, false),
                 &mut rng,
                 device.clone(),
                 "slot",
             ),
             slice: AgentGroup::new(
-                shape(LOW_OBS_DIM, ACTION_DIM, false, 0.0),
+                shape(LOW_OBS_DIM, ACTION_DIM, false, 0.0, true),
                 &mut rng,
                 device,
                 "slice",

@@ -78,12 +78,11 @@ impl AgentGroup {
         cfg: &MaddpgConfig,
         episode: usize,
     ) -> Result<Option<CriticStep>> {
-        let n = self.shape().transition.agents;
-        let input = Tensor::cat(vec![data.obs.clone(), data.actions.clone()], 1);
         let mut critic_loss: Option<Tensor<1>> = None;
         let mut q_sum: Option<Tensor<1>> = None;
         for i in data.active_agents() {
-            let q = self.critics[i].forward(input.clone());
+            let input = self.critic_input(data.obs.clone(), data.actions.clone(), i);
+            let q = self.critics[self.net(i)].forward(input);
             let m_i = data.mask.clone().narrow(1, i, 1);
             let q_mean = (q.clone().detach() * m_i.clone())
                 .sum()
@@ -107,11 +106,12 @@ impl AgentGroup {
         let q_mean = q_sum.map(|q| q.into_scalar::<f32>() as f64 / agents);
         let mut grads = critic_loss.backward();
         let mut norm_sum = 0.0;
-        for i in data.active_agents() {
+        let networks = self.critics.len() as f64;
+        for i in self.active_nets(&data.active) {
             let g = GradientsParams::from_module(&mut grads, &self.critics[i]);
             let (g, norm) = clip_global_norm(g, &self.critics[i], cfg.max_grad_norm);
             self.faults().gradient(norm, "critic", episode)?;
-            norm_sum += norm / n as f64;
+            norm_sum += norm / networks;
             self.critics[i] = self.critic_opts[i].step(cfg.lr_critic, self.critics[i].clone(), g);
         }
         Ok(Some(CriticStep {
@@ -119,6 +119,29 @@ impl AgentGroup {
             norm: norm_sum,
             q_mean,
         }))
+    }
+
+    /// The actor loss's regularizer: `action_reg` × the mean squared pre-tanh output `z` over
+    /// the `active` rows of `mask` and the action columns; a slice group's first column, the
+    /// power, weighted `power_action_reg` instead when that is set.
+    fn action_penalty(
+        &self,
+        z: Tensor<2>,
+        mask: Tensor<2>,
+        active: f32,
+        cfg: &MaddpgConfig,
+    ) -> Tensor<1> {
+        let dim = self.shape().transition.action_dim;
+        let squares = z.square() * mask;
+        let mean = |x: Tensor<2>| x.sum().div_scalar(active * dim as f32);
+        match cfg.power_action_reg {
+            Some(power) if self.shape().power_first => {
+                let power_sq = mean(squares.clone().narrow(1, 0, 1));
+                let rest = mean(squares.narrow(1, 1, dim - 1));
+                power_sq.mul_scalar(power) + rest.mul_scalar(cfg.action_reg)
+            }
+            _ => mean(squares).mul_scalar(cfg.action_reg),
+        }
     }
 
     /// Actors: each maximizes its own critic with its own action replaced by μ_i(o_i). Returns
@@ -134,7 +157,7 @@ impl AgentGroup {
         let mut actor_loss: Option<Tensor<1>> = None;
         for i in data.active_agents() {
             let o_i = data.obs.clone().narrow(1, i * t.obs_dim, t.obs_dim);
-            let z = self.actors[i].forward(o_i.clone());
+            let z = self.actors[self.net(i)].forward(o_i.clone());
             let m_i = data.mask.clone().narrow(1, i, 1);
             let a_i = Self::policy_output(self.shape().hard, self.with_prior(z.clone(), o_i))
                 * m_i.clone();
@@ -149,14 +172,10 @@ impl AgentGroup {
                     }
                 })
                 .collect();
-            let q = self.critics[i].forward(Tensor::cat(
-                vec![data.obs.clone(), Tensor::cat(blocks, 1)],
-                1,
-            ));
-            let reg = (z.square() * m_i.clone())
-                .sum()
-                .div_scalar(data.active[i] * t.action_dim as f32);
-            let loss = (q * m_i).sum().div_scalar(-data.active[i]) + reg.mul_scalar(cfg.action_reg);
+            let input = self.critic_input(data.obs.clone(), Tensor::cat(blocks, 1), i);
+            let q = self.critics[self.net(i)].forward(input);
+            let reg = self.action_penalty(z, m_i.clone(), data.active[i], cfg);
+            let loss = (q * m_i).sum().div_scalar(-data.active[i]) + reg;
             actor_loss = Some(match actor_loss {
                 Some(l) => l + loss,
                 None => loss,
@@ -168,13 +187,68 @@ impl AgentGroup {
         let loss = self.read_loss(actor_loss.clone(), "actor", episode)?;
         let mut grads = actor_loss.backward();
         let mut norm_sum = 0.0;
-        for i in data.active_agents() {
+        let networks = self.actors.len() as f64;
+        for i in self.active_nets(&data.active) {
             let g = GradientsParams::from_module(&mut grads, &self.actors[i]);
             let (g, norm) = clip_global_norm(g, &self.actors[i], cfg.max_grad_norm);
             self.faults().gradient(norm, "actor", episode)?;
-            norm_sum += norm / n as f64;
+            norm_sum += norm / networks;
             self.actors[i] = self.actor_opts[i].step(cfg.lr_actor, self.actors[i].clone(), g);
         }
         Ok((loss, norm_sum))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+    use crate::backend::Backend;
+    use crate::maddpg::group::GroupShape;
+    use crate::maddpg::replay::TransitionShape;
+
+    fn slice_group(power_first: bool) -> AgentGroup {
+        let shape = GroupShape {
+            transition: TransitionShape {
+                agents: 1,
+                obs_dim: 1,
+                action_dim: 4,
+            },
+            actor_hidden: vec![4],
+            critic_hidden: vec![4],
+            hard: false,
+            prior_logit: 0.0,
+            shared: false,
+            power_first,
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        AgentGroup::new(shape, &mut rng, Backend::Flex.device(), "test")
+    }
+
+    #[test]
+    fn the_power_column_is_regularized_apart_when_asked() {
+        let d = Backend::Flex.device();
+        let z = || {
+            let v = vec![1.0f32, 2.0, 0.0, 0.0, 3.0, 0.0, 0.0, 0.0];
+            Tensor::<2>::from_data(TensorData::new(v, [2, 4]), &d)
+        };
+        // Row 1 is masked out: only row 0's squares (1, 4, 0, 0) count, over 1 row × 4 columns.
+        let mask = || Tensor::<2>::from_data(TensorData::new(vec![1.0f32, 0.0], [2, 1]), &d);
+        let cfg = |power_action_reg| MaddpgConfig {
+            action_reg: 2.0,
+            power_action_reg,
+            ..MaddpgConfig::default()
+        };
+        let penalty = |g: &AgentGroup, c: &MaddpgConfig| {
+            g.action_penalty(z(), mask(), 1.0, c).into_scalar::<f32>()
+        };
+        let slice = slice_group(true);
+        assert!((penalty(&slice, &cfg(None)) - 2.0 * 5.0 / 4.0).abs() < 1e-6);
+        assert!((penalty(&slice, &cfg(Some(0.1))) - (0.1 * 1.0 + 2.0 * 4.0) / 4.0).abs() < 1e-6);
+        // A group whose first column is not the power (the slot level) ignores the weight.
+        let other = slice_group(false);
+        assert!((penalty(&other, &cfg(Some(0.1))) - 2.0 * 5.0 / 4.0).abs() < 1e-6);
     }
 }

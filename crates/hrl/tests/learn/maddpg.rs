@@ -1,6 +1,7 @@
 //! MADDPG learning test: two agents with a shared reward that depends on their joint action must
-//! learn it through their centralized critics; the same learner whose critics are fed the
-//! negated reward (a broken critic) must not.
+//! learn it through their centralized critics, with networks of their own or one actor and one
+//! critic shared; the same learner whose critics are fed the negated reward (a broken critic)
+//! must not.
 
 use hrl::backend::Backend;
 use hrl::maddpg::config::MaddpgConfig;
@@ -50,8 +51,9 @@ fn evaluate(g: &AgentGroup) -> f32 {
     total / 256.0
 }
 
-/// Trains on one-step episodes; `sign` multiplies the stored reward (−1: a broken critic).
-fn train(sign: f32) -> (f32, f32) {
+/// Trains on one-step episodes; `sign` multiplies the stored reward (−1: a broken critic), and
+/// `shared` gives both agents one actor and one critic.
+fn train(sign: f32, shared: bool) -> (f32, f32) {
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let shape = GroupShape {
         transition: SHAPE,
@@ -59,6 +61,8 @@ fn train(sign: f32) -> (f32, f32) {
         critic_hidden: vec![64, 64],
         hard: false,
         prior_logit: 0.0,
+        shared,
+        power_first: false,
     };
     let mut g = AgentGroup::new(shape, &mut rng, Backend::Flex.device(), "test");
     let cfg = MaddpgConfig {
@@ -98,20 +102,38 @@ fn train(sign: f32) -> (f32, f32) {
     (before, evaluate(&g))
 }
 
-#[test]
-fn maddpg_learns_a_joint_action_task() {
-    let (before, after) = train(1.0);
+fn learns(shared: bool) {
+    let (before, after) = train(1.0, shared);
     assert!(before < -0.2, "start {before}");
-    eprintln!("MADDPG: {before} -> {after}");
+    eprintln!("MADDPG (shared: {shared}): {before} -> {after}");
     assert!(after > -0.03, "MADDPG reached only {after} (from {before})");
 }
 
-#[test]
-fn maddpg_with_a_broken_critic_does_not_learn() {
-    let (before, after) = train(-1.0);
-    eprintln!("broken critic: {before} -> {after}");
+fn broken_critic_does_not_learn(shared: bool) {
+    let (before, after) = train(-1.0, shared);
+    eprintln!("broken critic (shared: {shared}): {before} -> {after}");
     assert!(
         after < before,
         "the broken critic still improved: {before} -> {after}"
     );
+}
+
+#[test]
+fn maddpg_learns_a_joint_action_task() {
+    learns(false);
+}
+
+#[test]
+fn maddpg_with_a_broken_critic_does_not_learn() {
+    broken_critic_does_not_learn(false);
+}
+
+#[test]
+fn maddpg_with_shared_networks_learns_a_joint_action_task() {
+    learns(true);
+}
+
+#[test]
+fn maddpg_with_shared_networks_and_a_broken_critic_does_not_learn() {
+    broken_critic_does_not_learn(true);
 }
