@@ -120,10 +120,7 @@ impl AgentGroup {
 
     /// The networks that have an active agent in `active` (each agent's count of active rows).
     pub(super) fn active_nets(&self, active: &[f32]) -> Vec<usize> {
-        let mut nets: Vec<usize> = (0..active.len())
-            .filter(|&i| active[i] > 0.0)
-            .map(|i| self.net(i))
-            .collect();
+        let mut nets: Vec<usize> = agents_with_rows(active).map(|i| self.net(i)).collect();
         nets.dedup();
         nets
     }
@@ -148,6 +145,23 @@ impl AgentGroup {
             ],
             1,
         )
+    }
+
+    /// The critic inputs of `agents` (each as [`critic_input`](Self::critic_input)), the
+    /// joint input concatenated once when every agent's is the same.
+    pub(super) fn critic_inputs(
+        &self,
+        obs: Tensor<2>,
+        actions: Tensor<2>,
+        agents: impl Iterator<Item = usize>,
+    ) -> Vec<Tensor<2>> {
+        if self.shape.shared {
+            return agents
+                .map(|i| self.critic_input(obs.clone(), actions.clone(), i))
+                .collect();
+        }
+        let joint = Tensor::cat(vec![obs, actions], 1);
+        agents.map(|_| joint.clone()).collect()
     }
 
     /// The autodiff device the networks live on.
@@ -216,11 +230,11 @@ impl AgentGroup {
             })
             .collect();
         let next_actions = Tensor::cat(next_actions, 1);
-        let q_next: Vec<Tensor<2>> = (0..n)
-            .map(|i| {
-                let input = self.critic_input(next_obs.clone(), next_actions.clone(), i);
-                self.target_critics[self.net(i)].forward(input)
-            })
+        let q_next: Vec<Tensor<2>> = self
+            .critic_inputs(next_obs, next_actions, 0..n)
+            .into_iter()
+            .enumerate()
+            .map(|(i, input)| self.target_critics[self.net(i)].forward(input))
             .collect();
         let q_next = Tensor::cat(q_next, 1);
         let r = Tensor::<2>::from_data(TensorData::new(b.rewards.clone(), [rows, n]), &d);
@@ -264,6 +278,11 @@ impl AgentGroup {
             *target = blend(target.clone(), &online.valid(), tau);
         }
     }
+}
+
+/// The agents with at least one active row in `active` (each agent's count of active rows).
+pub(super) fn agents_with_rows(active: &[f32]) -> impl Iterator<Item = usize> + '_ {
+    (0..active.len()).filter(|&i| active[i] > 0.0)
 }
 
 /// The `n` blocks of `width` columns of `x` with block `first` moved to the front.

@@ -5,7 +5,7 @@ use burn::optim::GradientsParams;
 use burn::tensor::{Tensor, TensorData};
 
 use super::config::MaddpgConfig;
-use super::group::AgentGroup;
+use super::group::{AgentGroup, agents_with_rows};
 use super::replay::Batch;
 use crate::error::Result;
 use crate::grad::clip_global_norm;
@@ -22,7 +22,7 @@ pub(super) struct UpdateData {
 impl UpdateData {
     /// The agents with at least one active row.
     pub(super) fn active_agents(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.active.len()).filter(|&i| self.active[i] > 0.0)
+        agents_with_rows(&self.active)
     }
 }
 
@@ -80,8 +80,9 @@ impl AgentGroup {
     ) -> Result<Option<CriticStep>> {
         let mut critic_loss: Option<Tensor<1>> = None;
         let mut q_sum: Option<Tensor<1>> = None;
-        for i in data.active_agents() {
-            let input = self.critic_input(data.obs.clone(), data.actions.clone(), i);
+        let inputs =
+            self.critic_inputs(data.obs.clone(), data.actions.clone(), data.active_agents());
+        for (i, input) in data.active_agents().zip(inputs) {
             let q = self.critics[self.net(i)].forward(input);
             let m_i = data.mask.clone().narrow(1, i, 1);
             let q_mean = (q.clone().detach() * m_i.clone())
