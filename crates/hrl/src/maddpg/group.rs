@@ -439,7 +439,7 @@ mod tests {
     }
 
     fn row(x: Tensor<2>) -> Vec<f32> {
-        x.into_data().try_to_vec::<f32>().unwrap()
+        read_f32(x, "test tensor").unwrap()
     }
 
     #[test]
@@ -496,10 +496,7 @@ mod tests {
         let z =
             Tensor::<2>::from_data(TensorData::new(vec![0.3f32, -2.0], [2, 1]), &d).require_grad();
         let a = AgentGroup::policy_output(true, z.clone());
-        assert_eq!(
-            a.clone().into_data().try_to_vec::<f32>().unwrap(),
-            vec![1.0, -1.0]
-        );
+        assert_eq!(row(a.clone()), vec![1.0, -1.0]);
         let grads = a.sum().backward();
         let g = z
             .grad(&grads)
