@@ -187,6 +187,9 @@ fn check_ppo(c: &mut Checker, prefix: &str, p: &PpoConfig) {
     c.non_negative(&f("mean_reg"), p.mean_reg);
     c.count_at_least(&f("epochs"), p.epochs, 1);
     c.count_at_least(&f("minibatch"), p.minibatch, 1);
+    if let Some(t) = p.target_kl {
+        c.positive(&f("target_kl"), t);
+    }
 }
 
 impl TrainConfig {
@@ -348,6 +351,10 @@ mod tests {
             e.contains("low.power_mean_reg") && e.contains("high.power_mean_reg"),
             "{e}"
         );
+        let mut c = TrainConfig::default();
+        c.high.target_kl = Some(0.0);
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("high.target_kl"), "{e}");
         let c = TrainConfig {
             algo: Algo::Maddpg,
             end_at_delivery: true,

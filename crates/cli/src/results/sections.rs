@@ -45,7 +45,7 @@ pub const BLOCKS: [Block; 2] = [
         about: "Both levels learn from nothing, as in the paper: the AUVs their whole action, the \
                 central AUV its teams from random ones (`configs/paper-scratch.toml`: the paper \
                 configuration with the priors off and the settings that learning from scratch \
-                needs, among them a selector network shared by the AUVs; entries 16 and 24–26 \
+                needs, among them a selector network shared by the AUVs; entries 16 and 24–27 \
                 of `docs/EXPERIMENTS.md` have what was tried and what each measured).",
     },
     Block {

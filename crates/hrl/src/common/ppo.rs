@@ -493,7 +493,8 @@ impl<P: DensePolicy> ActorCritic<P> {
 
     /// A full PPO update on `samples` (advantages and returns filled): folds the returns into
     /// the value normalizer, normalizes the advantages, then runs `cfg.epochs` passes of
-    /// shuffled minibatches of `cfg.minibatch` rows. Returns the mean statistics.
+    /// shuffled minibatches of `cfg.minibatch` rows (fewer when `cfg.target_kl` stops it).
+    /// Returns the mean statistics.
     pub fn train(
         &mut self,
         samples: &Samples,
@@ -521,7 +522,7 @@ impl<P: DensePolicy> ActorCritic<P> {
             .collect();
         let mut order: Vec<usize> = (0..n).collect();
         let mut stats = Vec::new();
-        for _ in 0..cfg.epochs {
+        'epochs: for _ in 0..cfg.epochs {
             order.shuffle(rng);
             for chunk in order.chunks(cfg.minibatch.max(1)) {
                 let gather = Gather {
@@ -531,7 +532,12 @@ impl<P: DensePolicy> ActorCritic<P> {
                     returns: &returns,
                     old_values: &old_values,
                 };
-                stats.push(self.step(Source::Gather(gather), cfg, episode)?);
+                let step = self.step(Source::Gather(gather), cfg, episode)?;
+                let stop = cfg.stops_at(step.approx_kl);
+                stats.push(step);
+                if stop {
+                    break 'epochs;
+                }
             }
         }
         let mut mean = UpdateStats::mean(&stats);
@@ -737,6 +743,60 @@ mod tests {
         for (x, y) in params(&a.critic).iter().zip(params(&b.critic)) {
             assert!((x - y).abs() < 1e-6);
         }
+    }
+
+    /// Four rows sampled from `ac`'s current policy (ratio 1 at the first step), with advantages
+    /// of both signs and their returns filled.
+    fn four_rows(ac: &ActorCritic<GaussianActor>) -> Samples {
+        let actor_obs = vec![
+            0.3, -0.2, 0.5, -0.4, 0.1, 0.9, 0.7, 0.7, -0.6, 0.0, -0.3, 0.2,
+        ];
+        let actions = vec![0.4, -0.1, -0.5, 0.3, 0.2, 0.2, -0.3, -0.6];
+        let (mean, log_std) = ac.mean_action(&actor_obs, 4).unwrap();
+        let log_prob = (0..4)
+            .map(|r| {
+                let at = r * 2..r * 2 + 2;
+                dist::gaussian_log_prob_cpu(&mean[at.clone()], &log_std, &actions[at]) as f32
+            })
+            .collect();
+        Samples {
+            actor_dim: 3,
+            critic_dim: 3,
+            action_dim: 2,
+            critic_obs: actor_obs.clone(),
+            actor_obs,
+            actions,
+            log_prob,
+            value: vec![0.0; 4],
+            advantage: vec![1.0, -0.5, 0.8, -1.2],
+            returns: vec![1.0, -0.5, 0.8, -1.2],
+        }
+    }
+
+    // The first step starts at ratio 1 (KL 0); the second, after a step at rate 1e-2, is far
+    // past 1.5 × 1e-6. So a five-epoch update with that target stops after two steps: the same
+    // parameters as two epochs without it, not those of five.
+    #[test]
+    fn target_kl_stops_the_update_after_the_step_that_crosses_it() {
+        let with = |epochs, target_kl| PpoConfig {
+            lr_actor: 1e-2,
+            lr_critic: 1e-2,
+            epochs,
+            minibatch: 4,
+            target_kl,
+            ..PpoConfig::default()
+        };
+        let trained = |cfg: &PpoConfig| {
+            let mut ac = learner();
+            let samples = four_rows(&ac);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+            ac.train(&samples, cfg, &mut rng, 0).unwrap();
+            params(&ac.actor)
+        };
+        let stopped = trained(&with(5, Some(1e-6)));
+        assert_eq!(stopped, trained(&with(2, None)));
+        assert_ne!(stopped, trained(&with(5, None)));
+        assert_eq!(trained(&with(5, Some(1e9))), trained(&with(5, None)));
     }
 
     // With zero advantages the surrogate has no gradient: the mean regularizer alone moves the

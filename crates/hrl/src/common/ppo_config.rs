@@ -38,6 +38,13 @@ pub struct PpoConfig {
     pub minibatch: usize,
     /// Adam ε (1e-5).
     pub adam_eps: f64,
+    /// Early stop of an update (SB3's `target_kl`): once a minibatch's approximate KL of the
+    /// policy from the one that collected the batch exceeds 1.5 × this, the update's remaining
+    /// minibatches and epochs are skipped (the step that crossed it is kept). Absent: every
+    /// epoch runs. Left out of the written settings when absent, so that earlier runs keep
+    /// their settings hash.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub target_kl: Option<f64>,
 }
 
 impl Default for PpoConfig {
@@ -55,6 +62,7 @@ impl Default for PpoConfig {
             epochs: 5,
             minibatch: 512,
             adam_eps: 1e-5,
+            target_kl: None,
         }
     }
 }
@@ -67,6 +75,15 @@ impl PpoConfig {
             lr_actor: self.lr_actor * scale,
             lr_critic: self.lr_critic * scale,
             ..self.clone()
+        }
+    }
+
+    /// Whether an update stops after a minibatch whose approximate KL is `approx_kl`
+    /// (see [`target_kl`](Self::target_kl)).
+    pub fn stops_at(&self, approx_kl: Option<f64>) -> bool {
+        match (self.target_kl, approx_kl) {
+            (Some(target), Some(kl)) => kl > 1.5 * target,
+            _ => false,
         }
     }
 }
