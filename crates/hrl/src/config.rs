@@ -169,6 +169,16 @@ impl Default for TrainConfig {
     }
 }
 
+/// Adds a failure to `c` unless `widths` lists 1 or more hidden widths in [1, 4096].
+pub(crate) fn check_hidden(c: &mut Checker, name: &str, widths: &[usize]) {
+    if widths.is_empty() || widths.iter().any(|&w| w == 0 || w > 4096) {
+        c.fail(
+            name,
+            format!("must list 1 or more widths in [1, 4096], got {widths:?}"),
+        );
+    }
+}
+
 /// Checks one PPO table (`prefix` is `high` or `low`).
 fn check_ppo(c: &mut Checker, prefix: &str, p: &PpoConfig) {
     let f = |name: &str| format!("{prefix}.{name}");
@@ -223,6 +233,15 @@ impl TrainConfig {
         }
     }
 
+    /// The hidden widths of the learner's critics: MADDPG's own (`maddpg.critic_hidden`)
+    /// when the learner is MADDPG and they are set, `critic_hidden` otherwise.
+    pub fn learner_critic_hidden(&self) -> &[usize] {
+        match (&self.algo, &self.maddpg.critic_hidden) {
+            (Algo::Maddpg, Some(h)) => h,
+            _ => &self.critic_hidden,
+        }
+    }
+
     /// The factor on the learner's learning rates for an update at `episode`: 1 at episode
     /// 0, falling linearly to `lr_end_fraction` at the last episode.
     pub fn lr_scale(&self, episode: usize) -> f64 {
@@ -241,12 +260,7 @@ impl TrainConfig {
             ("actor_hidden", &self.actor_hidden),
             ("critic_hidden", &self.critic_hidden),
         ] {
-            if h.is_empty() || h.iter().any(|&w| w == 0 || w > 4096) {
-                c.fail(
-                    name,
-                    format!("must list 1 or more widths in [1, 4096], got {h:?}"),
-                );
-            }
+            check_hidden(c, name, h);
         }
         c.within("log_std_init", self.log_std_init, -10.0, 2.0);
         c.within("power_log_std_init", self.power_log_std_init, -10.0, 2.0);
@@ -297,6 +311,18 @@ mod tests {
             (c.low.lr_actor, c.low.lr_critic, c.gamma, c.gae_lambda),
             (3e-4, 5e-4, 0.99, 0.95)
         );
+    }
+
+    // MADDPG's own critic widths apply to MADDPG alone; unset, both learners use the shared ones.
+    #[test]
+    fn maddpg_critic_widths_apply_to_maddpg_alone() {
+        let mut c = TrainConfig::default();
+        c.maddpg.critic_hidden = Some(vec![128, 128]);
+        assert_eq!(c.learner_critic_hidden(), &[64, 64]);
+        c.algo = Algo::Maddpg;
+        assert_eq!(c.learner_critic_hidden(), &[128, 128]);
+        c.maddpg.critic_hidden = None;
+        assert_eq!(c.learner_critic_hidden(), &[64, 64]);
     }
 
     #[test]
@@ -351,6 +377,10 @@ mod tests {
             e.contains("low.power_mean_reg") && e.contains("high.power_mean_reg"),
             "{e}"
         );
+        let mut c = TrainConfig::default();
+        c.maddpg.critic_hidden = Some(vec![]);
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("maddpg.critic_hidden"), "{e}");
         let mut c = TrainConfig::default();
         c.high.target_kl = Some(0.0);
         let e = c.validate().unwrap_err().to_string();

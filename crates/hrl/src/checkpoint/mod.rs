@@ -121,7 +121,7 @@ pub fn meta_for(scenario: &Scenario, cfg: &TrainConfig, episodes_done: usize) ->
         high_obs_dim: high_obs_dim(n),
         action_dim: ACTION_DIM,
         actor_hidden: cfg.actor_hidden.clone(),
-        critic_hidden: cfg.critic_hidden.clone(),
+        critic_hidden: cfg.learner_critic_hidden().to_vec(),
         checksums: None,
         meta_checksum: None,
     }

@@ -8,6 +8,8 @@ use serde::{Deserialize, Serialize};
 
 use uwsim::validate::Checker;
 
+use crate::config::check_hidden;
+
 /// MADDPG's hyperparameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -61,6 +63,11 @@ pub struct MaddpgConfig {
     /// of the written settings when false, so older runs keep their settings hash.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub share_parameters: bool,
+    /// Hidden widths of MADDPG's critics when set (`train.critic_hidden` otherwise): each
+    /// critic reads every AUV's observation and action, and with `share_parameters` one
+    /// critic serves all AUVs. Left out of the written settings when unset.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub critic_hidden: Option<Vec<usize>>,
 }
 
 impl Default for MaddpgConfig {
@@ -85,6 +92,7 @@ impl Default for MaddpgConfig {
             action_reg: 100.0,
             power_action_reg: None,
             share_parameters: false,
+            critic_hidden: None,
         }
     }
 }
@@ -119,6 +127,9 @@ impl MaddpgConfig {
             ("max_grad_norm", self.max_grad_norm),
         ] {
             c.positive(&f(name), v);
+        }
+        if let Some(h) = &self.critic_hidden {
+            check_hidden(c, &f("critic_hidden"), h);
         }
         c.within(&f("gamma"), self.gamma, 0.0, 1.0);
         c.within(&f("tau"), self.tau, 0.0, 1.0);

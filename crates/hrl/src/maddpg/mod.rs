@@ -54,7 +54,7 @@ impl Maddpg {
                 action_dim,
             },
             actor_hidden: cfg.actor_hidden.clone(),
-            critic_hidden: cfg.critic_hidden.clone(),
+            critic_hidden: cfg.learner_critic_hidden().to_vec(),
             hard,
             prior_logit,
             shared: cfg.maddpg.share_parameters,
