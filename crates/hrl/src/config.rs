@@ -11,6 +11,7 @@ use uwsim::validate::Checker;
 
 use crate::error::{HrlError, Result};
 use crate::maddpg::config::MaddpgConfig;
+use crate::nets::MAX_HIDDEN_WIDTH;
 use crate::ppo::PpoConfig;
 
 /// The learner a run trains.
@@ -169,16 +170,6 @@ impl Default for TrainConfig {
     }
 }
 
-/// Adds a failure to `c` unless `widths` lists 1 or more hidden widths in [1, 4096].
-pub(crate) fn check_hidden(c: &mut Checker, name: &str, widths: &[usize]) {
-    if widths.is_empty() || widths.iter().any(|&w| w == 0 || w > 4096) {
-        c.fail(
-            name,
-            format!("must list 1 or more widths in [1, 4096], got {widths:?}"),
-        );
-    }
-}
-
 /// Checks one PPO table (`prefix` is `high` or `low`).
 fn check_ppo(c: &mut Checker, prefix: &str, p: &PpoConfig) {
     let f = |name: &str| format!("{prefix}.{name}");
@@ -260,7 +251,7 @@ impl TrainConfig {
             ("actor_hidden", &self.actor_hidden),
             ("critic_hidden", &self.critic_hidden),
         ] {
-            check_hidden(c, name, h);
+            c.counts_within(name, h, 1, MAX_HIDDEN_WIDTH);
         }
         c.within("log_std_init", self.log_std_init, -10.0, 2.0);
         c.within("power_log_std_init", self.power_log_std_init, -10.0, 2.0);

@@ -111,6 +111,18 @@ impl Checker {
         true
     }
 
+    /// A non-empty list of whole numbers, each in `[lo, hi]` (the hidden widths of a network).
+    pub fn counts_within(&mut self, field: &str, values: &[usize], lo: usize, hi: usize) -> bool {
+        if values.is_empty() || values.iter().any(|&v| v < lo || v > hi) {
+            self.fail(
+                field,
+                format!("must list 1 or more whole numbers in [{lo}, {hi}], got {values:?}"),
+            );
+            return false;
+        }
+        true
+    }
+
     /// Every issue found, in the order found.
     pub fn into_issues(self) -> Vec<FieldIssue> {
         self.issues

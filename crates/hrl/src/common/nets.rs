@@ -19,6 +19,8 @@ pub const HIDDEN_GAIN: f64 = std::f64::consts::SQRT_2;
 pub const POLICY_HEAD_GAIN: f64 = 0.01;
 /// Gain of a value head.
 pub const VALUE_HEAD_GAIN: f64 = 1.0;
+/// The widest hidden layer a config may ask for.
+pub const MAX_HIDDEN_WIDTH: usize = 4096;
 
 /// A multilayer perceptron: ReLU between layers, linear output.
 #[derive(Module, Debug)]

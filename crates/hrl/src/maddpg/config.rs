@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use uwsim::validate::Checker;
 
-use crate::config::check_hidden;
+use crate::nets::MAX_HIDDEN_WIDTH;
 
 /// MADDPG's hyperparameters.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -129,7 +129,7 @@ impl MaddpgConfig {
             c.positive(&f(name), v);
         }
         if let Some(h) = &self.critic_hidden {
-            check_hidden(c, &f("critic_hidden"), h);
+            c.counts_within(&f("critic_hidden"), h, 1, MAX_HIDDEN_WIDTH);
         }
         c.within(&f("gamma"), self.gamma, 0.0, 1.0);
         c.within(&f("tau"), self.tau, 0.0, 1.0);
