@@ -9,24 +9,26 @@
 //! By domain: [`acoustics`] (propagation, noise, rates, covertness, the link budget), [`ocean`]
 //! (currents), [`vehicle`] (actions, kinematics, energy), [`task`] (sub-targets, coverage, the
 //! phases of a slot and the upload), [`env`](mod@env) (the dual-timescale environment, its
-//! observations and rewards), [`heuristic`] (the hand-written baseline), [`prior`] (learned actions as residuals on
-//! it), [`delegation`] (the random baseline's teams), and the settings:
-//! [`scenario`] (every parameter), [`config`] (config files and overrides) and [`validate`]
-//! (every bad field reported at once). The types most callers need are re-exported here.
+//! observations and rewards, each AUV's state in a slot), [`rules`] (the hand-written
+//! [`heuristic`], the [`prior`] that learned actions are residuals on, and the random baseline's
+//! [`delegation`]), and the settings: [`scenario`] (every parameter) and [`config`] (config
+//! files, overrides and the [`validate`] checker that reports every bad field at once). The
+//! folders layer: a folder uses only folders below it (`scenario` and `config` at the bottom,
+//! `env` and `rules` at the top). The types most callers need are re-exported here.
 
 pub mod acoustics;
 pub mod config;
-pub mod delegation;
 pub mod env;
 pub mod error;
-pub mod heuristic;
 pub mod ocean;
-pub mod prior;
+pub mod rules;
 pub mod scenario;
 pub mod task;
-pub mod validate;
 pub mod vehicle;
 pub mod workload;
+
+pub use config::validate;
+pub use rules::{delegation, heuristic, prior};
 
 pub use env::observation::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, high_obs_dim};
 pub use env::{AuvAction, AuvSlotRecord, Env, EveTally, SliceInfo, SlotOutcome, StepResult};

@@ -99,7 +99,7 @@ pub fn link_budget(
     }
     let a = &scenario.acoustics;
     let eps = scenario.covert.epsilon;
-    let sigma2 = a.receiver_noise_power_w();
+    let sigma2 = noise::receiver_noise_power_w(a);
     let n = noise::ambient(a.freq_khz, a.shipping, a.wind_mps);
     let loss = path_loss(distance_m, a.freq_khz, a.spreading_k);
     let team_snr = auvs as f64 * snr(power_w, loss, sigma2);

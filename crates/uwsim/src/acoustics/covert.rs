@@ -45,13 +45,27 @@ pub fn max_covert_snr(epsilon: f64) -> f64 {
     if epsilon <= 0.0 || epsilon.is_nan() {
         return 0.0;
     }
-    let target = kl_limit(epsilon);
-    let mut lo = 0.0_f64;
-    let mut hi = 1.0_f64;
-    while kl_divergence(hi) < target {
+    match bracket_root(kl_divergence, kl_limit(epsilon), 0.0, 1.0, f64::MAX) {
+        Some((lo, _)) => lo,
+        None => f64::INFINITY,
+    }
+}
+
+/// The root of `f(x) = target` for an increasing `f`, bracketed to adjacent floats: from
+/// [`lo`, `hi`], `hi` doubles until f(hi) ≥ target (`None` once it passes `limit`), then
+/// bisection narrows the bracket (at most 200 halvings). Returns (lo, hi) with f(lo) < target
+/// ≤ f(hi).
+fn bracket_root(
+    f: impl Fn(f64) -> f64,
+    target: f64,
+    mut lo: f64,
+    mut hi: f64,
+    limit: f64,
+) -> Option<(f64, f64)> {
+    while f(hi) < target {
         hi *= 2.0;
-        if !hi.is_finite() {
-            return f64::INFINITY;
+        if hi > limit {
+            return None;
         }
     }
     for _ in 0..200 {
@@ -59,13 +73,13 @@ pub fn max_covert_snr(epsilon: f64) -> f64 {
         if mid <= lo || mid >= hi {
             break;
         }
-        if kl_divergence(mid) < target {
+        if f(mid) < target {
             lo = mid;
         } else {
             hi = mid;
         }
     }
-    lo
+    Some((lo, hi))
 }
 
 /// The largest covert power of one AUV, W, given the SNR `others_snr` the rest of the team
@@ -97,26 +111,10 @@ pub fn covert_radius_m(
     if needed_loss <= path_loss_of(1.0) {
         return 0.0;
     }
-    let mut lo = 1.0_f64;
-    let mut hi = 2.0_f64;
-    while path_loss_of(hi) < needed_loss {
-        hi *= 2.0;
-        if hi > 1e12 {
-            return f64::INFINITY;
-        }
+    match bracket_root(path_loss_of, needed_loss, 1.0, 2.0, 1e12) {
+        Some((_, hi)) => hi,
+        None => f64::INFINITY,
     }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        if path_loss_of(mid) < needed_loss {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    hi
 }
 
 #[cfg(test)]

@@ -1,4 +1,7 @@
-//! Ambient noise: the four-source model of Eq. 2 (Coates), in dB re 1 µPa²/Hz.
+//! Ambient noise: the four-source model of Eq. 2 (Coates), in dB re 1 µPa²/Hz, and the receiver
+//! noise power σ² it gives.
+
+use crate::scenario::{Acoustics, NoiseModel};
 
 /// The four ambient-noise components at one frequency, each in dB re 1 µPa²/Hz.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -47,6 +50,17 @@ pub fn ambient(freq_khz: f64, shipping: f64, wind_mps: f64) -> NoiseComponents {
     }
 }
 
+/// The receiver noise power σ² in W-equivalent, by the scenario's noise model: the calibrated
+/// constant, or the four-source PSD of Eq. 2 at the carrier, scaled.
+pub fn receiver_noise_power_w(a: &Acoustics) -> f64 {
+    match a.noise_model {
+        NoiseModel::Calibrated => a.noise_power_w,
+        NoiseModel::PsdScaled => {
+            a.noise_psd_scale * ambient(a.freq_khz, a.shipping, a.wind_mps).total_linear()
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -83,5 +97,17 @@ mod tests {
                 prop_assert!(total > c);
             }
         }
+    }
+
+    #[test]
+    fn psd_scaled_noise_matches_calibration_at_defaults() {
+        let mut a = Acoustics::default();
+        let calibrated = receiver_noise_power_w(&a);
+        a.noise_model = NoiseModel::PsdScaled;
+        let scaled = receiver_noise_power_w(&a);
+        assert!(
+            (scaled / calibrated - 1.0).abs() < 1e-3,
+            "{scaled} vs {calibrated}"
+        );
     }
 }

@@ -5,7 +5,6 @@
 use nalgebra::Vector3;
 
 use super::{Env, Phase};
-use crate::acoustics::covert::is_covert;
 use crate::env::SlotOutcome;
 use crate::ocean::current::OceanCurrent;
 use crate::task::{TargetArea, TaskPhase};
@@ -122,10 +121,5 @@ impl Env {
     /// The largest covert team SNR γ*(ε).
     pub fn max_covert_snr(&self) -> f64 {
         self.derived.max_snr
-    }
-
-    /// Whether a team SNR is covert under this scenario's ε.
-    pub fn is_covert_snr(&self, team_snr: f64) -> bool {
-        is_covert(team_snr, self.scenario.covert.epsilon)
     }
 }

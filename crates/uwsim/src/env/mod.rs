@@ -13,15 +13,17 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::acoustics::covert::{kl_divergence, kl_limit, max_covert_snr};
 use crate::acoustics::link::{shannon_rate_bps, snr};
+use crate::acoustics::noise::receiver_noise_power_w;
 use crate::acoustics::propagation::{path_loss_with_alpha, thorp_absorption_db_per_km};
 use crate::env::observation::{LOW_OBS_DIM, PositionScale, high_obs_dim};
 use crate::error::{Result, UwsimError};
 use crate::ocean::current::OceanCurrent;
 use crate::scenario::Scenario;
 use crate::task::{self, TargetArea, TaskPhase};
-use crate::vehicle::auv::{AuvState, Derived, SliceContext};
 use crate::vehicle::energy::Battery;
+use auv::{AuvState, Derived, SliceContext};
 
+mod auv;
 mod inspect;
 pub mod observation;
 mod observe;
@@ -73,7 +75,7 @@ impl Env {
         let n = scenario.fleet.num_auvs;
         let derived = Derived {
             alpha_db_per_km: thorp_absorption_db_per_km(a.freq_khz),
-            noise_power_w: a.receiver_noise_power_w(),
+            noise_power_w: receiver_noise_power_w(a),
             max_snr: max_covert_snr(scenario.covert.epsilon),
             kl_limit: kl_limit(scenario.covert.epsilon),
             scan_slices: task::scan_slices(

@@ -1,13 +1,7 @@
-//! What crosses the environment's boundary: an AUV's action, and what a slice and a slot report.
+//! What crosses the environment's boundary: an AUV's action (the vehicle's, re-exported), and
+//! what a slice and a slot report.
 
-/// One AUV's action for one slice, in physical units.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct AuvAction {
-    /// Transmit power, W; clamped into [P_min, P_max].
-    pub power_w: f64,
-    /// Thrust velocity through the water, m/s; its norm is limited to V_max.
-    pub thrust_mps: [f64; 3],
-}
+pub use crate::vehicle::action::AuvAction;
 
 /// What the environment reports after one slice.
 #[derive(Debug, Clone, PartialEq, Default)]

@@ -1,9 +1,9 @@
 //! The scenario's validation: every field's range and every relation between fields, all bad
-//! fields reported at once (`crate::validate::Checker`).
+//! fields reported at once (`crate::config::validate::Checker`).
 
 use super::{Geometry, Scenario};
+use crate::config::validate::Checker;
 use crate::error::Result;
-use crate::validate::Checker;
 
 impl Geometry {
     fn check(&self, c: &mut Checker) {

@@ -5,8 +5,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::acoustics::noise;
-
 mod check;
 
 /// A point or vector in metres, `[x, y, z]`, z up (the surface is z = 0).
@@ -120,19 +118,6 @@ impl Default for Acoustics {
             central_power_w: 1.0,
             include_central_in_eve_snr: false,
             split_bandwidth: false,
-        }
-    }
-}
-
-impl Acoustics {
-    /// The receiver noise power σ² in W-equivalent, by the selected noise model.
-    pub fn receiver_noise_power_w(&self) -> f64 {
-        match self.noise_model {
-            NoiseModel::Calibrated => self.noise_power_w,
-            NoiseModel::PsdScaled => {
-                self.noise_psd_scale
-                    * noise::ambient(self.freq_khz, self.shipping, self.wind_mps).total_linear()
-            }
         }
     }
 }
@@ -437,17 +422,5 @@ mod tests {
         let mut s = Scenario::default();
         s.task.area_length_m = 250.0;
         assert_eq!(issues_of(&s), vec!["task.area_length_m".to_string()]);
-    }
-
-    #[test]
-    fn psd_scaled_noise_matches_calibration_at_defaults() {
-        let mut a = Acoustics::default();
-        let calibrated = a.receiver_noise_power_w();
-        a.noise_model = NoiseModel::PsdScaled;
-        let scaled = a.receiver_noise_power_w();
-        assert!(
-            (scaled / calibrated - 1.0).abs() < 1e-3,
-            "{scaled} vs {calibrated}"
-        );
     }
 }

@@ -1,8 +1,16 @@
-//! The map from a raw policy action in [−1, 1]⁴ to a physical AUV action: the scaling every
-//! learner (the Rust ones and the Python binding's users) sends to the environment.
+//! An AUV's physical action, and the map from a raw policy action in [−1, 1]⁴ to it: the scaling
+//! every learner (the Rust ones and the Python binding's users) sends to the environment.
 
-use crate::env::AuvAction;
 use crate::scenario::Scenario;
+
+/// One AUV's action for one slice, in physical units.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AuvAction {
+    /// Transmit power, W; clamped into [P_min, P_max].
+    pub power_w: f64,
+    /// Thrust velocity through the water, m/s; its norm is limited to V_max.
+    pub thrust_mps: [f64; 3],
+}
 
 /// Width of a raw low-level action: power, then the three thrust components.
 pub const ACTION_DIM: usize = 4;

@@ -1,8 +1,8 @@
-//! The vehicles: [`action`] (raw policy actions to physical ones), [`kinematics`] (motion under
-//! thrust and current), [`energy`] (drag, scanning and transmission energy, the battery), and
-//! each AUV's state within a slot (private to the crate; the environment drives it).
+//! The vehicles: [`action`] (an AUV's physical action, and raw policy actions mapped to it),
+//! [`kinematics`] (motion under thrust and current) and [`energy`] (drag, scanning and
+//! transmission energy, the battery). Each AUV's state within a slot is the environment's
+//! (`env/auv.rs`), which drives these.
 
 pub mod action;
-pub(crate) mod auv;
 pub mod energy;
 pub mod kinematics;

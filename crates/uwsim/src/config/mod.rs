@@ -10,13 +10,15 @@
 //! [`ConfigDoc::typed`] names the TOML path of a value of the wrong type or an unknown key, and
 //! the override that put it there.
 
+pub mod validate;
+
 use std::path::{Path, PathBuf};
 
 use serde::de::DeserializeOwned;
 use toml::{Table, Value};
 
 /// The paper's configuration, built in (`configs/paper.toml`): what a missing config means.
-pub const PAPER_TOML: &str = include_str!("../../../configs/paper.toml");
+pub const PAPER_TOML: &str = include_str!("../../../../configs/paper.toml");
 
 /// The tables a config file may hold at its top level, besides `extends`.
 pub const TOP_LEVEL: [&str; 2] = ["scenario", "train"];
@@ -71,6 +73,11 @@ impl ConfigDoc {
     /// Whether any override was applied.
     pub fn has_overrides(&self) -> bool {
         !self.overrides.is_empty()
+    }
+
+    /// How many overrides were applied.
+    pub fn overrides(&self) -> usize {
+        self.overrides.len()
     }
 
     /// The document's tables.

@@ -3,7 +3,6 @@
 //! The scenario and the learners' settings are both checked this way.
 
 use crate::error::{FieldIssue, Result, UwsimError};
-use crate::scenario::Vec3;
 
 pub use crate::error::describe;
 
@@ -94,7 +93,7 @@ impl Checker {
     }
 
     /// Every component finite.
-    pub fn finite_vec(&mut self, field: &str, v: Vec3) -> bool {
+    pub fn finite_vec(&mut self, field: &str, v: [f64; 3]) -> bool {
         let mut ok = true;
         for (i, c) in v.iter().enumerate() {
             ok &= self.finite(&format!("{field}[{i}]"), *c);

@@ -7,11 +7,12 @@ use nalgebra::Vector3;
 use crate::acoustics::link::{shannon_rate_bps, snr};
 use crate::acoustics::propagation::path_loss_with_alpha;
 use crate::env::observation::PositionScale;
-use crate::env::outcome::{AuvAction, AuvSlotRecord};
+use crate::env::outcome::AuvSlotRecord;
 use crate::env::reward::SliceEvents;
 use crate::ocean::current::OceanCurrent;
 use crate::scenario::Scenario;
 use crate::task::{self, TaskPhase};
+use crate::vehicle::action::AuvAction;
 use crate::vehicle::energy::{self, Battery};
 use crate::vehicle::kinematics::{advance, limit_speed};
 

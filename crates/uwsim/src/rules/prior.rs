@@ -5,7 +5,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::heuristic::heuristic_actions;
+use super::heuristic::heuristic_actions;
 use crate::vehicle::action::{ACTION_DIM, ActionMap};
 use crate::{AuvAction, Env};
 

@@ -1,0 +1,7 @@
+//! The hand-written rules: [`heuristic`] (the team and the flight of the hand rule, a baseline
+//! and the learners' prior), [`prior`] (learned actions as residuals on the heuristic's) and
+//! [`delegation`] (the random baseline's teams).
+
+pub mod delegation;
+pub mod heuristic;
+pub mod prior;
