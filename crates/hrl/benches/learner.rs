@@ -8,7 +8,7 @@ use hrl::workload::LearnerWorkload;
 
 fn bench_learner(c: &mut Criterion) {
     for &backend in Backend::BUILT {
-        let mut w = LearnerWorkload::new(backend);
+        let mut w = LearnerWorkload::new(backend).expect("the workload builds");
         c.bench_function(&format!("ppo_update_512/{}", backend.name()), |b| {
             b.iter(|| w.ppo_update().expect("finite update"))
         });

@@ -21,16 +21,20 @@ pub mod checkpoint;
 pub mod config;
 pub mod error;
 pub mod hmappo;
+pub mod learner;
 pub mod maddpg;
+pub mod nets;
+pub mod ppo;
 pub mod stats;
 pub mod workload;
 
 pub use common::{
-    action, buffer, dense, dist, gae, grad, hot_workers, minibatch, nets, policy, ppo, ppo_config,
-    team_prior, tensor_io, valuenorm,
+    action, buffer, exact_f64, gae, hot_workers, learning_rates, selector, team_prior, valuenorm,
 };
 pub use eval::{baseline, evaluate};
 pub use hmappo::mappo;
-pub use run::{learner, lockstep, seed, slices};
+pub use nets::{dense, dist, grad, tensor_io};
+pub use ppo::{minibatch, policy};
+pub use run::{lockstep, seed, slices};
 
 pub use error::{HrlError, Result};

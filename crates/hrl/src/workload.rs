@@ -37,8 +37,9 @@ pub struct LearnerWorkload {
 }
 
 impl LearnerWorkload {
-    /// The workload on `backend`, from fixed seeds.
-    pub fn new(backend: Backend) -> Self {
+    /// The workload on `backend`, from fixed seeds (an error if the networks' parameters
+    /// cannot be read).
+    pub fn new(backend: Backend) -> Result<Self> {
         let shape = MappoShape {
             agents: AGENTS,
             obs_dim: LOW_OBS_DIM,
@@ -49,7 +50,7 @@ impl LearnerWorkload {
         };
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let cfg = PpoConfig::default();
-        let mappo = Mappo::new(shape, &cfg, &mut rng, backend.device(), "bench");
+        let mappo = Mappo::new(shape, &cfg, &mut rng, backend.device(), "bench")?;
         let minibatch = Minibatch {
             rows: MINIBATCH,
             actor_obs: random(MINIBATCH * mappo.actor_dim(), &mut rng),
@@ -64,14 +65,14 @@ impl LearnerWorkload {
             old_values: random(MINIBATCH, &mut rng),
             mask: vec![1.0; MINIBATCH],
         };
-        Self {
+        Ok(Self {
             obs: random(ENVS * AGENTS * LOW_OBS_DIM, &mut rng),
             mappo,
             minibatch,
             cfg,
             rng,
             out: ActOutput::default(),
-        }
+        })
     }
 
     /// One batched policy call: actor, sampling and critic for `ENVS × AGENTS` rows. Returns a

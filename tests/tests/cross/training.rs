@@ -2,8 +2,8 @@
 
 use hrl::checkpoint;
 use hrl::config::{Algo, TrainConfig};
-use hrl::hmappo::selector::SelectorNet;
 use hrl::learner::{new_learner, resume_learner};
+use hrl::selector::SelectorNet;
 use hrl::team_prior::TeamPrior;
 use uwsim::Scenario;
 

@@ -155,7 +155,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let env_one = env_rate(1, reps)?;
     say(&format!("the environment on {threads} threads"));
     let env_all = env_rate(threads, reps)?;
-    let mut w = LearnerWorkload::new(args.backend);
+    let mut w = LearnerWorkload::new(args.backend)?;
     say("the batched policy call");
     let policy = seconds_per_call(reps, || {
         std::hint::black_box(w.policy_step()?);
@@ -166,7 +166,7 @@ pub fn run(args: &BenchArgs) -> Result<()> {
     let (mut hmappo_ms, mut maddpg_ms) = (None, None);
     if args.checkpoint {
         say("checkpoint writes");
-        let ckpt = CheckpointWorkload::new();
+        let ckpt = CheckpointWorkload::new()?;
         hmappo_ms = Some(checkpoint_ms(&ckpt, Algo::Hmappo, reps)?);
         maddpg_ms = Some(checkpoint_ms(&ckpt, Algo::Maddpg, reps)?);
     }

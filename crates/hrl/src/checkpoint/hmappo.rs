@@ -93,8 +93,7 @@ fn load_level<P: DensePolicy>(
     r.actor_moments = [am.first, am.second];
     r.critic_moments = [cm.first, cm.second];
     r.steps = steps;
-    ac.load_records(&r);
-    Ok(())
+    ac.load_records(&r)
 }
 
 /// Writes `agent` with `meta` to `dir` atomically.
@@ -118,7 +117,7 @@ pub fn save(dir: &Path, agent: &Hmappo, meta: &Meta) -> Result<()> {
 pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Hmappo, Opened)> {
     let opened = open_checked(dir, scenario, cfg)?;
     let dir = opened.dir.clone();
-    let mut agent = Hmappo::new(scenario, cfg);
+    let mut agent = Hmappo::new(scenario, cfg)?;
     let norms: ValueNorms = read_json(&dir, "value_norms.json")?;
     agent.high.value_norm = norms.high;
     agent.low.ac.value_norm = norms.low;

@@ -32,7 +32,6 @@ use crate::hmappo::Hmappo;
 use crate::maddpg::Maddpg;
 
 pub mod checksum;
-pub mod exact_f64;
 pub mod hmappo;
 pub mod maddpg;
 pub mod workload;

@@ -44,8 +44,9 @@ fn full_buffer(shape: TransitionShape, capacity: usize) -> ReplayBuffer {
 }
 
 impl CheckpointWorkload {
-    /// The default scenario and training settings (those of `configs/paper.toml`).
-    pub fn new() -> Self {
+    /// The default scenario and training settings (those of `configs/paper.toml`); an error if
+    /// the networks' parameters cannot be read.
+    pub fn new() -> Result<Self> {
         let scenario = Scenario::default();
         let cfg = TrainConfig::default();
         let maddpg = Maddpg::new(&scenario, &cfg);
@@ -53,13 +54,13 @@ impl CheckpointWorkload {
             full_buffer(maddpg.slot.shape().transition, cfg.maddpg.buffer_slots),
             full_buffer(maddpg.slice.shape().transition, cfg.maddpg.buffer_slices),
         );
-        Self {
-            hmappo: Hmappo::new(&scenario, &cfg),
+        Ok(Self {
+            hmappo: Hmappo::new(&scenario, &cfg)?,
             maddpg,
             replay,
             scenario,
             cfg,
-        }
+        })
     }
 
     /// Writes `algo`'s checkpoint to `dir` as training does (atomically, with checksums).
@@ -93,11 +94,5 @@ impl CheckpointWorkload {
     /// The bytes of MADDPG's two replay buffers (slot, slice), as a save writes them.
     pub fn buffer_bytes(&self) -> Vec<Vec<u8>> {
         vec![self.replay.0.to_bytes(), self.replay.1.to_bytes()]
-    }
-}
-
-impl Default for CheckpointWorkload {
-    fn default() -> Self {
-        Self::new()
     }
 }

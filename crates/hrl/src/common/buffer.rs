@@ -6,8 +6,8 @@
 //! one row per slice). AUVs not selected in a slot add no rows, so nothing masked reaches a loss,
 //! an entropy or an advantage statistic.
 
-use crate::dense::push_one_hot;
 use crate::gae::{GaeStep, gae};
+use crate::nets::push_one_hot;
 
 /// Collected rows, flat and row-major.
 #[derive(Debug, Clone, Default, PartialEq)]

@@ -1,20 +1,15 @@
-//! The parts every learner is built of: networks and distributions, the PPO loss and update (on
-//! the plain-buffer networks of `dense`)
-//! with its minibatches, GAE, value normalization, the trajectory buffer, gradient tools, tensor
-//! reads, the raw-action map, and the team prior of the central AUV's choices.
+//! The parts every learner is built of, below the networks' and the update's rooms: the raw-action
+//! map and the flight prior ([`action`]), the trajectory buffer ([`buffer`]) and GAE ([`gae`]),
+//! value normalization ([`valuenorm`]) with its exact f64 records ([`exact_f64`]), the central
+//! AUV's team prior ([`team_prior`]) and selector shapes ([`selector`]), the learning-rate schedule's one point
+//! of application ([`learning_rates`]) and the hot worker threads ([`hot_workers`]).
 
 pub mod action;
 pub mod buffer;
-pub mod dense;
-pub mod dist;
+pub mod exact_f64;
 pub mod gae;
-pub mod grad;
 pub mod hot_workers;
-pub mod minibatch;
-pub mod nets;
-pub mod policy;
-pub mod ppo;
-pub mod ppo_config;
+pub mod learning_rates;
+pub mod selector;
 pub mod team_prior;
-pub mod tensor_io;
 pub mod valuenorm;

@@ -1,13 +1,12 @@
 //! The team prior (`train.high_prior`): what the central AUV's selection starts from. With the
-//! heuristic prior the selector sees the heuristic's team (`baseline::heuristic_selection`: every
+//! heuristic prior the selector sees the heuristic's team (`uwsim::heuristic::heuristic_selection`: every
 //! AUV that can afford the trip) as N extra 0/1 inputs, and each logit is offset by
 //! ±`train.high_prior_logit` towards that team, so that an untrained selector sends the
 //! heuristic's team and learns where to differ from it (see `docs/ALGORITHMS.md`).
 
 use serde::{Deserialize, Serialize};
+use uwsim::heuristic::heuristic_selection;
 use uwsim::{Env, high_obs_dim};
-
-use crate::baseline;
 
 /// What the central AUV's logits are offset towards.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -43,7 +42,7 @@ impl TeamPrior {
     pub fn team(self, env: &Env) -> Option<Vec<bool>> {
         match self {
             Self::None => None,
-            Self::Heuristic => Some(baseline::heuristic_selection(env)),
+            Self::Heuristic => Some(heuristic_selection(env)),
         }
     }
 
@@ -64,6 +63,7 @@ mod tests {
     use crate::maddpg::Maddpg;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
+    use uwsim::heuristic::heuristic_actions;
     use uwsim::{AuvAction, Scenario};
 
     /// The heuristic's team at the start of every slot of one heuristic episode.
@@ -72,11 +72,11 @@ mod tests {
         let mut acts = vec![AuvAction::default(); env.num_auvs()];
         let mut out = Vec::new();
         while !env.episode_done() {
-            let team = baseline::heuristic_selection(env);
+            let team = heuristic_selection(env);
             out.push((env.clone(), team.clone()));
             env.begin_slot(&team).unwrap();
             while env.in_slot() {
-                baseline::heuristic_actions(env, &mut acts);
+                heuristic_actions(env, &mut acts);
                 env.step(&acts).unwrap();
             }
         }
@@ -95,7 +95,7 @@ mod tests {
         );
         let cfg = TrainConfig::default();
         assert_eq!(cfg.high_prior, TeamPrior::Heuristic);
-        let hmappo = Hmappo::new(env.scenario(), &cfg);
+        let hmappo = Hmappo::new(env.scenario(), &cfg).unwrap();
         let maddpg = Maddpg::new(env.scenario(), &cfg);
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         for (state, team) in &slots {
@@ -118,7 +118,7 @@ mod tests {
         assert_eq!(TeamPrior::None.logit_offset(2.0), 0.0);
         out.clear();
         TeamPrior::Heuristic.actor_obs(&env, &mut out);
-        let team = baseline::heuristic_selection(&env);
+        let team = heuristic_selection(&env);
         let bits: Vec<f32> = team.iter().map(|&b| if b { 1.0 } else { 0.0 }).collect();
         assert_eq!(&out[high_obs_dim(env.num_auvs())..], &bits[..]);
     }

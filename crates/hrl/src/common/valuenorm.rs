@@ -6,17 +6,17 @@ use serde::{Deserialize, Serialize};
 ///
 /// The critic predicts normalized returns; GAE uses de-normalized values.
 ///
-/// In a checkpoint each field is written as exact text (`checkpoint::exact_f64`), so that a
+/// In a checkpoint each field is written as exact text (`crate::exact_f64`), so that a
 /// resumed run continues from the same bits.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ValueNorm {
-    #[serde(with = "crate::checkpoint::exact_f64")]
+    #[serde(with = "crate::exact_f64")]
     beta: f64,
-    #[serde(with = "crate::checkpoint::exact_f64")]
+    #[serde(with = "crate::exact_f64")]
     mean: f64,
-    #[serde(with = "crate::checkpoint::exact_f64")]
+    #[serde(with = "crate::exact_f64")]
     mean_sq: f64,
-    #[serde(with = "crate::checkpoint::exact_f64")]
+    #[serde(with = "crate::exact_f64")]
     debias: f64,
 }
 

@@ -358,7 +358,7 @@ mod tests {
             low_prior: crate::action::FlightPrior::None,
             ..Default::default()
         };
-        let agent = Hmappo::new(env.scenario(), &cfg);
+        let agent = Hmappo::new(env.scenario(), &cfg).unwrap();
         let mut mixed = Mixed {
             teams: Box::new(FixedTeam(1)),
             flight: Box::new(HmappoMethod::new(&agent)),

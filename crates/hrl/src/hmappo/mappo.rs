@@ -7,8 +7,8 @@ use burn::tensor::Device;
 use rand::Rng;
 
 use crate::buffer::{Row, TrajectoryBuffer, Widths};
-use crate::dense::{CodedRows, push_one_hot};
 use crate::error::Result;
+use crate::nets::{CodedRows, push_one_hot};
 use crate::nets::{Critic, GaussianActor};
 use crate::ppo::{ActorCritic, PpoConfig};
 
@@ -64,14 +64,15 @@ pub struct Mappo {
 const MIN_BATCH_ROWS: usize = 8;
 
 impl Mappo {
-    /// New networks on the autodiff `device`, initialized from `rng`.
+    /// New networks on the autodiff `device`, initialized from `rng` (an error if their
+    /// parameters cannot be read).
     pub fn new(
         shape: MappoShape,
         cfg: &PpoConfig,
         rng: &mut impl Rng,
         device: Device,
         level: &'static str,
-    ) -> Self {
+    ) -> Result<Self> {
         let actor_dim = shape.obs_dim + shape.agents;
         let critic_dim = shape.agents * shape.obs_dim + shape.agents;
         debug_assert_eq!(shape.log_std_init.len(), shape.action_dim);
@@ -83,14 +84,14 @@ impl Mappo {
             &device,
         );
         let critic = Critic::new(critic_dim, &shape.critic_hidden, rng, &device);
-        Self {
-            ac: ActorCritic::new(actor, critic, cfg, device, level),
+        Ok(Self {
+            ac: ActorCritic::new(actor, critic, cfg, device, level)?,
             shape,
             actor_in: Vec::new(),
             joint_obs: Vec::new(),
             input_of: Vec::new(),
             critic_codes: Vec::new(),
-        }
+        })
     }
 
     /// The network shapes.

@@ -9,7 +9,6 @@
 
 pub mod mappo;
 pub mod round;
-pub mod selector;
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -24,9 +23,9 @@ use crate::mappo::{Mappo, MappoShape};
 use crate::nets::{BernoulliActor, Critic};
 use crate::ppo::ActorCritic;
 use crate::seed::{Stream, derive};
+use crate::selector::SelectorNet;
 use crate::stats::EpisodeStats;
 use crate::team_prior::TeamPrior;
-use selector::SelectorNet;
 
 /// Both levels' networks.
 #[derive(Clone)]
@@ -45,8 +44,9 @@ pub struct Hmappo {
 }
 
 impl Hmappo {
-    /// Fresh networks for `scenario`, initialized from `cfg.seed`.
-    pub fn new(scenario: &Scenario, cfg: &TrainConfig) -> Self {
+    /// Fresh networks for `scenario`, initialized from `cfg.seed` (an error if their parameters
+    /// cannot be read).
+    pub fn new(scenario: &Scenario, cfg: &TrainConfig) -> Result<Self> {
         let n = scenario.fleet.num_auvs;
         let device = cfg.backend.device();
         let mut rng = ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::Init, 0));
@@ -61,7 +61,7 @@ impl Hmappo {
             &device,
         );
         let critic = Critic::new(high_obs_dim(n), &cfg.critic_hidden, &mut rng, &device);
-        let high = ActorCritic::new(actor, critic, &cfg.high, device.clone(), "high")
+        let high = ActorCritic::new(actor, critic, &cfg.high, device.clone(), "high")?
             .with_actor_rows(selector.rows_per_slot(n));
         let shape = MappoShape {
             agents: n,
@@ -71,15 +71,15 @@ impl Hmappo {
             critic_hidden: cfg.critic_hidden.clone(),
             log_std_init: cfg.log_std_per_action(),
         };
-        let low = Mappo::new(shape, &cfg.low, &mut rng, device, "low");
-        Self {
+        let low = Mappo::new(shape, &cfg.low, &mut rng, device, "low")?;
+        Ok(Self {
             high,
             low,
             actuator: Actuator::new(ActionMap::new(scenario), cfg.low_prior),
             team_prior: cfg.high_prior,
             selector,
             num_auvs: n,
-        }
+        })
     }
 
     /// Number of AUVs N.
@@ -127,7 +127,7 @@ impl Hmappo {
                     let best = (0..n).max_by(|&a, &b| l[a].total_cmp(&l[b])).unwrap_or(0);
                     bits[best] = true;
                 }
-                let lp = dist::bernoulli_choice_log_probs_cpu(l, &bits);
+                let lp = dist::bernoulli_choice_log_probs(l, &bits);
                 (bits, lp)
             })
             .collect())
@@ -146,7 +146,7 @@ impl Trainer {
     /// A trainer at episode 0 (validates both configs).
     pub fn new(scenario: Scenario, cfg: TrainConfig) -> Result<Self> {
         let run = Lockstep::new(scenario, cfg)?;
-        let agent = Hmappo::new(&run.scenario, &run.cfg);
+        let agent = Hmappo::new(&run.scenario, &run.cfg)?;
         Ok(Self { agent, run })
     }
 

@@ -50,7 +50,7 @@ impl RoundSteps for Hmappo {
                 round.high.reward(k, o.high_reward);
             }
         }
-        let low_cfg = ctx.cfg.low.with_lr_scale(ctx.lr_scale);
+        let low_cfg = ctx.low();
         let stats = self
             .low
             .ac
@@ -66,7 +66,7 @@ impl RoundSteps for Hmappo {
                 .high
                 .finish(k, true, 0.0, ctx.cfg.gamma, ctx.cfg.gae_lambda);
         }
-        let high_cfg = ctx.cfg.high.with_lr_scale(ctx.lr_scale);
+        let high_cfg = ctx.high();
         let high = self
             .high
             .train(&round.high.samples, &high_cfg, ctx.rng, ctx.first)?;

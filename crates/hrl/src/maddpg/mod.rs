@@ -5,7 +5,6 @@
 //! centralized critics, on the same environment and rewards as H-MAPPO: the slot decision on
 //! the slot's high-level reward, the slice decisions on each AUV's low-level reward.
 
-pub mod config;
 pub mod group;
 pub mod replay;
 mod step;

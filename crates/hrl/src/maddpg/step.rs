@@ -4,11 +4,11 @@
 use burn::optim::GradientsParams;
 use burn::tensor::{Tensor, TensorData};
 
-use super::config::MaddpgConfig;
 use super::group::{AgentGroup, agents_with_rows};
 use super::replay::Batch;
+use crate::config::maddpg::MaddpgConfig;
 use crate::error::Result;
-use crate::grad::clip_global_norm;
+use crate::grad::clip_module_global_norm;
 use crate::stats::UpdateStats;
 
 /// One update's batch as tensors, with each agent's count of active rows.
@@ -110,7 +110,7 @@ impl AgentGroup {
         let networks = self.critics.len() as f64;
         for i in self.active_nets(&data.active) {
             let g = GradientsParams::from_module(&mut grads, &self.critics[i]);
-            let (g, norm) = clip_global_norm(g, &self.critics[i], cfg.max_grad_norm);
+            let (g, norm) = clip_module_global_norm(g, &self.critics[i], cfg.max_grad_norm);
             self.faults().gradient(norm, "critic", episode)?;
             norm_sum += norm / networks;
             self.critics[i] = self.critic_opts[i].step(cfg.lr_critic, self.critics[i].clone(), g);
@@ -191,7 +191,7 @@ impl AgentGroup {
         let networks = self.actors.len() as f64;
         for i in self.active_nets(&data.active) {
             let g = GradientsParams::from_module(&mut grads, &self.actors[i]);
-            let (g, norm) = clip_global_norm(g, &self.actors[i], cfg.max_grad_norm);
+            let (g, norm) = clip_module_global_norm(g, &self.actors[i], cfg.max_grad_norm);
             self.faults().gradient(norm, "actor", episode)?;
             norm_sum += norm / networks;
             self.actors[i] = self.actor_opts[i].step(cfg.lr_actor, self.actors[i].clone(), g);

@@ -172,7 +172,7 @@ impl MaddpgSteps<'_> {
         batch: &mut Batch,
         updates: &mut LevelUpdates,
     ) -> Result<()> {
-        let m = &ctx.cfg.maddpg.with_lr_scale(ctx.lr_scale);
+        let m = &ctx.maddpg();
         let episode = ctx.first;
         if self.slice_replay.len() >= m.warmup_slices.max(m.batch) {
             for _ in 0..m.updates_per_slot {

@@ -9,8 +9,11 @@ use rand_chacha::ChaCha8Rng;
 use uwsim::{Env, Scenario};
 
 use crate::config::TrainConfig;
+use crate::config::maddpg::MaddpgConfig;
 use crate::error::Result;
 use crate::hot_workers::with_hot_workers;
+use crate::learning_rates::scaled;
+use crate::ppo::PpoConfig;
 use crate::seed::{Stream, derive};
 use crate::stats::UpdateStats;
 use crate::stats::{EpisodeAccumulator, EpisodeStats};
@@ -35,8 +38,27 @@ pub struct RoundCtx<'a> {
     pub rng: &'a mut ChaCha8Rng,
     /// Index of the round's first episode.
     pub first: usize,
-    /// The factor on every learning rate this round (`TrainConfig::lr_scale` of `first`).
-    pub lr_scale: f64,
+    /// The factor on every learning rate this round (`TrainConfig::lr_scale` of `first`); the
+    /// learners take their scaled settings from [`low`](Self::low), [`high`](Self::high) and
+    /// [`maddpg`](Self::maddpg).
+    lr_scale: f64,
+}
+
+impl RoundCtx<'_> {
+    /// The AUVs' PPO settings this round, learning rates scaled.
+    pub fn low(&self) -> PpoConfig {
+        scaled(&self.cfg.low, self.lr_scale)
+    }
+
+    /// The central AUV's PPO settings this round, learning rates scaled.
+    pub fn high(&self) -> PpoConfig {
+        scaled(&self.cfg.high, self.lr_scale)
+    }
+
+    /// MADDPG's settings this round, learning rates scaled.
+    pub fn maddpg(&self) -> MaddpgConfig {
+        scaled(&self.cfg.maddpg, self.lr_scale)
+    }
 }
 
 /// The round's update statistics, per decision level.

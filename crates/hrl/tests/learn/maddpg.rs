@@ -4,7 +4,7 @@
 //! must not.
 
 use hrl::backend::Backend;
-use hrl::maddpg::config::MaddpgConfig;
+use hrl::config::maddpg::MaddpgConfig;
 use hrl::maddpg::group::{AgentGroup, GroupShape};
 use hrl::maddpg::replay::{Batch, ReplayBuffer, Transition, TransitionShape};
 use rand::{Rng, SeedableRng};

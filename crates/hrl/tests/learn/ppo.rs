@@ -70,7 +70,7 @@ fn train_reach(advantages: Advantages) -> (f64, f64) {
     let cfg = test_cfg(256, 4);
     let actor = GaussianActor::new(2, &[32, 32], &[-0.7; 2], &mut rng, &device);
     let critic = Critic::new(2, &[32, 32], &mut rng, &device);
-    let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test");
+    let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test").unwrap();
     let before = reach_eval(&ac);
     let envs = 32;
     let mut buf = TrajectoryBuffer::new(
@@ -189,7 +189,9 @@ fn train_bandit(advantages: Advantages, layout: Layout) -> f64 {
     };
     let actor = BernoulliActor::new(input, &[16], outputs, 0.0, &mut rng, &device);
     let critic = Critic::new(1, &[16], &mut rng, &device);
-    let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test").with_actor_rows(rows);
+    let mut ac = ActorCritic::new(actor, critic, &cfg, device, "test")
+        .unwrap()
+        .with_actor_rows(rows);
     let batch = 128;
     let mut buf = TrajectoryBuffer::new(
         batch,
@@ -210,7 +212,7 @@ fn train_bandit(advantages: Advantages, layout: Layout) -> f64 {
             let l = &logits[5 * k..5 * k + 5];
             dist::sample_bernoulli(l, &mut rng, &mut bits);
             let a: Vec<f32> = bits.iter().map(|&b| b as u8 as f32).collect();
-            let lp = dist::bernoulli_log_prob_cpu(l, &bits);
+            let lp = dist::bernoulli_log_prob(l, &bits);
             buf.record(
                 k,
                 Row {
@@ -237,7 +239,7 @@ fn best_subset_probability(ac: &ActorCritic<BernoulliActor>, obs: &[f32]) -> f64
     logits
         .iter()
         .zip(BEST)
-        .map(|(&l, b)| dist::log_sigmoid_cpu(if b { l as f64 } else { -(l as f64) }).exp())
+        .map(|(&l, b)| dist::log_sigmoid(if b { l as f64 } else { -(l as f64) }).exp())
         .product()
 }
 
@@ -314,7 +316,7 @@ fn train_meet(advantages: Advantages) -> (f64, f64) {
         critic_hidden: vec![32, 32],
         log_std_init: vec![-0.7],
     };
-    let mut m = Mappo::new(shape, &cfg, &mut rng, device, "test");
+    let mut m = Mappo::new(shape, &cfg, &mut rng, device, "test").unwrap();
     let before = meet_eval(&mut m);
     let envs = 32;
     let mut buf = m.buffer(envs);

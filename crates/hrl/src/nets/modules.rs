@@ -10,8 +10,9 @@ use nalgebra::DMatrix;
 use rand::Rng;
 use rand_distr::StandardNormal;
 
-use crate::dense::DenseNet;
-use crate::tensor_io::read_f32;
+use super::dense::DenseNet;
+use super::tensor_io::read_f32;
+use crate::error::Result;
 
 /// Gain of orthogonal initialization for ReLU hidden layers.
 pub const HIDDEN_GAIN: f64 = std::f64::consts::SQRT_2;
@@ -61,7 +62,7 @@ impl Mlp {
     }
 
     /// The same network on plain buffers (the update's and the policy call's form).
-    pub fn to_dense(&self) -> DenseNet {
+    pub fn to_dense(&self) -> Result<DenseNet> {
         let sizes: Vec<(usize, usize)> = self
             .layers
             .iter()
@@ -72,12 +73,12 @@ impl Mlp {
             .collect();
         let mut net = DenseNet::zeros(&sizes);
         for (l, shape) in self.layers.iter().zip(net.layers().to_vec()) {
-            net.params[shape.weight()].copy_from_slice(&values(l.weight.val()));
+            net.params[shape.weight()].copy_from_slice(&values(l.weight.val())?);
             if let Some(b) = &l.bias {
-                net.params[shape.bias()].copy_from_slice(&values(b.val()));
+                net.params[shape.bias()].copy_from_slice(&values(b.val())?);
             }
         }
-        net
+        Ok(net)
     }
 
     /// This network's layers holding the parameters of `net` (of the same shapes), for a
@@ -120,9 +121,9 @@ impl Mlp {
     }
 }
 
-/// The values of a parameter tensor (always `f32` on these networks; empty if unreadable).
-fn values<const D: usize>(t: Tensor<D>) -> Vec<f32> {
-    read_f32(t, "network parameter").unwrap_or_default()
+/// The values of a parameter tensor (`f32` on these networks; an error naming the read if not).
+fn values<const D: usize>(t: Tensor<D>) -> Result<Vec<f32>> {
+    read_f32(t, "network parameter")
 }
 
 /// A linear layer with an orthogonal `[d_in, d_out]` weight scaled by `gain` and a zero bias.
@@ -271,7 +272,7 @@ impl Critic {
     }
 
     /// The same network on plain buffers.
-    pub fn to_dense(&self) -> DenseNet {
+    pub fn to_dense(&self) -> Result<DenseNet> {
         self.mlp.to_dense()
     }
 

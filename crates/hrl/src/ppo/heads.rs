@@ -2,11 +2,11 @@
 //! surrogate (shared), the Gaussian head of the AUVs' actor, the Bernoulli head of the central
 //! AUV's selector and the clipped value loss. Each returns the loss's value and writes the
 //! gradient with respect to the network's output (and to the head's own parameters), which
-//! [`DenseNet::backward`](super::net::DenseNet::backward) carries back through the layers. The
+//! [`DenseNet::backward`](crate::nets::DenseNet::backward) carries back through the layers. The
 //! formulas are those of `docs/ALGORITHMS.md`; the tests check them against burn's autodiff.
 
-use crate::minibatch::Rows;
-use crate::ppo_config::PpoConfig;
+use super::config::PpoConfig;
+use super::minibatch::Rows;
 
 /// ½ ln(2π).
 const HALF_LN_2PI: f32 = 0.918_938_5;
@@ -73,7 +73,7 @@ pub fn surrogate(
 
 /// The Gaussian head of the AUVs' actor on the pass's rows: the network's output is the mean
 /// (`rows × A`), `log_std` the learned log σ (A). Returns the actor terms of the rows (the
-/// entropy, which does not depend on them, is [`gaussian_entropy`]'s); writes ∂loss/∂mean into
+/// entropy, which does not depend on them, is [`entropy_bonus`]'s); writes ∂loss/∂mean into
 /// `d_output` and ∂loss/∂log σ into `d_params` (overwritten).
 ///
 /// log p = Σᵢ −½zᵢ² − ln σᵢ − ½ ln 2π with zᵢ = (aᵢ − μᵢ)/σᵢ, so ∂log p/∂μᵢ = zᵢ/σᵢ and
@@ -123,7 +123,7 @@ pub fn gaussian(log_std: &[f32], pass: HeadPass<'_>) -> ActorTerms {
 
 /// The Gaussian's entropy Σᵢ ln σᵢ + A(½ ln 2π + ½), the same for every row; adds its part of
 /// the loss's gradient, −c_H per ln σᵢ, to `d_log_std`.
-pub fn gaussian_entropy(log_std: &[f32], cfg: &PpoConfig, d_log_std: &mut [f32]) -> f64 {
+pub fn entropy_bonus(log_std: &[f32], cfg: &PpoConfig, d_log_std: &mut [f32]) -> f64 {
     for d in d_log_std.iter_mut() {
         *d -= cfg.entropy_coef as f32;
     }
@@ -146,8 +146,8 @@ fn regularizer_weights(cfg: &PpoConfig, dim: usize) -> Vec<f32> {
     w
 }
 
-/// ln σ(x), stable for large |x|.
-fn log_sigmoid(x: f32) -> f32 {
+/// ln σ(x) in f32 (the heads compute in f32), stable for large |x|.
+fn log_sigmoid_f32(x: f32) -> f32 {
     if x >= 0.0 {
         -(-x).exp().ln_1p()
     } else {
@@ -190,7 +190,7 @@ pub fn bernoulli(prior_logit: f64, pass: HeadPass<'_>) -> ActorTerms {
             (0..n)
                 .map(|j| {
                     let (l, a) = (logit(r, j), mb.actions[r * n + j]);
-                    a * log_sigmoid(l) + (1.0 - a) * log_sigmoid(-l)
+                    a * log_sigmoid_f32(l) + (1.0 - a) * log_sigmoid_f32(-l)
                 })
                 .sum()
         })
@@ -209,7 +209,7 @@ pub fn bernoulli(prior_logit: f64, pass: HeadPass<'_>) -> ActorTerms {
             let k = r * n + j;
             let l = logit(r, j);
             let p = 1.0 / (1.0 + (-l).exp());
-            let h = -(p * log_sigmoid(l) + (1.0 - p) * log_sigmoid(-l));
+            let h = -(p * log_sigmoid_f32(l) + (1.0 - p) * log_sigmoid_f32(-l));
             entropy += (h * m) as f64;
             reg += (residual[k] * residual[k] * m) as f64;
             let d_entropy = -l * p * (1.0 - p) * m * per_row;
@@ -294,7 +294,7 @@ impl Head for GaussianHead {
         gaussian(&self.log_std, pass)
     }
     fn shared_terms(&self, cfg: &PpoConfig, terms: &mut ActorTerms, d_params: &mut [f32]) {
-        terms.entropy = gaussian_entropy(&self.log_std, cfg, d_params);
+        terms.entropy = entropy_bonus(&self.log_std, cfg, d_params);
     }
 }
 

@@ -1,18 +1,20 @@
 //! Training settings of H-MAPPO (Table II of the paper plus the choices it leaves open), one
 //! `validate` naming each bad field.
 
+pub mod maddpg;
+
 use serde::{Deserialize, Serialize};
 
 use crate::action::FlightPrior;
 use crate::backend::Backend;
-use crate::hmappo::selector::SelectorNet;
+use crate::selector::SelectorNet;
 use crate::team_prior::TeamPrior;
 use uwsim::validate::Checker;
 
 use crate::error::{HrlError, Result};
-use crate::maddpg::config::MaddpgConfig;
 use crate::nets::MAX_HIDDEN_WIDTH;
 use crate::ppo::PpoConfig;
+use maddpg::MaddpgConfig;
 
 /// The learner a run trains.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -87,7 +89,7 @@ pub struct TrainConfig {
     pub high_prior_logit: f64,
     /// H-MAPPO only: the shape of the central AUV's selector network, one network over the
     /// whole observation (`"joint"`, the default) or one shared by the AUVs, each AUV's logit
-    /// from its own row (`"per_auv"`; see `hmappo::selector`). MADDPG has no central AUV and
+    /// from its own row (`"per_auv"`; see `crate::selector`). MADDPG has no central AUV and
     /// ignores it: its participation actors read one AUV's view each already. Left out of the
     /// written settings when joint, so that runs from before the setting keep their settings
     /// hash and resume.
@@ -188,9 +190,6 @@ fn check_ppo(c: &mut Checker, prefix: &str, p: &PpoConfig) {
     c.non_negative(&f("mean_reg"), p.mean_reg);
     c.count_at_least(&f("epochs"), p.epochs, 1);
     c.count_at_least(&f("minibatch"), p.minibatch, 1);
-    if let Some(t) = p.target_kl {
-        c.positive(&f("target_kl"), t);
-    }
 }
 
 impl TrainConfig {
@@ -372,10 +371,6 @@ mod tests {
         c.maddpg.critic_hidden = Some(vec![]);
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("maddpg.critic_hidden"), "{e}");
-        let mut c = TrainConfig::default();
-        c.high.target_kl = Some(0.0);
-        let e = c.validate().unwrap_err().to_string();
-        assert!(e.contains("high.target_kl"), "{e}");
         let c = TrainConfig {
             algo: Algo::Maddpg,
             end_at_delivery: true,

@@ -273,6 +273,38 @@ impl DenseNet {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::backend::Backend;
+    use crate::grad::{assert_close, gradients_of};
+    use crate::nets::Mlp;
+    use burn::tensor::{Tensor, TensorData};
+    use rand::{Rng, SeedableRng};
+
+    // A layer stack's forward values are burn's on the same weights, and its backward pass gives
+    // burn's autodiff gradients of Σ output·g, for any g: every weight and bias, three layers,
+    // ReLUs active and inactive (rows of both signs).
+    #[test]
+    fn forward_values_and_backward_gradients_are_burns() {
+        let device = Backend::Flex.device();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+        let mlp = Mlp::new(5, &[7, 6], 3, 1.0, &mut rng, &device);
+        let net = mlp.to_dense().unwrap();
+        let rows = 9;
+        let x: Vec<f32> = (0..rows * 5).map(|_| rng.random_range(-1.5..1.5)).collect();
+        let g: Vec<f32> = (0..rows * 3).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let mut acts = Activations::default();
+        net.forward(&x, rows, &mut acts);
+        let xt = Tensor::<2>::from_data(TensorData::new(x.clone(), [rows, 5]), &device);
+        let out = mlp.forward(xt);
+        let want: Vec<f32> = out.clone().into_data().try_to_vec().unwrap();
+        assert_close("forward", acts.output(), &want);
+        let gt = Tensor::<2>::from_data(TensorData::new(g.clone(), [rows, 3]), &device);
+        let mut grads = (out * gt).sum().backward();
+        let want = gradients_of(&mlp, &mut grads);
+        let mut got = vec![0.0; net.params.len()];
+        net.backward(&x, &mut acts, &g, &mut got);
+        assert_close("backward", &got, &want);
+        assert!(got.iter().any(|v| *v != 0.0));
+    }
 
     /// A network of `sizes` with varied parameters of both signs.
     fn net(sizes: &[(usize, usize)]) -> DenseNet {

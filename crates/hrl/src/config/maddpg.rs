@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use uwsim::validate::Checker;
 
+use crate::learning_rates::LearningRates;
 use crate::nets::MAX_HIDDEN_WIDTH;
 
 /// MADDPG's hyperparameters.
@@ -97,17 +98,13 @@ impl Default for MaddpgConfig {
     }
 }
 
-impl MaddpgConfig {
-    /// This configuration with the actors' and critics' step sizes multiplied by `scale` (the
-    /// schedule of `TrainConfig::lr_scale`).
-    pub fn with_lr_scale(&self, scale: f64) -> Self {
-        Self {
-            lr_actor: self.lr_actor * scale,
-            lr_critic: self.lr_critic * scale,
-            ..self.clone()
-        }
+impl LearningRates for MaddpgConfig {
+    fn rates_mut(&mut self) -> [&mut f64; 2] {
+        [&mut self.lr_actor, &mut self.lr_critic]
     }
+}
 
+impl MaddpgConfig {
     /// The exploration noise's standard deviation during `episode`.
     pub fn noise_std(&self, episode: usize) -> f64 {
         let progress = if self.noise_anneal_episodes == 0 {

@@ -2,16 +2,16 @@
 //! tensors (as the learner computed them before it ran on plain buffers), differentiated by
 //! burn, compared parameter by parameter with [`ActorCritic`]'s own gradients.
 
-use burn::module::{Module, ModuleVisitor, Param};
-use burn::optim::GradientsParams;
-use burn::tensor::{Gradients, Tensor, TensorData};
+use burn::tensor::{Tensor, TensorData};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::policy::DensePolicy;
+use super::reference::{PolicyNet, ScoreBatch};
 use crate::backend::Backend;
+use crate::grad::{assert_close, gradients_of};
 use crate::minibatch::Minibatch;
 use crate::nets::{BernoulliActor, Critic, GaussianActor};
-use crate::policy::{DensePolicy, PolicyNet, ScoreBatch};
 use crate::ppo::{ActorCritic, PpoConfig};
 
 /// Every settings term switched on, the clip ranges narrow enough that some rows are clipped.
@@ -72,39 +72,8 @@ fn burn_loss<P: PolicyNet>(
     total
 }
 
-/// The gradient of every parameter of `module`, in the order of its parameters.
-struct Collect<'a> {
-    grads: &'a GradientsParams,
-    out: Vec<f32>,
-}
-
-impl ModuleVisitor for Collect<'_> {
-    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
-        let g = self
-            .grads
-            .get::<D>(param.id)
-            .expect("every parameter has a gradient");
-        self.out.extend(
-            g.into_data()
-                .convert::<f32>()
-                .try_into_vec::<f32>()
-                .unwrap(),
-        );
-    }
-}
-
-fn gradients_of<M: Module>(module: &M, grads: &mut Gradients) -> Vec<f32> {
-    let g = GradientsParams::from_module(grads, module);
-    let mut c = Collect {
-        grads: &g,
-        out: Vec::new(),
-    };
-    module.visit(&mut c);
-    c.out
-}
-
 /// Uniform values in [−`scale`, `scale`).
-fn random(n: usize, scale: f32, rng: &mut ChaCha8Rng) -> Vec<f32> {
+pub(super) fn random(n: usize, scale: f32, rng: &mut ChaCha8Rng) -> Vec<f32> {
     (0..n).map(|_| rng.random_range(-scale..scale)).collect()
 }
 
@@ -137,17 +106,6 @@ fn minibatch<P: DensePolicy>(
     }
 }
 
-fn assert_close(what: &str, got: &[f32], want: &[f32]) {
-    assert_eq!(got.len(), want.len(), "{what}: lengths");
-    let scale = want.iter().fold(0.0f32, |m, x| m.max(x.abs()));
-    for (i, (g, w)) in got.iter().zip(want).enumerate() {
-        assert!(
-            (g - w).abs() <= 1e-4 * scale + 1e-6,
-            "{what}[{i}]: {g} vs burn's {w}"
-        );
-    }
-}
-
 /// The three gradients of the dense learner against burn's, for an actor built like `make`.
 fn check<P: DensePolicy + PolicyNet>(
     ac: &mut ActorCritic<P>,
@@ -173,14 +131,15 @@ fn the_gaussian_learners_gradients_are_burns() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let actor = GaussianActor::new(7, &[16, 12], &[-0.3, 0.2, 0.0], &mut rng, &device);
     let critic = Critic::new(9, &[16, 8], &mut rng, &device);
-    let mut ac = ActorCritic::new(actor.clone(), critic.clone(), &config(), device, "test");
+    let mut ac =
+        ActorCritic::new(actor.clone(), critic.clone(), &config(), device, "test").unwrap();
     let rows = 40;
     let actions = random(rows * 3, 1.0, &mut rng);
     let log_prob = |ac: &ActorCritic<GaussianActor>, obs: &[f32], acts: &[f32]| {
         let (mean, ls) = ac.mean_action(obs, rows).unwrap();
         (0..rows)
             .map(|r| {
-                crate::dist::gaussian_log_prob_cpu(
+                crate::dist::gaussian_log_prob(
                     &mean[r * 3..r * 3 + 3],
                     &ls,
                     &acts[r * 3..r * 3 + 3],
@@ -199,7 +158,8 @@ fn the_selectors_gradients_are_burns_with_and_without_the_prior() {
         let mut rng = ChaCha8Rng::seed_from_u64(12);
         let actor = BernoulliActor::new(8, &[16], 4, prior_logit, &mut rng, &device);
         let critic = Critic::new(8, &[12], &mut rng, &device);
-        let mut ac = ActorCritic::new(actor.clone(), critic.clone(), &config(), device, "test");
+        let mut ac =
+            ActorCritic::new(actor.clone(), critic.clone(), &config(), device, "test").unwrap();
         let rows = 30;
         let actions: Vec<f32> = (0..rows * 4)
             .map(|_| rng.random_range(0..2) as f32)
@@ -209,7 +169,7 @@ fn the_selectors_gradients_are_burns_with_and_without_the_prior() {
             let bits: Vec<bool> = acts.iter().map(|a| *a > 0.5).collect();
             (0..rows)
                 .map(|r| {
-                    crate::dist::bernoulli_log_prob_cpu(
+                    crate::dist::bernoulli_log_prob(
                         &logits[r * 4..r * 4 + 4],
                         &bits[r * 4..r * 4 + 4],
                     )

@@ -54,7 +54,7 @@ impl Faults {
 
     /// Refuses a network with a non-finite parameter.
     pub fn parameters<M: Module>(self, m: &M, network: &'static str, episode: usize) -> Result<()> {
-        if all_finite(m) {
+        if module_finite(m) {
             Ok(())
         } else {
             Err(self.error(network, "parameters", episode))
@@ -104,7 +104,7 @@ impl ModuleVisitor for ScaleGrads<'_> {
 /// Clips the gradients of `module` by their **global** norm (all tensors together, as in the
 /// official MAPPO code; burn's built-in clipping works per tensor). Returns the clipped
 /// gradients and the norm before clipping.
-pub fn clip_global_norm<M: Module>(
+pub fn clip_module_global_norm<M: Module>(
     mut grads: GradientsParams,
     module: &M,
     max_norm: f64,
@@ -146,10 +146,60 @@ impl ModuleVisitor for FiniteCheck {
 }
 
 /// Whether every parameter of `module` is finite.
-pub fn all_finite<M: Module>(module: &M) -> bool {
+pub fn module_finite<M: Module>(module: &M) -> bool {
     let mut c = FiniteCheck { ok: true };
     module.visit(&mut c);
     c.ok
+}
+
+/// Collects the gradient of every parameter of a module, in the order of its parameters.
+#[cfg(test)]
+struct Collect<'a> {
+    grads: &'a GradientsParams,
+    out: Vec<f32>,
+}
+
+#[cfg(test)]
+impl ModuleVisitor for Collect<'_> {
+    fn visit_float<const D: usize>(&mut self, param: &Param<Tensor<D>>) {
+        let g = self
+            .grads
+            .get::<D>(param.id)
+            .expect("every parameter has a gradient");
+        self.out.extend(
+            g.into_data()
+                .convert::<f32>()
+                .try_into_vec::<f32>()
+                .unwrap(),
+        );
+    }
+}
+
+/// Every parameter's gradient of `module` in `grads`, in the order of its parameters: what the
+/// tests compare the hand-written gradients with.
+#[cfg(test)]
+pub(crate) fn gradients_of<M: Module>(module: &M, grads: &mut burn::tensor::Gradients) -> Vec<f32> {
+    let g = GradientsParams::from_module(grads, module);
+    let mut c = Collect {
+        grads: &g,
+        out: Vec::new(),
+    };
+    module.visit(&mut c);
+    c.out
+}
+
+/// Each value of `got` within 1e-4 of the largest of `want` (plus 1e-6) of its own: how the
+/// tests hold a hand-written value or gradient to burn's.
+#[cfg(test)]
+pub(crate) fn assert_close(what: &str, got: &[f32], want: &[f32]) {
+    assert_eq!(got.len(), want.len(), "{what}: lengths");
+    let scale = want.iter().fold(0.0f32, |m, x| m.max(x.abs()));
+    for (i, (g, w)) in got.iter().zip(want).enumerate() {
+        assert!(
+            (g - w).abs() <= 1e-4 * scale + 1e-6,
+            "{what}[{i}]: {g} vs burn's {w}"
+        );
+    }
 }
 
 #[cfg(test)]
@@ -179,7 +229,7 @@ mod tests {
         critic.visit(&mut sq);
         let norm = sq.norm();
         assert!(norm > 1.0);
-        let (clipped, reported) = clip_global_norm(g, &critic, norm / 4.0);
+        let (clipped, reported) = clip_module_global_norm(g, &critic, norm / 4.0);
         assert!((reported - norm).abs() < 1e-9 * norm);
         let mut sq = SquaredNorms {
             grads: &clipped,
@@ -188,7 +238,7 @@ mod tests {
         critic.visit(&mut sq);
         assert!((sq.norm() - norm / 4.0).abs() < 1e-4 * norm);
         // Below the limit nothing changes.
-        let (same, _) = clip_global_norm(clipped, &critic, norm);
+        let (same, _) = clip_module_global_norm(clipped, &critic, norm);
         let mut sq = SquaredNorms {
             grads: &same,
             total: None,

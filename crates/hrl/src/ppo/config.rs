@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::learning_rates::LearningRates;
+
 /// PPO hyperparameters of one level.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -38,13 +40,6 @@ pub struct PpoConfig {
     pub minibatch: usize,
     /// Adam ε (1e-5).
     pub adam_eps: f64,
-    /// Early stop of an update (SB3's `target_kl`): once a minibatch's approximate KL of the
-    /// policy from the one that collected the batch exceeds 1.5 × this, the update's remaining
-    /// minibatches and epochs are skipped (the step that crossed it is kept). Absent: every
-    /// epoch runs. Left out of the written settings when absent, so that earlier runs keep
-    /// their settings hash.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub target_kl: Option<f64>,
 }
 
 impl Default for PpoConfig {
@@ -62,28 +57,12 @@ impl Default for PpoConfig {
             epochs: 5,
             minibatch: 512,
             adam_eps: 1e-5,
-            target_kl: None,
         }
     }
 }
 
-impl PpoConfig {
-    /// This configuration with both learning rates multiplied by `scale` (the schedule of
-    /// `TrainConfig::lr_scale`).
-    pub fn with_lr_scale(&self, scale: f64) -> Self {
-        Self {
-            lr_actor: self.lr_actor * scale,
-            lr_critic: self.lr_critic * scale,
-            ..self.clone()
-        }
-    }
-
-    /// Whether an update stops after a minibatch whose approximate KL is `approx_kl`
-    /// (see [`target_kl`](Self::target_kl)).
-    pub fn stops_at(&self, approx_kl: Option<f64>) -> bool {
-        match (self.target_kl, approx_kl) {
-            (Some(target), Some(kl)) => kl > 1.5 * target,
-            _ => false,
-        }
+impl LearningRates for PpoConfig {
+    fn rates_mut(&mut self) -> [&mut f64; 2] {
+        [&mut self.lr_actor, &mut self.lr_critic]
     }
 }
