@@ -201,18 +201,30 @@ pub struct EvalArgs {
     /// Evaluation episodes per method.
     #[arg(long, value_name = "N", default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub episodes: u64,
-    /// Seed of the evaluation episodes (starts, targets, currents).
-    #[arg(long, value_name = "N", default_value_t = 12345)]
-    pub seed: u64,
     /// Output folder [default: the first checkpoint's run folder].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Print the eval document on stdout and nothing else there.
+    /// The terminal table shows every metric of eval.json, not only the headline ones.
     #[arg(long)]
-    pub json: bool,
+    pub all_metrics: bool,
+    /// The episodes' seed and the output.
+    #[command(flatten)]
+    pub play: PlayArgs,
     /// Config overrides (--set KEY=VALUE).
     #[command(flatten)]
     pub overrides: Overrides,
+}
+
+/// What `eval` and `tradeoff` share: the seed of the episodes every method plays, and whether
+/// the document goes to stdout.
+#[derive(Debug, Args)]
+pub struct PlayArgs {
+    /// Seed of the episodes (starts, targets, currents); every method plays the same ones.
+    #[arg(long, value_name = "N", default_value_t = 12345)]
+    pub seed: u64,
+    /// Print the document (eval.json, tradeoff.json) on stdout and nothing else there.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `hmappo train`.
@@ -273,15 +285,12 @@ pub struct TradeoffArgs {
     /// Episodes per ε and policy (the same seeded episodes for all).
     #[arg(long, value_name = "N", default_value_t = 50, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub episodes: u64,
-    /// Seed of the episodes (starts, targets, currents).
-    #[arg(long, value_name = "N", default_value_t = 12345)]
-    pub seed: u64,
     /// Output folder for tradeoff.json and figures/ [default: runs/tradeoff-<config name>].
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
-    /// Print the tradeoff document on stdout and nothing else there.
-    #[arg(long)]
-    pub json: bool,
+    /// The episodes' seed and the output.
+    #[command(flatten)]
+    pub play: PlayArgs,
     /// Config overrides (--set KEY=VALUE).
     #[command(flatten)]
     pub overrides: Overrides,

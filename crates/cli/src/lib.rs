@@ -14,4 +14,5 @@ pub mod results;
 pub mod run_lock;
 pub mod runs;
 pub mod settings;
+pub mod tables;
 pub mod training;

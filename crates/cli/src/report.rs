@@ -8,8 +8,6 @@ use anyhow::{Context, Result};
 use hrl::stats::{EpisodeStats, mean_ci95};
 use serde::{Deserialize, Serialize};
 
-use crate::settings::InputError;
-
 /// A mean with the half-width of its 95 % confidence interval.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Estimate {
@@ -20,7 +18,7 @@ pub struct Estimate {
 }
 
 /// The metrics of one method.
-pub type MethodMetrics = BTreeMap<&'static str, Estimate>;
+pub type MethodMetrics = BTreeMap<String, Estimate>;
 
 /// A metric's name in `eval.json` and how to read it off an episode.
 pub type Metric = (&'static str, fn(&EpisodeStats) -> f64);
@@ -50,20 +48,9 @@ pub fn summarize(stats: &[EpisodeStats]) -> MethodMetrics {
         .map(|(name, f)| {
             let xs: Vec<f64> = stats.iter().map(f).collect();
             let (mean, ci95) = mean_ci95(&xs);
-            (*name, Estimate { mean, ci95 })
+            (name.to_string(), Estimate { mean, ci95 })
         })
         .collect()
-}
-
-/// Refuses any ε of `list` outside (0, 1), naming the flag.
-pub fn check_epsilons(list: &[f64]) -> Result<()> {
-    match list
-        .iter()
-        .find(|e| !(e.is_finite() && **e > 0.0 && **e < 1.0))
-    {
-        Some(e) => Err(InputError(format!("--epsilon: {e} is not in (0, 1)")).into()),
-        None => Ok(()),
-    }
 }
 
 /// `runs/<prefix>-<config file name>`, the default output folder of `sweep` and `tradeoff`.

@@ -27,6 +27,71 @@ pub struct Settings {
     pub train: TrainConfig,
 }
 
+/// The TOML path of ε, which `--epsilon` sets.
+pub const EPSILON: &str = "scenario.covert.epsilon";
+
+/// A config file with its `--set` overrides and the command's own flags that set a field of it
+/// (`--epsilon`, `hmappo link`'s `--freq-khz`, …), before typing. Every such flag goes through
+/// [`ConfigDoc::set`] and the one validation of [`Settings::validate`], so that a value is
+/// checked in one place whichever way it came, and an error names the flag that set it.
+#[derive(Debug, Clone)]
+pub struct SettingsDoc {
+    doc: ConfigDoc,
+    flags: Vec<String>,
+}
+
+impl SettingsDoc {
+    /// Loads `path` (the built-in paper config when `None`) and applies the `--set KEY=VALUE`
+    /// overrides `sets` in order.
+    pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Self> {
+        let mut doc = ConfigDoc::load(path).map_err(InputError)?;
+        for assignment in sets {
+            doc.set_assignment(assignment).map_err(InputError)?;
+        }
+        Ok(Self {
+            doc,
+            flags: Vec::new(),
+        })
+    }
+
+    /// This document with the field `key` (a dotted TOML path) set to `value` by the
+    /// command-line flag `flag`.
+    pub fn with(mut self, flag: &str, key: &str, value: f64) -> Result<Self> {
+        self.doc
+            .set(key, toml::Value::Float(value))
+            .map_err(InputError)?;
+        self.flags.push(format!("{flag} {value}"));
+        Ok(self)
+    }
+
+    /// [`with`](Self::with) when the flag was given.
+    pub fn with_some(self, flag: &str, key: &str, value: Option<f64>) -> Result<Self> {
+        match value {
+            Some(v) => self.with(flag, key, v),
+            None => Ok(self),
+        }
+    }
+
+    /// The typed, validated settings.
+    pub fn settings(&self) -> Result<Settings> {
+        Settings::from_doc(&self.doc, &self.origin())
+    }
+
+    /// The document's origin for messages: the file, then what changed it.
+    fn origin(&self) -> String {
+        let mut by: Vec<String> = Vec::new();
+        if self.doc.has_overrides() && self.doc.overrides() > self.flags.len() {
+            by.push("--set".to_owned());
+        }
+        by.extend(self.flags.iter().cloned());
+        if by.is_empty() {
+            self.doc.origin().to_owned()
+        } else {
+            format!("{} with {}", self.doc.origin(), by.join(", "))
+        }
+    }
+}
+
 /// Creates the output folder `out` (and its parents); failing that is an input error naming
 /// `--out`.
 pub fn create_out(out: &Path) -> Result<()> {
@@ -39,28 +104,19 @@ impl Settings {
     /// in messages.
     pub fn from_toml(text: &str, origin: &str) -> Result<Self> {
         let doc = ConfigDoc::from_text(text, origin, None).map_err(InputError)?;
-        Self::from_doc(&doc)
+        Self::from_doc(&doc, origin)
     }
 
     /// Loads `path` (the built-in paper config when `None`), applies the `--set KEY=VALUE`
     /// overrides `sets` in order, and validates the result.
     pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Self> {
-        let mut doc = ConfigDoc::load(path).map_err(InputError)?;
-        for assignment in sets {
-            doc.set_assignment(assignment).map_err(InputError)?;
-        }
-        Self::from_doc(&doc)
+        SettingsDoc::load(path, sets)?.settings()
     }
 
-    /// The typed, validated settings of a document.
-    fn from_doc(doc: &ConfigDoc) -> Result<Self> {
+    /// The typed, validated settings of a document; `origin` names it in messages.
+    fn from_doc(doc: &ConfigDoc, origin: &str) -> Result<Self> {
         let settings: Settings = doc.typed("").map_err(InputError)?;
-        let origin = if doc.has_overrides() {
-            format!("{} with --set", doc.origin())
-        } else {
-            doc.origin().to_owned()
-        };
-        settings.validate(&origin)?;
+        settings.validate(origin)?;
         Ok(settings)
     }
 

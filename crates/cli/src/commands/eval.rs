@@ -7,27 +7,15 @@ use std::path::Path;
 use anyhow::Result;
 use hrl::checkpoint::Agent;
 use hrl::evaluate::SlotTrace;
-use serde::Serialize;
 use uwsim::Scenario;
 
 use crate::args::EvalArgs;
 use crate::plot::{self, RadarMethod, World};
-use crate::report::{METRICS, MethodMetrics, announce, write_json};
+use crate::report::{METRICS, announce, write_json};
 use crate::runs::{Run, evaluate_all, load_run, run_and_checkpoint};
 use crate::settings::{InputError, Settings, create_out};
-
-/// `eval.json`.
-#[derive(Debug, Serialize)]
-pub struct EvalDoc {
-    /// Episodes per method.
-    pub episodes: u64,
-    /// Seed of the episodes.
-    pub seed: u64,
-    /// The scenario's ε.
-    pub epsilon: f64,
-    /// Metrics per method.
-    pub methods: BTreeMap<String, MethodMetrics>,
-}
+use crate::tables::documents::EvalDoc;
+use crate::tables::table::{Table, fixed_pm};
 
 /// The four metrics of the paper's radar figure, with their axis labels.
 const RADAR_AXES: [(&str, &str); 4] = [
@@ -90,19 +78,20 @@ pub fn run(args: &EvalArgs) -> Result<()> {
         &runs,
         &args.baselines,
         args.episodes as usize,
-        args.seed,
+        args.play.seed,
         Some(&mut trace),
     )?;
     let doc = EvalDoc {
         episodes: args.episodes,
-        seed: args.seed,
+        seed: args.play.seed,
         epsilon: scenario.covert.epsilon,
         methods,
     };
     let path = out.join("eval.json");
     write_json(&path, &doc)?;
     draw_figures(&out, &doc, &scenario, &trace)?;
-    announce(&doc, args.json, &table(&doc), &path, &out.join("figures"))
+    let text = table(&doc, args.all_metrics);
+    announce(&doc, args.play.json, &text, &path, &out.join("figures"))
 }
 
 /// `figures/radar` (the four metrics of every method) and `figures/trajectories` (the first
@@ -115,7 +104,7 @@ fn draw_figures(out: &Path, doc: &EvalDoc, scenario: &Scenario, trace: &[SlotTra
             name: name.clone(),
             values: RADAR_AXES
                 .iter()
-                .map(|(k, _)| (m[k].mean, m[k].ci95))
+                .map(|(k, _)| (m[*k].mean, m[*k].ci95))
                 .collect(),
         })
         .collect();
@@ -136,23 +125,47 @@ fn draw_figures(out: &Path, doc: &EvalDoc, scenario: &Scenario, trace: &[SlotTra
     plot::trajectories(&figures.join("trajectories"), trace, &world)
 }
 
-fn table(doc: &EvalDoc) -> String {
-    let mut s = format!(
+/// The terminal table's columns by default: the four metrics of the paper's radar and the team
+/// size, in the units of the docs (metric, title, factor from eval.json's unit, decimals).
+const HEADLINE: [(&str, &str, f64, usize); 5] = [
+    ("efficiency", "η (1e-3/s)", 1e3, 2),
+    ("completion_ratio", "completion", 1.0, 3),
+    ("covertness", "covert share", 1.0, 3),
+    ("task_efficiency", "ς/kJ (1e-3)", 1e3, 2),
+    ("selected_mean", "team", 1.0, 2),
+];
+
+/// The terminal table: every method's headline metrics (mean ± 95 % half-width), or with `all`
+/// every metric of eval.json in its own unit.
+fn table(doc: &EvalDoc, all: bool) -> String {
+    let head = format!(
         "{} episodes, seed {}, epsilon {} (mean ± 95% CI)\n",
         doc.episodes, doc.seed, doc.epsilon
     );
-    s += &format!("{:<12}", "method");
-    for (name, _) in METRICS {
-        s += &format!("{name:>24}");
-    }
-    s += "\n";
+    let columns: Vec<(&str, &str, f64, usize)> = if all {
+        METRICS.iter().map(|(m, _)| (*m, *m, 1.0, 4)).collect()
+    } else {
+        HEADLINE.to_vec()
+    };
+    let mut header = vec!["method"];
+    header.extend(columns.iter().map(|c| c.1));
+    let mut t = Table::new(&header);
     for (method, m) in &doc.methods {
-        s += &format!("{method:<12}");
-        for (name, _) in METRICS {
-            let e = m[name];
-            s += &format!("{:>24}", format!("{:.4e} ± {:.1e}", e.mean, e.ci95));
+        let mut row = vec![method.clone()];
+        for &(metric, _, factor, decimals) in &columns {
+            let e = m[metric];
+            row.push(if all {
+                format!("{:.4e} ± {:.1e}", e.mean, e.ci95)
+            } else {
+                fixed_pm(e.mean * factor, e.ci95 * factor, decimals)
+            });
         }
-        s += "\n";
+        t.row(row);
     }
-    s
+    let more = if all {
+        ""
+    } else {
+        "(--all-metrics, or eval.json, for the other metrics)\n"
+    };
+    head + &t.text() + more
 }

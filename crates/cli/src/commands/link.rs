@@ -4,17 +4,18 @@ use anyhow::Result;
 use uwsim::acoustics::budget::{LinkBudget, link_budget};
 
 use crate::args::LinkArgs;
-use crate::settings::{InputError, Settings};
+use crate::settings::{EPSILON, InputError, SettingsDoc};
 
 /// Runs `hmappo link`.
 pub fn run(args: &LinkArgs) -> Result<()> {
     check_flags(args)?;
-    let mut scenario = Settings::load(args.config.as_deref(), &args.overrides.set)?.scenario;
-    let a = &mut scenario.acoustics;
-    a.freq_khz = args.freq_khz.unwrap_or(a.freq_khz);
-    a.shipping = args.shipping.unwrap_or(a.shipping);
-    a.wind_mps = args.wind_mps.unwrap_or(a.wind_mps);
-    scenario.covert.epsilon = args.epsilon.unwrap_or(scenario.covert.epsilon);
+    let scenario = SettingsDoc::load(args.config.as_deref(), &args.overrides.set)?
+        .with_some("--freq-khz", "scenario.acoustics.freq_khz", args.freq_khz)?
+        .with_some("--shipping", "scenario.acoustics.shipping", args.shipping)?
+        .with_some("--wind-mps", "scenario.acoustics.wind_mps", args.wind_mps)?
+        .with_some("--epsilon", EPSILON, args.epsilon)?
+        .settings()?
+        .scenario;
     let budget = link_budget(&scenario, args.distance_m, args.power_w, args.auvs)
         .map_err(|e| InputError(e.to_string()))?;
     if args.json {
@@ -25,7 +26,8 @@ pub fn run(args: &LinkArgs) -> Result<()> {
     Ok(())
 }
 
-/// Checks each flag's range, naming the flag.
+/// Checks the range of each flag that is not a field of the settings, naming the flag (the
+/// others are checked with the settings).
 fn check_flags(a: &LinkArgs) -> Result<(), InputError> {
     let bad = |flag: &str, why: String| Err(InputError(format!("{flag}: {why}")));
     if !(a.distance_m.is_finite() && a.distance_m >= 0.0) {
@@ -39,32 +41,6 @@ fn check_flags(a: &LinkArgs) -> Result<(), InputError> {
             "--power-w",
             format!("must be a finite power >= 0 W, got {}", a.power_w),
         );
-    }
-    if let Some(f) = a.freq_khz
-        && !(f.is_finite() && f > 0.0)
-    {
-        return bad(
-            "--freq-khz",
-            format!("must be a finite frequency > 0 kHz, got {f}"),
-        );
-    }
-    if let Some(s) = a.shipping
-        && !(0.0..=1.0).contains(&s)
-    {
-        return bad("--shipping", format!("must be in [0, 1], got {s}"));
-    }
-    if let Some(w) = a.wind_mps
-        && !(w.is_finite() && w >= 0.0)
-    {
-        return bad(
-            "--wind-mps",
-            format!("must be a finite speed >= 0 m/s, got {w}"),
-        );
-    }
-    if let Some(e) = a.epsilon
-        && !(e > 0.0 && e < 1.0)
-    {
-        return bad("--epsilon", format!("must be in (0, 1), got {e}"));
     }
     if a.auvs == 0 {
         return bad("--auvs", "must be at least 1".to_string());

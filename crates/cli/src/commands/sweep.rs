@@ -15,13 +15,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::args::SweepArgs;
 use crate::plot::{self, SweepSeries};
-use crate::report::{
-    Estimate, METRICS, MethodMetrics, check_epsilons, config_name, default_out_for,
-};
-use crate::results::scenarios;
+use crate::report::{Estimate, METRICS, config_name, default_out_for};
 use crate::run_lock::RunLock;
 use crate::runs::{Run, evaluate_all, load_run};
-use crate::settings::{InputError, Settings, create_out};
+use crate::settings::{EPSILON, InputError, Settings, SettingsDoc, create_out};
+use crate::tables::comparison as scenarios;
 use crate::training::{Outcome, train_in};
 
 /// One point of the sweep and its evaluation (`point.json`).
@@ -52,6 +50,9 @@ pub struct PointDoc {
 #[derive(Debug, Clone)]
 struct ScenarioConfig {
     name: String,
+    /// The config with the overrides, to which each point adds its ε.
+    doc: SettingsDoc,
+    /// The config's own settings.
     settings: Settings,
 }
 
@@ -157,8 +158,13 @@ fn scenario_configs(args: &SweepArgs) -> Result<Vec<ScenarioConfig>> {
             ))
             .into());
         }
-        let settings = Settings::load(Some(path), &args.overrides.set)?;
-        out.push(ScenarioConfig { name, settings });
+        let doc = SettingsDoc::load(Some(path), &args.overrides.set)?;
+        let settings = doc.settings()?;
+        out.push(ScenarioConfig {
+            name,
+            doc,
+            settings,
+        });
     }
     Ok(out)
 }
@@ -166,7 +172,6 @@ fn scenario_configs(args: &SweepArgs) -> Result<Vec<ScenarioConfig>> {
 /// Every point of the sweep: the scenario outermost, then ε (`--epsilon`, or the scenario's
 /// own), the seed (`--seeds`, or the scenario's own), the learner.
 fn points(args: &SweepArgs, scenarios: &[ScenarioConfig]) -> Result<Vec<Point>> {
-    check_epsilons(&args.epsilon)?;
     let mut out = Vec::new();
     for (index, s) in scenarios.iter().enumerate() {
         let own = |list: &[f64], own: f64| {
@@ -177,6 +182,12 @@ fn points(args: &SweepArgs, scenarios: &[ScenarioConfig]) -> Result<Vec<Point>> 
             }
         };
         let epsilons = own(&args.epsilon, s.settings.scenario.covert.epsilon);
+        for &epsilon in &args.epsilon {
+            s.doc
+                .clone()
+                .with("--epsilon", EPSILON, epsilon)?
+                .settings()?;
+        }
         let seeds = if args.seeds.is_empty() {
             vec![s.settings.train.seed]
         } else {
@@ -199,10 +210,15 @@ fn points(args: &SweepArgs, scenarios: &[ScenarioConfig]) -> Result<Vec<Point>> 
     Ok(out)
 }
 
-/// The settings of one point.
-fn point_settings(base: &Settings, args: &SweepArgs, p: &Point) -> Result<Settings> {
-    let mut s = base.clone();
-    s.scenario.covert.epsilon = p.epsilon;
+/// The settings of one point: its ε through the config document (when `--epsilon` gave it),
+/// then its seed, learner and budget.
+fn point_settings(scenario: &ScenarioConfig, args: &SweepArgs, p: &Point) -> Result<Settings> {
+    let swept = (!args.epsilon.is_empty()).then_some(p.epsilon);
+    let mut s = scenario
+        .doc
+        .clone()
+        .with_some("--epsilon", EPSILON, swept)?
+        .settings()?;
     s.train.seed = p.seed;
     s.train.algo = p.algo;
     if let Some(e) = args.episodes {
@@ -219,7 +235,7 @@ fn run_point(
     args: &SweepArgs,
     p: &Point,
 ) -> Result<Outcome> {
-    let settings = point_settings(&scenario.settings, args, p)?;
+    let settings = point_settings(scenario, args, p)?;
     let dir = out.join(p.folder(&scenario.name));
     let _lock = RunLock::acquire(&dir)?;
     let doc_path = dir.join("point.json");
@@ -268,10 +284,7 @@ fn run_point(
         episodes: runs[0].settings.train.episodes,
         eval_episodes: args.eval_episodes,
         eval_seed: args.eval_seed,
-        methods: methods
-            .into_iter()
-            .map(|(k, v)| (k, to_owned_keys(v)))
-            .collect(),
+        methods,
     };
     let tmp = dir.join("point.json.tmp");
     std::fs::write(&tmp, serde_json::to_string_pretty(&doc)?)
@@ -279,10 +292,6 @@ fn run_point(
     std::fs::rename(&tmp, &doc_path)
         .with_context(|| format!("cannot write {}", doc_path.display()))?;
     Ok(Outcome::Finished)
-}
-
-fn to_owned_keys(m: MethodMetrics) -> BTreeMap<String, Estimate> {
-    m.into_iter().map(|(k, v)| (k.to_string(), v)).collect()
 }
 
 fn read_point(path: &Path) -> Result<Option<PointDoc>> {

@@ -7,57 +7,29 @@ use std::path::Path;
 
 use anyhow::Result;
 use hrl::evaluate::{FixedTeam, Heuristic, Method, Oracle, evaluate};
-use serde::Serialize;
 use uwsim::Scenario;
 
 use crate::args::TradeoffArgs;
 use crate::plot::{self, TradeoffSeries};
-use crate::report::{Estimate, announce, check_epsilons, default_out_for, summarize, write_json};
-use crate::settings::{InputError, Settings, create_out};
-
-/// One (ε, policy) point of `tradeoff.json`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TradeoffPoint {
-    /// ε of the point.
-    pub epsilon: f64,
-    /// `team-1` … `team-N`, `heuristic` or `oracle`.
-    pub policy: String,
-    /// Cooperation efficiency η, 1/s.
-    pub efficiency: Estimate,
-    /// Share of covert slices.
-    pub covertness: Estimate,
-    /// Eve's mean D over the transmitting slices, nats.
-    pub eve_kl_mean: Estimate,
-    /// Eve's largest D over them, nats (per episode).
-    pub eve_kl_max: Estimate,
-    /// Eve's smallest detection-error lower bound 1 − √(D/2) (per episode).
-    pub detection_error_lb_min: Estimate,
-    /// Share of selected AUVs that delivered.
-    pub completion_ratio: Estimate,
-    /// T_task, s.
-    pub task_time_s: Estimate,
-    /// AUVs selected per slot.
-    pub selected_mean: Estimate,
-    /// The oracle's share of slots whose best team is not all N AUVs.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub not_everyone_share: Option<f64>,
-}
-
-/// `tradeoff.json`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct TradeoffDoc {
-    /// Episodes per point.
-    pub episodes: u64,
-    /// Seed of the episodes.
-    pub seed: u64,
-    /// Every point, ε in the order given, then team-1 … team-N, heuristic, oracle.
-    pub points: Vec<TradeoffPoint>,
-}
+use crate::report::{Estimate, announce, default_out_for, summarize, write_json};
+use crate::settings::{EPSILON, InputError, SettingsDoc, create_out};
+use crate::tables::documents::{TradeoffDoc, TradeoffPoint};
 
 /// Runs `hmappo tradeoff`.
 pub fn run(args: &TradeoffArgs) -> Result<()> {
-    check_epsilons(&args.epsilon)?;
-    let settings = Settings::load(Some(&args.config), &args.overrides.set)?;
+    let doc = SettingsDoc::load(Some(&args.config), &args.overrides.set)?;
+    let settings = doc.settings()?;
+    let scenarios = args
+        .epsilon
+        .iter()
+        .map(|&e| {
+            Ok(doc
+                .clone()
+                .with("--epsilon", EPSILON, e)?
+                .settings()?
+                .scenario)
+        })
+        .collect::<Result<Vec<_>>>()?;
     let n = settings.scenario.fleet.num_auvs;
     if n > hrl::baseline::ORACLE_MAX_AUVS {
         return Err(InputError(format!(
@@ -73,23 +45,27 @@ pub fn run(args: &TradeoffArgs) -> Result<()> {
         .unwrap_or_else(|| default_out_for(&args.config, "tradeoff"));
     create_out(&out)?;
     let mut points = Vec::new();
-    for &epsilon in &args.epsilon {
-        let mut scenario = settings.scenario.clone();
-        scenario.covert.epsilon = epsilon;
-        points.extend(points_at(&scenario, args)?);
-        if !args.json {
-            eprintln!("epsilon {epsilon}: done");
+    for scenario in &scenarios {
+        points.extend(points_at(scenario, args)?);
+        if !args.play.json {
+            eprintln!("epsilon {}: done", scenario.covert.epsilon);
         }
     }
     let doc = TradeoffDoc {
         episodes: args.episodes,
-        seed: args.seed,
+        seed: args.play.seed,
         points,
     };
     let path = out.join("tradeoff.json");
     write_json(&path, &doc)?;
     draw(&out, &doc, n)?;
-    announce(&doc, args.json, &table(&doc), &path, &out.join("figures"))
+    announce(
+        &doc,
+        args.play.json,
+        &table(&doc),
+        &path,
+        &out.join("figures"),
+    )
 }
 
 /// Every policy at one ε.
@@ -110,7 +86,7 @@ fn points_at(scenario: &Scenario, args: &TradeoffArgs) -> Result<Vec<TradeoffPoi
             scenario,
             method.as_mut(),
             args.episodes as usize,
-            args.seed,
+            args.play.seed,
             None,
         )?;
         points.push(point(scenario.covert.epsilon, name, &stats, None));
@@ -120,7 +96,7 @@ fn points_at(scenario: &Scenario, args: &TradeoffArgs) -> Result<Vec<TradeoffPoi
         scenario,
         &mut oracle,
         args.episodes as usize,
-        args.seed,
+        args.play.seed,
         None,
     )?;
     let share = Some(oracle.not_everyone_share());

@@ -8,7 +8,7 @@ use hrl::config::Algo;
 
 use crate::args::TrainArgs;
 use crate::run_lock::RunLock;
-use crate::settings::{InputError, Settings};
+use crate::settings::{EPSILON, InputError, Settings, SettingsDoc};
 use crate::training::train_in;
 
 /// Runs `hmappo train`.
@@ -26,15 +26,14 @@ pub fn run(args: &TrainArgs) -> Result<()> {
 
 /// The config with the command line's overrides applied, validated.
 fn resolve_settings(args: &TrainArgs) -> Result<Settings> {
-    let mut s = Settings::load(Some(&args.config), &args.overrides.set)?;
+    let mut s = SettingsDoc::load(Some(&args.config), &args.overrides.set)?
+        .with_some("--epsilon", EPSILON, args.epsilon)?
+        .settings()?;
     if let Some(seed) = args.seed {
         s.train.seed = seed;
     }
     if let Some(e) = args.episodes {
         s.train.episodes = e;
-    }
-    if let Some(e) = args.epsilon {
-        s.scenario.covert.epsilon = e;
     }
     if let Some(algo) = args.algo {
         s.train.algo = algo;

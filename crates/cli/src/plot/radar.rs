@@ -9,6 +9,7 @@ use std::path::Path;
 
 use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -87,6 +88,10 @@ fn value(x: f64) -> String {
     }
 }
 
+/// The radar's chart: the unit disc and room for the axes' labels.
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws the radar of `methods` on `axes` into `root`.
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -96,14 +101,39 @@ fn draw<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the radar: {e:?}");
-    let n = axes.len();
     let mut chart = ChartBuilder::on(root)
         .caption(title, (FAMILY, 22))
         .margin(20)
         .build_cartesian_2d(-2.0f64..2.0, -1.3f64..1.3)
-        .map_err(err)?;
-    let ranges = axis_ranges(methods, n);
+        .map_err(drawing_error::<DB>)?;
+    let ranges = axis_ranges(methods, axes.len());
+    draw_grid(&mut chart, axes, &ranges)?;
+    for (m, vals) in methods.iter().zip(scaled(methods, &ranges)) {
+        draw_method(&mut chart, m, &vals)?;
+    }
+    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
+    Ok(())
+}
+
+/// A drawing error of the radar, as the command reports it.
+fn drawing_error<DB: DrawingBackend>(e: DrawingAreaErrorKind<DB::ErrorType>) -> anyhow::Error
+where
+    DB::ErrorType: 'static,
+{
+    anyhow!("drawing the radar: {e:?}")
+}
+
+/// The rings, the spokes and each axis's label with the values at its centre and rim.
+fn draw_grid<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    axes: &[&str],
+    ranges: &[(f64, f64)],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = drawing_error::<DB>;
+    let n = axes.len();
     let grey = RGBColor(190, 190, 190);
     for ring in [WORST_AT, 0.6, 1.0] {
         let pts: Vec<(f64, f64)> = (0..=n).map(|i| point(ring, i % n, n)).collect();
@@ -138,45 +168,48 @@ where
             ])
             .map_err(err)?;
     }
-    for (m, vals) in methods.iter().zip(scaled(methods, &ranges)) {
-        let colour = method_colour(&m.name);
-        let pts: Vec<(f64, f64)> = (0..=n).map(|i| point(vals[i % n].0, i % n, n)).collect();
+    Ok(())
+}
+
+/// One method: its polygon at the scaled values `vals` (radius, half-width per axis), its
+/// legend entry with the raw values, and its whiskers and points.
+fn draw_method<DB: DrawingBackend>(
+    chart: &mut Chart<'_, DB>,
+    m: &RadarMethod,
+    vals: &[(f64, f64)],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let err = drawing_error::<DB>;
+    let n = vals.len();
+    let colour = method_colour(&m.name);
+    let pts: Vec<(f64, f64)> = (0..=n).map(|i| point(vals[i % n].0, i % n, n)).collect();
+    chart
+        .draw_series(std::iter::once(Polygon::new(pts.clone(), colour.mix(0.12))))
+        .map_err(err)?;
+    let values: Vec<String> = m.values.iter().map(|v| value(v.0)).collect();
+    chart
+        .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
+        .map_err(err)?
+        .label(format!("{}: {}", m.name, values.join(" · ")))
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2)));
+    for (i, &(r, ci)) in vals.iter().enumerate() {
+        let whisker = vec![
+            point((r - ci).max(0.0), i, n),
+            point((r + ci).min(1.15), i, n),
+        ];
         chart
-            .draw_series(std::iter::once(Polygon::new(pts.clone(), colour.mix(0.12))))
+            .draw_series(LineSeries::new(whisker, colour.stroke_width(1)))
             .map_err(err)?;
         chart
-            .draw_series(LineSeries::new(pts, colour.stroke_width(2)))
-            .map_err(err)?
-            .label(format!(
-                "{}: {}",
-                m.name,
-                m.values
-                    .iter()
-                    .map(|v| value(v.0))
-                    .collect::<Vec<_>>()
-                    .join(" · ")
-            ))
-            .legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
-            });
-        for (i, &(r, ci)) in vals.iter().enumerate() {
-            let whisker = vec![
-                point((r - ci).max(0.0), i, n),
-                point((r + ci).min(1.15), i, n),
-            ];
-            chart
-                .draw_series(LineSeries::new(whisker, colour.stroke_width(1)))
-                .map_err(err)?;
-            chart
-                .draw_series(std::iter::once(Circle::new(
-                    point(r, i, n),
-                    3,
-                    colour.filled(),
-                )))
-                .map_err(err)?;
-        }
+            .draw_series(std::iter::once(Circle::new(
+                point(r, i, n),
+                3,
+                colour.filled(),
+            )))
+            .map_err(err)?;
     }
-    legend(&mut chart, SeriesLabelPosition::UpperLeft)?;
     Ok(())
 }
 

@@ -12,7 +12,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::{FAMILY, axis_number, both_with, legend, method_colour};
-use crate::results::scenarios::{METHODS, MethodAt, ScenarioAt};
+use crate::tables::comparison::{METHODS, MethodAt, ScenarioAt};
 
 /// One panel: its title, its axis and the figure it reads of each method.
 struct Panel {

@@ -125,6 +125,25 @@ pub struct SweepPanels<'a> {
     pub covertness: &'a [SweepSeries],
 }
 
+/// The divergence axis's range: a factor 1.5 beyond the positive values of the series and of
+/// the bound at the ends of the ε axis (`bounds`); 1e-6 to 1 when there are none.
+fn divergence_range(mean: &[SweepSeries], max: &[SweepSeries], bounds: [f64; 2]) -> (f64, f64) {
+    let ys: Vec<f64> = mean
+        .iter()
+        .chain(max)
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .chain(bounds)
+        .filter(|y| *y > 0.0)
+        .collect();
+    let y_lo = ys.iter().copied().fold(f64::INFINITY, f64::min) / 1.5;
+    let y_hi = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max) * 1.5;
+    if y_lo.is_finite() && y_hi > y_lo {
+        (y_lo, y_hi)
+    } else {
+        (1e-6, 1.0)
+    }
+}
+
 /// The divergence panel: every method's mean D (thick) and largest D (thin, triangles) against
 /// ε, and the covert bound 2ε² (black), both axes logarithmic.
 fn divergence_panel<DB: DrawingBackend>(
@@ -138,20 +157,7 @@ where
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the divergence: {e:?}");
     let (lo, hi) = epsilon_axis(mean);
     let bound = kl_limit;
-    let ys: Vec<f64> = mean
-        .iter()
-        .chain(max)
-        .flat_map(|s| s.points.iter().map(|p| p.1))
-        .chain([bound(lo), bound(hi)])
-        .filter(|y| *y > 0.0)
-        .collect();
-    let y_lo = ys.iter().copied().fold(f64::INFINITY, f64::min) / 1.5;
-    let y_hi = ys.iter().copied().fold(f64::NEG_INFINITY, f64::max) * 1.5;
-    let (y_lo, y_hi) = if y_lo.is_finite() && y_hi > y_lo {
-        (y_lo, y_hi)
-    } else {
-        (1e-6, 1.0)
-    };
+    let (y_lo, y_hi) = divergence_range(mean, max, [bound(lo), bound(hi)]);
     let mut chart = ChartBuilder::on(area)
         .caption("Eve's divergence", (FAMILY, 22))
         .margin(12)

@@ -3,10 +3,8 @@
 //! table with the command that made its document. `hmappo results` writes them;
 //! `hmappo results --check` fails when the committed pages differ from what it would write.
 
-mod documents;
-pub mod scenarios;
 mod sections;
-mod table;
+mod studies;
 
 use std::path::Path;
 
@@ -28,9 +26,9 @@ pub fn results_page(results: &Path) -> Result<String> {
     }
     page += &sections::curves_figure();
     page += &sections::levels(results)?;
-    page += &sections::tradeoff(results)?;
-    page += &sections::sweep(results)?;
-    page += &sections::scenarios(results)?;
+    page += &studies::tradeoff(results)?;
+    page += &studies::sweep(results)?;
+    page += &studies::scenarios(results)?;
     Ok(page)
 }
 
@@ -43,7 +41,7 @@ pub fn draw_figures(results: &Path, figures: &Path) -> Result<()> {
     )?;
     crate::plot::scenarios(
         &figures.join("scenarios"),
-        &scenarios::read(&results.join(sections::SCENARIOS))?,
+        &crate::tables::comparison::read(&results.join(studies::SCENARIOS))?,
     )
 }
 

@@ -3,6 +3,7 @@
 
 mod bench;
 mod checkpoint;
+mod config_fuzz;
 mod link;
 mod overrides;
 mod results;

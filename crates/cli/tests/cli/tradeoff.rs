@@ -85,7 +85,15 @@ fn tradeoff_refuses_bad_input_by_name() {
     let base = ["tradeoff", "--config", "configs/smoke.toml", "--out", out];
     let run = hmappo(&[&base[..], &["--epsilon", "0.02,1.5"]].concat());
     assert_eq!(run.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&run.stderr).contains("--epsilon: 1.5"));
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        err.contains("--epsilon 1.5") && err.contains("scenario.covert.epsilon: must be in (0, 1)"),
+        "{err}"
+    );
+    assert!(
+        std::fs::read_dir(out).unwrap().next().is_none(),
+        "refused before any work"
+    );
     let run = hmappo(&["tradeoff", "--config", "no/such.toml", "--epsilon", "0.1"]);
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("no/such.toml"));

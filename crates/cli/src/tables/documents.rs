@@ -1,14 +1,15 @@
-//! The documents in `docs/results/` as the results pages read them: `hmappo eval`'s
-//! `eval.json`, `hmappo sweep`'s `sweep.csv` and `hmappo tradeoff`'s `tradeoff.json`.
+//! The documents that `hmappo eval` (`eval.json`), `hmappo tradeoff` (`tradeoff.json`) and
+//! `hmappo sweep` (`sweep.csv`) write, one schema each: the commands write these types and the
+//! results pages read them back.
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result, anyhow};
 use hrl::stats::mean_ci95_t;
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 
-use crate::report::Estimate;
+use crate::report::{Estimate, MethodMetrics};
 
 /// Reads and parses a JSON document.
 fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
@@ -19,7 +20,7 @@ fn read_json<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T> {
 }
 
 /// `eval.json`: every method's metrics on the same seeded episodes.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EvalDoc {
     /// Evaluation episodes per method.
     pub episodes: u64,
@@ -28,7 +29,7 @@ pub struct EvalDoc {
     /// ε of the evaluated scenario.
     pub epsilon: f64,
     /// Method name (`hmappo_1`, `heuristic`, …) → metric → estimate over episodes.
-    pub methods: BTreeMap<String, BTreeMap<String, Estimate>>,
+    pub methods: BTreeMap<String, MethodMetrics>,
 }
 
 impl EvalDoc {
@@ -151,32 +152,42 @@ pub fn sweep_over_seeds(
     Some((Estimate { mean, ci95 }, xs.len()))
 }
 
-/// One point of `tradeoff.json`: a policy played at one ε.
-#[derive(Debug, Clone, Deserialize)]
+/// One (ε, policy) point of `tradeoff.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TradeoffPoint {
-    /// ε.
+    /// ε of the point.
     pub epsilon: f64,
-    /// `team-1` … `team-N`, `heuristic`, `oracle`.
+    /// `team-1` … `team-N`, `heuristic` or `oracle`.
     pub policy: String,
-    /// η over episodes.
+    /// Cooperation efficiency η, 1/s.
     pub efficiency: Estimate,
-    /// The share of covert slices.
+    /// Share of covert slices.
     pub covertness: Estimate,
     /// Eve's mean D over the transmitting slices, nats.
     pub eve_kl_mean: Estimate,
-    /// The oracle only: the share of slots whose best team is not the whole fleet.
-    #[serde(default)]
+    /// Eve's largest D over them, nats (per episode).
+    pub eve_kl_max: Estimate,
+    /// Eve's smallest detection-error lower bound 1 − √(D/2) (per episode).
+    pub detection_error_lb_min: Estimate,
+    /// Share of selected AUVs that delivered.
+    pub completion_ratio: Estimate,
+    /// T_task, s.
+    pub task_time_s: Estimate,
+    /// AUVs selected per slot.
+    pub selected_mean: Estimate,
+    /// The oracle's share of slots whose best team is not all N AUVs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub not_everyone_share: Option<f64>,
 }
 
 /// `tradeoff.json`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TradeoffDoc {
     /// Episodes per point.
     pub episodes: u64,
     /// Seed of the episodes.
     pub seed: u64,
-    /// Every (ε, policy) point.
+    /// Every point, ε in the order given, then team-1 … team-N, heuristic, oracle.
     pub points: Vec<TradeoffPoint>,
 }
 

@@ -34,6 +34,41 @@ impl Table {
     }
 }
 
+impl Table {
+    /// The table as plain text for a terminal: each column padded to its widest cell, two
+    /// spaces between columns, the first left-aligned and the others right-aligned.
+    pub fn text(&self) -> String {
+        let width = |c: &str| c.chars().count();
+        let mut widths: Vec<usize> = self.header.iter().map(|h| width(h)).collect();
+        for r in &self.rows {
+            for (w, c) in widths.iter_mut().zip(r) {
+                *w = (*w).max(width(c));
+            }
+        }
+        let line = |cells: &[String]| {
+            let padded: Vec<String> = cells
+                .iter()
+                .zip(&widths)
+                .enumerate()
+                .map(|(i, (c, &w))| {
+                    let pad = " ".repeat(w - width(c));
+                    if i == 0 {
+                        format!("{c}{pad}")
+                    } else {
+                        format!("{pad}{c}")
+                    }
+                })
+                .collect();
+            format!("{}\n", padded.join("  ").trim_end())
+        };
+        let mut out = line(&self.header);
+        for r in &self.rows {
+            out += &line(r);
+        }
+        out
+    }
+}
+
 /// The power of ten of `x`'s leading digit (0 for 0).
 fn exponent(x: f64) -> i32 {
     if x == 0.0 || !x.is_finite() {
@@ -86,6 +121,17 @@ pub fn percent(x: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn text_tables_align_their_columns() {
+        let mut t = Table::new(&["method", "η"]);
+        t.row(vec!["heuristic".into(), "2.61 ± 0.02".into()]);
+        t.row(vec!["oracle".into(), "2.6 ± 0".into()]);
+        assert_eq!(
+            t.text(),
+            "method               η\nheuristic  2.61 ± 0.02\noracle         2.6 ± 0\n"
+        );
+    }
 
     #[test]
     fn formats() {
