@@ -121,11 +121,12 @@ pub struct SweepArgs {
     #[arg(long, value_name = "N", default_value_t = 12345)]
     pub eval_seed: u64,
     /// Baselines evaluated at the first learner's points, comma-separated: random, heuristic,
-    /// oracle (the best team of each slot, found by flying all 2^N − 1 with the heuristic),
-    /// oracle-greedy (the same found by a greedy add/drop search, for large fleets), and
-    /// heuristic-teams / heuristic-flight (one level of the point's learner, the other the
-    /// heuristic's).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle", "oracle-greedy", "heuristic-teams", "heuristic-flight"])]
+    /// rationed (the heuristic's team within the slot's share of the fleet's charge), team-K
+    /// (the K nearest AUVs that can afford the trip), oracle (the myopic oracle: the best team
+    /// of each slot, found by flying all 2^N − 1 with the heuristic), oracle-greedy (the same
+    /// found by a greedy add/drop search, for large fleets), and heuristic-teams /
+    /// heuristic-flight (one level of the point's learner, the other the heuristic's).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = parse_baseline)]
     pub baselines: Vec<String>,
     /// Output folder: one run folder per point, sweep.csv, figures/ [default:
     /// runs/sweep-<config name>, or runs/sweep-scenarios for several configs].
@@ -183,6 +184,32 @@ pub struct Overrides {
     pub set: Vec<String>,
 }
 
+/// The baselines `--baselines` offers by name; `team-K` (K ≥ 1) besides.
+pub const BASELINES: [&str; 7] = [
+    "random",
+    "heuristic",
+    "rationed",
+    "oracle",
+    "oracle-greedy",
+    "heuristic-teams",
+    "heuristic-flight",
+];
+
+/// One `--baselines` entry: a name of [`BASELINES`] or `team-K` with K ≥ 1 (checked against
+/// the fleet's size when the baseline runs).
+fn parse_baseline(s: &str) -> Result<String, String> {
+    if BASELINES.contains(&s) {
+        return Ok(s.to_owned());
+    }
+    match s.strip_prefix("team-").map(str::parse::<usize>) {
+        Some(Ok(k)) if k >= 1 => Ok(s.to_owned()),
+        _ => Err(format!(
+            "not a baseline: {s} (one of {}, or team-K with K >= 1)",
+            BASELINES.join(", ")
+        )),
+    }
+}
+
 /// `hmappo eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
@@ -191,12 +218,15 @@ pub struct EvalArgs {
     #[arg(long, value_name = "DIR", required = true)]
     pub checkpoint: Vec<PathBuf>,
     /// Baselines to run too, comma-separated: random (random teams, the first checkpoint's
-    /// AUV policy), heuristic, oracle (the best team of each slot, found by flying all
-    /// 2^N − 1 teams with the heuristic; N ≤ 12), oracle-greedy (the same found by a greedy
-    /// add/drop search from the best teams of one and two, for large fleets), heuristic-teams (the heuristic's teams, the
-    /// first checkpoint's AUV policy) and heuristic-flight (the first checkpoint's teams,
-    /// flown by the heuristic).
-    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = ["random", "heuristic", "oracle", "oracle-greedy", "heuristic-teams", "heuristic-flight"])]
+    /// AUV policy), heuristic, rationed (the heuristic's team within the slot's share of the
+    /// fleet's charge: the fleet's charge over the slots left), team-K (the K nearest AUVs that
+    /// can afford the trip, flown by the heuristic), oracle (the myopic oracle: the best team
+    /// of each slot, found by flying all 2^N − 1 teams with the heuristic; N ≤ 12),
+    /// oracle-greedy (the same found by a greedy add/drop search from the best teams of one
+    /// and two, for large fleets), heuristic-teams (the heuristic's teams, the first
+    /// checkpoint's AUV policy) and heuristic-flight (the first checkpoint's teams, flown by
+    /// the heuristic).
+    #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = parse_baseline)]
     pub baselines: Vec<String>,
     /// Evaluation episodes per method.
     #[arg(long, value_name = "N", default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
@@ -367,5 +397,19 @@ mod tests {
     #[test]
     fn the_command_line_definition_is_consistent() {
         super::Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn baselines_are_names_or_team_sizes() {
+        for ok in ["rationed", "oracle", "team-1", "team-12"] {
+            assert_eq!(super::parse_baseline(ok).as_deref(), Ok(ok));
+        }
+        for bad in ["team-0", "team-", "team-x", "team--1", "oracles", ""] {
+            let e = super::parse_baseline(bad).unwrap_err();
+            assert!(
+                e.contains("not a baseline") && e.contains("team-K"),
+                "{bad}: {e}"
+            );
+        }
     }
 }

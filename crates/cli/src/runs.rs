@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, Result};
 use hrl::checkpoint::{self, Agent};
 use hrl::evaluate::{
-    Heuristic, HmappoMethod, MaddpgMethod, Method, Mixed, Oracle, RandomTeams, SlotTrace, evaluate,
+    FixedTeam, Heuristic, HmappoMethod, MaddpgMethod, Method, Mixed, Oracle, RandomTeams, Rationed,
+    SlotTrace, evaluate,
 };
 use uwsim::Scenario;
 
@@ -97,6 +98,40 @@ fn mixed(runs: &[Run], heuristic_teams: bool) -> Box<dyn Method + '_> {
     Box::new(Mixed { teams, flight })
 }
 
+/// The baseline named `name` (a `--baselines` entry) on `scenario`; an input error naming the
+/// flag when the scenario cannot have it (the oracle beyond 12 AUVs, `team-K` beyond N), before
+/// anything is evaluated.
+fn baseline<'r>(name: &str, scenario: &Scenario, runs: &'r [Run]) -> Result<Box<dyn Method + 'r>> {
+    Ok(match name {
+        "random" => random_teams(runs),
+        "heuristic-teams" => mixed(runs, true),
+        "heuristic-flight" => mixed(runs, false),
+        "oracle" => Box::new(
+            Oracle::new(scenario.fleet.num_auvs)
+                .map_err(|e| InputError(format!("--baselines oracle: {e}")))?,
+        ),
+        "oracle-greedy" => Box::new(Oracle::greedy()),
+        "rationed" => Box::new(Rationed),
+        "heuristic" => Box::new(Heuristic),
+        team => Box::new(fixed_team(team, scenario.fleet.num_auvs)?),
+    })
+}
+
+/// The `team-K` baseline (K parsed by the flag's parser), refused when K exceeds the fleet.
+fn fixed_team(name: &str, num_auvs: usize) -> Result<FixedTeam> {
+    let k = name
+        .strip_prefix("team-")
+        .and_then(|k| k.parse::<usize>().ok())
+        .ok_or_else(|| InputError(format!("--baselines {name}: not a baseline")))?;
+    if k > num_auvs {
+        return Err(InputError(format!(
+            "--baselines {name}: the scenario has {num_auvs} AUVs (scenario.fleet.num_auvs)"
+        ))
+        .into());
+    }
+    Ok(FixedTeam(k))
+}
+
 /// Every run and baseline on the same `episodes` seeded from `seed`; the first run's first
 /// episode is recorded into `trace`.
 pub fn evaluate_all(
@@ -107,26 +142,19 @@ pub fn evaluate_all(
     seed: u64,
     mut trace: Option<&mut Vec<SlotTrace>>,
 ) -> Result<BTreeMap<String, MethodMetrics>> {
+    let mut made = baselines
+        .iter()
+        .map(|b| Ok((b, baseline(b, scenario, runs)?)))
+        .collect::<Result<Vec<_>>>()?;
     let mut methods = BTreeMap::new();
     for (i, run) in runs.iter().enumerate() {
         let t = if i == 0 { trace.as_deref_mut() } else { None };
         let stats = evaluate(scenario, learned(&run.agent).as_mut(), episodes, seed, t)?;
         methods.insert(run.name.clone(), summarize(&stats));
     }
-    for b in baselines {
-        let mut method: Box<dyn Method> = match b.as_str() {
-            "random" => random_teams(runs),
-            "heuristic-teams" => mixed(runs, true),
-            "heuristic-flight" => mixed(runs, false),
-            "oracle" => Box::new(
-                Oracle::new(scenario.fleet.num_auvs)
-                    .map_err(|e| InputError(format!("--baselines oracle: {e}")))?,
-            ),
-            "oracle-greedy" => Box::new(Oracle::greedy()),
-            _ => Box::new(Heuristic),
-        };
+    for (name, method) in &mut made {
         let stats = evaluate(scenario, method.as_mut(), episodes, seed, None)?;
-        methods.insert(b.clone(), summarize(&stats));
+        methods.insert(name.to_string(), summarize(&stats));
     }
     Ok(methods)
 }

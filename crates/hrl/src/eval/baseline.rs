@@ -1,9 +1,10 @@
 //! The baselines' rules: random delegation (a uniformly random non-empty team), the heuristic
 //! (nearest AUVs that can afford the trip, straight flight at a cruising speed, uploads sharing
-//! the covert budget at Eve), teams of a fixed size, and the myopic oracle (the best team of each
-//! slot, found by flying them all). The heuristic (`uwsim::heuristic`) and random
-//! delegation (`uwsim::delegation`) live in the simulator, where the Python binding uses them
-//! too, and are re-exported here. See `docs/ALGORITHMS.md`.
+//! the covert budget at Eve), its rationing variant (the team within the slot's share of the
+//! fleet's charge), teams of a fixed size, and the myopic oracle (the best team of each slot,
+//! found by flying them all). The heuristic (`uwsim::heuristic`), its rationing
+//! (`uwsim::rationing`) and random delegation (`uwsim::delegation`) live in the simulator, where
+//! the Python binding uses them too, and are re-exported here. See `docs/ALGORITHMS.md`.
 
 use std::collections::HashMap;
 
@@ -15,6 +16,7 @@ pub use uwsim::delegation::random_selection;
 pub use uwsim::heuristic::{
     COVERT_MARGIN, CRUISE_SPEED_MPS, heuristic_actions, heuristic_selection, team_of_size,
 };
+pub use uwsim::rationing::{rationed_selection, slot_ration_j};
 
 /// The myopic oracle's team: flies every non-empty team (2^N − 1 of them) through the slot that
 /// `env` is about to begin, on a copy of the environment, with [`heuristic_actions`], and

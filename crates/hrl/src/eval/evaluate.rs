@@ -144,6 +144,21 @@ impl Method for FixedTeam {
     }
 }
 
+/// The rationing heuristic: the heuristic's team rule within the slot's share of the fleet's
+/// charge ([`baseline::rationed_selection`]), flown by the heuristic's rule.
+pub struct Rationed;
+
+impl Method for Rationed {
+    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+        Ok(baseline::rationed_selection(env))
+    }
+
+    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
+        baseline::heuristic_actions(env, out);
+        Ok(())
+    }
+}
+
 /// The myopic oracle: the best team of each slot, flown by the heuristic's rule, found by
 /// flying every team ([`baseline::oracle_selection`]) or, with [`Oracle::greedy`], by the
 /// bounded local search ([`baseline::greedy_oracle_selection`]). It counts how often the best

@@ -72,7 +72,7 @@ fn can_afford_trip(env: &Env, n: usize) -> bool {
 
 /// The AUVs that can afford the trip ([`trip_energy_j`] with the [`ENERGY_RESERVE`]), nearest to
 /// the target area's centre first, and the nearest AUV of all.
-fn candidates(env: &Env) -> (Vec<usize>, usize) {
+pub(crate) fn candidates(env: &Env) -> (Vec<usize>, usize) {
     let centre = env.target_area().centre_m;
     let mut order: Vec<usize> = (0..env.num_auvs()).collect();
     let dist = |i: usize| (env.position_m(i) - centre).norm();
@@ -84,7 +84,11 @@ fn candidates(env: &Env) -> (Vec<usize>, usize) {
 
 /// The team of the first `k` of `candidates` (the output of [`candidates`]), or of `nearest`
 /// alone when there are none.
-fn team_of_first(env: &Env, (candidates, nearest): &(Vec<usize>, usize), k: usize) -> Vec<bool> {
+pub(crate) fn team_of_first(
+    env: &Env,
+    (candidates, nearest): &(Vec<usize>, usize),
+    k: usize,
+) -> Vec<bool> {
     let mut bits = vec![false; env.num_auvs()];
     for &i in candidates.iter().take(k) {
         bits[i] = true;
