@@ -157,6 +157,7 @@ mod tests {
         for (folder, parent) in [
             (dir.to_path_buf(), "paper.toml"),
             (dir.join("scenarios"), "../paper.toml"),
+            (dir.join("scenarios/long"), "../../paper.toml"),
         ] {
             for entry in std::fs::read_dir(&folder).unwrap() {
                 let p = entry.unwrap().path();
@@ -175,8 +176,8 @@ mod tests {
             }
         }
         assert!(
-            others >= 8,
-            "the smoke and scratch configs and six scenarios: {others}"
+            others >= 12,
+            "the smoke and scratch configs, six scenarios and four long horizons: {others}"
         );
     }
 

@@ -38,7 +38,11 @@ const TOKENS: [&str; 22] = [
 fn seeds() -> Vec<String> {
     let mut out = vec![PAPER_TOML.to_string()];
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../configs");
-    for folder in [dir.clone(), dir.join("scenarios")] {
+    for folder in [
+        dir.clone(),
+        dir.join("scenarios"),
+        dir.join("scenarios/long"),
+    ] {
         let mut files: Vec<_> = std::fs::read_dir(folder)
             .unwrap()
             .map(|e| e.unwrap().path())
