@@ -10,6 +10,7 @@ use hrl::evaluate::{
     FixedTeam, Heuristic, HmappoMethod, MaddpgMethod, Method, Mixed, Oracle, RandomTeams, Rationed,
     SlotTrace, evaluate,
 };
+use hrl::lookahead::LookaheadOracle;
 use uwsim::Scenario;
 
 use crate::report::{MethodMetrics, summarize};
@@ -111,6 +112,7 @@ fn baseline<'r>(name: &str, scenario: &Scenario, runs: &'r [Run]) -> Result<Box<
                 .map_err(|e| InputError(format!("--baselines oracle: {e}")))?,
         ),
         "oracle-greedy" => Box::new(Oracle::greedy()),
+        "oracle-lookahead" => Box::new(LookaheadOracle),
         "rationed" => Box::new(Rationed),
         "heuristic" => Box::new(Heuristic),
         team => Box::new(fixed_team(team, scenario.fleet.num_auvs)?),

@@ -123,7 +123,7 @@ impl Settings {
     /// Validates every section and reports every bad field at once, each by its TOML path.
     pub fn validate(&self, origin: &str) -> Result<()> {
         let mut problems = Vec::new();
-        if let Err(e) = self.scenario.validate() {
+        if let Err(e) = uwsim::check_scenario(&self.scenario) {
             problems.push(e.with_field_prefix("scenario."));
         }
         if let Err(e) = self.train.validate() {

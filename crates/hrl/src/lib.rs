@@ -31,7 +31,7 @@ pub mod workload;
 pub use common::{
     action, buffer, exact_f64, gae, hot_workers, learning_rates, selector, team_prior, valuenorm,
 };
-pub use eval::{baseline, evaluate};
+pub use eval::{baseline, evaluate, lookahead};
 pub use hmappo::mappo;
 pub use nets::{dense, dist, grad, tensor_io};
 pub use ppo::{minibatch, policy};

@@ -30,6 +30,7 @@ pub mod workload;
 pub use config::validate;
 pub use rules::{delegation, heuristic, prior, rationing};
 
+pub use env::feasible::check_scenario;
 pub use env::observation::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, high_obs_dim};
 pub use env::{AuvAction, AuvSlotRecord, Env, EveTally, SliceInfo, SlotOutcome, StepResult};
 pub use error::{FieldIssue, Result, UwsimError};

@@ -35,6 +35,14 @@ fn a_wrong_key_or_value_exits_2_naming_the_key() {
         ("scenario.covert.epsilonn=1", "scenario.covert.epsilonn"),
         ("train.num_envs=-1", "train.num_envs"),
         ("scenario.fleet.num_auvs=0", "scenario.fleet.num_auvs"),
+        (
+            "scenario.episode.slots_per_episode=0",
+            "scenario.episode.slots_per_episode",
+        ),
+        (
+            "scenario.fleet.energy_unit_j=0.001",
+            "scenario.fleet.initial_energy_max_units",
+        ),
         ("bogus.field=1", "bogus.field"),
         ("train.low_prior", "train.low_prior"),
     ] {

@@ -2,10 +2,14 @@
 //! heuristic prior the selector sees the heuristic's team (`uwsim::heuristic::heuristic_selection`: every
 //! AUV that can afford the trip) as N extra 0/1 inputs, and each logit is offset by
 //! ±`train.high_prior_logit` towards that team, so that an untrained selector sends the
-//! heuristic's team and learns where to differ from it (see `docs/ALGORITHMS.md`).
+//! heuristic's team and learns where to differ from it (see `docs/ALGORITHMS.md`). The rationing
+//! prior does the same with the rationing heuristic's team (`uwsim::rationing::rationed_selection`:
+//! the heuristic's rule within the slot's share of the fleet's charge), for episodes whose
+//! batteries bind.
 
 use serde::{Deserialize, Serialize};
 use uwsim::heuristic::heuristic_selection;
+use uwsim::rationing::rationed_selection;
 use uwsim::{Env, high_obs_dim};
 
 /// What the central AUV's logits are offset towards.
@@ -17,20 +21,22 @@ pub enum TeamPrior {
     None,
     /// The heuristic's team, as inputs and as a logit offset.
     Heuristic,
+    /// The rationing heuristic's team, as inputs and as a logit offset.
+    Rationed,
 }
 
 impl TeamPrior {
     /// Width of the selector's input for `n` AUVs: the high-level observation, plus N prior
-    /// choices with the heuristic prior.
+    /// choices with a prior.
     pub fn actor_obs_dim(self, n: usize) -> usize {
         match self {
             Self::None => high_obs_dim(n),
-            Self::Heuristic => high_obs_dim(n) + n,
+            Self::Heuristic | Self::Rationed => high_obs_dim(n) + n,
         }
     }
 
     /// Appends the selector's input in `env` to `out`: its high-level observation, then (with
-    /// the heuristic prior) 1 for each AUV of the heuristic's team and 0 for the others.
+    /// a prior) 1 for each AUV of the prior's team and 0 for the others.
     pub fn actor_obs(self, env: &Env, out: &mut Vec<f32>) {
         out.extend_from_slice(env.high_observation());
         if let Some(team) = self.team(env) {
@@ -43,6 +49,7 @@ impl TeamPrior {
         match self {
             Self::None => None,
             Self::Heuristic => Some(heuristic_selection(env)),
+            Self::Rationed => Some(rationed_selection(env)),
         }
     }
 
@@ -50,7 +57,7 @@ impl TeamPrior {
     pub fn logit_offset(self, logit: f64) -> f64 {
         match self {
             Self::None => 0.0,
-            Self::Heuristic => logit,
+            Self::Heuristic | Self::Rationed => logit,
         }
     }
 }
@@ -66,13 +73,13 @@ mod tests {
     use uwsim::heuristic::heuristic_actions;
     use uwsim::{AuvAction, Scenario};
 
-    /// The heuristic's team at the start of every slot of one heuristic episode.
-    fn heuristic_slots(env: &mut Env) -> Vec<(Env, Vec<bool>)> {
+    /// The `prior`'s team at the start of every slot of one episode that sends it.
+    fn prior_slots(env: &mut Env, prior: TeamPrior) -> Vec<(Env, Vec<bool>)> {
         env.reset(4);
         let mut acts = vec![AuvAction::default(); env.num_auvs()];
         let mut out = Vec::new();
         while !env.episode_done() {
-            let team = heuristic_selection(env);
+            let team = prior.team(env).unwrap();
             out.push((env.clone(), team.clone()));
             env.begin_slot(&team).unwrap();
             while env.in_slot() {
@@ -83,18 +90,19 @@ mod tests {
         out
     }
 
-    // An untrained selector's logits are near zero, so with the prior its greedy team is the
-    // heuristic's, in every slot, also when the heuristic leaves AUVs out.
-    #[test]
-    fn untrained_learners_with_the_prior_send_the_heuristic_team() {
-        let mut env = Env::new(Scenario::default()).unwrap();
-        let slots = heuristic_slots(&mut env);
+    /// Untrained H-MAPPO and MADDPG with `prior` send the prior's team greedily in every slot of
+    /// an episode of `scenario`, which must leave an AUV out somewhere for the check to tell.
+    fn untrained_learners_send(prior: TeamPrior, scenario: Scenario) {
+        let mut env = Env::new(scenario).unwrap();
+        let slots = prior_slots(&mut env, prior);
         assert!(
             slots.iter().any(|(_, t)| t.iter().any(|&b| !b)),
             "some slot must leave an AUV out for the test to tell"
         );
-        let cfg = TrainConfig::default();
-        assert_eq!(cfg.high_prior, TeamPrior::Heuristic);
+        let cfg = TrainConfig {
+            high_prior: prior,
+            ..TrainConfig::default()
+        };
         let hmappo = Hmappo::new(env.scenario(), &cfg).unwrap();
         let maddpg = Maddpg::new(env.scenario(), &cfg);
         let mut rng = ChaCha8Rng::seed_from_u64(0);
@@ -106,6 +114,32 @@ mod tests {
             let views = maddpg.slot_views(state);
             assert_eq!(&maddpg.teams(&views, 1, None).unwrap()[0].0, team);
         }
+    }
+
+    // An untrained selector's logits are near zero, so with the prior its greedy team is the
+    // heuristic's, in every slot, also when the heuristic leaves AUVs out.
+    #[test]
+    fn untrained_learners_with_the_prior_send_the_heuristic_team() {
+        assert_eq!(TrainConfig::default().high_prior, TeamPrior::Heuristic);
+        untrained_learners_send(TeamPrior::Heuristic, Scenario::default());
+    }
+
+    // The same with the rationing prior, on batteries that bind (a tenth of the paper's, 15
+    // slots), where the rationed team is not the heuristic's.
+    #[test]
+    fn untrained_learners_with_the_rationing_prior_send_the_rationed_team() {
+        let mut scenario = Scenario::default();
+        scenario.fleet.energy_unit_j = 3.0;
+        scenario.episode.slots_per_episode = 15;
+        let mut env = Env::new(scenario.clone()).unwrap();
+        let slots = prior_slots(&mut env, TeamPrior::Rationed);
+        assert!(
+            slots
+                .iter()
+                .any(|(state, team)| *team != heuristic_selection(state)),
+            "the ration must bind in some slot for the test to tell"
+        );
+        untrained_learners_send(TeamPrior::Rationed, scenario);
     }
 
     #[test]

@@ -24,6 +24,7 @@ use crate::vehicle::energy::Battery;
 use auv::{AuvState, Derived, SliceContext};
 
 mod auv;
+pub mod feasible;
 mod inspect;
 pub mod observation;
 mod observe;
@@ -70,7 +71,7 @@ pub struct Env {
 impl Env {
     /// Builds an environment for `scenario` (validated first). Call [`Env::reset`] before use.
     pub fn new(scenario: Scenario) -> Result<Self> {
-        scenario.validate()?;
+        feasible::check_scenario(&scenario)?;
         let a = &scenario.acoustics;
         let n = scenario.fleet.num_auvs;
         let derived = Derived {
