@@ -125,7 +125,8 @@ pub struct SweepArgs {
     /// (the K nearest AUVs that can afford the trip), oracle (the myopic oracle: the best team
     /// of each slot, found by flying all 2^N − 1 with the heuristic), oracle-greedy (the same
     /// found by a greedy add/drop search, for large fleets), oracle-lookahead (a bound: the
-    /// team whose rest of the episode under the rationing rule ends best), and heuristic-teams /
+    /// team whose rest of the episode under the rationing rule ends best), lookahead (the same
+    /// on 8 futures drawn afresh: a planner that does not see the future), and heuristic-teams /
     /// heuristic-flight (one level of the point's learner, the other the heuristic's).
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = parse_baseline)]
     pub baselines: Vec<String>,
@@ -186,13 +187,14 @@ pub struct Overrides {
 }
 
 /// The baselines `--baselines` offers by name; `team-K` (K ≥ 1) besides.
-pub const BASELINES: [&str; 8] = [
+pub const BASELINES: [&str; 9] = [
     "random",
     "heuristic",
     "rationed",
     "oracle",
     "oracle-greedy",
     "oracle-lookahead",
+    "lookahead",
     "heuristic-teams",
     "heuristic-flight",
 ];
@@ -227,9 +229,10 @@ pub struct EvalArgs {
     /// oracle-greedy (the same found by a greedy add/drop search from the best teams of one
     /// and two, for large fleets), oracle-lookahead (a bound on planning: of the teams of the
     /// k nearest, the one whose rest of the episode, played by the rationing rule on an exact
-    /// copy of the environment, ends best), heuristic-teams (the heuristic's teams, the first
-    /// checkpoint's AUV policy) and heuristic-flight (the first checkpoint's teams, flown by
-    /// the heuristic).
+    /// copy of the environment, ends best), lookahead (the same ranked by the mean over 8
+    /// futures drawn afresh: a planner that does not see the episode's future), heuristic-teams
+    /// (the heuristic's teams, the first checkpoint's AUV policy) and heuristic-flight (the
+    /// first checkpoint's teams, flown by the heuristic).
     #[arg(long, value_name = "LIST", value_delimiter = ',', default_value = "random,heuristic,oracle", value_parser = parse_baseline)]
     pub baselines: Vec<String>,
     /// Evaluation episodes per method.

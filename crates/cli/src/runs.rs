@@ -10,7 +10,7 @@ use hrl::evaluate::{
     FixedTeam, Heuristic, HmappoMethod, MaddpgMethod, Method, Mixed, Oracle, RandomTeams, Rationed,
     SlotTrace, evaluate,
 };
-use hrl::lookahead::LookaheadOracle;
+use hrl::lookahead::LookaheadPlanner;
 use uwsim::Scenario;
 
 use crate::report::{MethodMetrics, summarize};
@@ -112,7 +112,8 @@ fn baseline<'r>(name: &str, scenario: &Scenario, runs: &'r [Run]) -> Result<Box<
                 .map_err(|e| InputError(format!("--baselines oracle: {e}")))?,
         ),
         "oracle-greedy" => Box::new(Oracle::greedy()),
-        "oracle-lookahead" => Box::new(LookaheadOracle),
+        "oracle-lookahead" => Box::new(LookaheadPlanner::oracle()),
+        "lookahead" => Box::new(LookaheadPlanner::sampled()),
         "rationed" => Box::new(Rationed),
         "heuristic" => Box::new(Heuristic),
         team => Box::new(fixed_team(team, scenario.fleet.num_auvs)?),

@@ -121,6 +121,13 @@ pub struct TrainConfig {
     /// before the setting keep their settings hash and resume.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub end_at_delivery: bool,
+    /// H-MAPPO only: how many of the `num_envs` environments fly the AUVs' mean action (as
+    /// evaluation does) instead of a sampled one. Their slices train nothing at the low level;
+    /// their slots train the central AUV as every environment's do, so that it learns the value
+    /// of a team in the fleet its greedy policy will fly, not in one that exploration noise
+    /// drains faster. 0: every environment samples (left out of the written settings then).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub greedy_flight_envs: usize,
     /// PPO of the central AUV; its minibatch is Table II's batch size (c), 16 slots.
     pub high: PpoConfig,
     /// MAPPO of the AUVs; its minibatch is Table II's batch size (AUV), 512 slices.
@@ -153,6 +160,7 @@ impl Default for TrainConfig {
             eval_episodes: 50,
             lr_end_fraction: 0.0,
             end_at_delivery: false,
+            greedy_flight_envs: 0,
             high: PpoConfig {
                 minibatch: 16,
                 epochs: 5,
@@ -170,6 +178,11 @@ impl Default for TrainConfig {
             maddpg: MaddpgConfig::default(),
         }
     }
+}
+
+/// Whether a count is zero (a setting left out of the written settings at its default).
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Checks one PPO table (`prefix` is `high` or `low`).
@@ -273,6 +286,18 @@ impl TrainConfig {
             c.fail(
                 "high_selector",
                 "\"per_auv\" takes no team prior (set high_prior = \"none\")",
+            );
+        }
+        c.count_within(
+            "greedy_flight_envs",
+            self.greedy_flight_envs,
+            0,
+            self.num_envs,
+        );
+        if self.greedy_flight_envs > 0 && self.algo == Algo::Maddpg {
+            c.fail(
+                "greedy_flight_envs",
+                "splits H-MAPPO's environments; MADDPG explores with its own noise (algo = \"hmappo\")",
             );
         }
         if self.end_at_delivery && self.algo == Algo::Maddpg {

@@ -1,13 +1,21 @@
-//! The lookahead oracle (`oracle-lookahead`): a bound on what planning across tasks can gain over
-//! the rationing rule. At the start of each slot it tries every team the rules choose from (the
-//! k nearest AUVs that can afford the trip, k = 1 … N): on an exact copy of the environment it
-//! flies the slot with that team, then plays the rest of the episode with the rationing rule
-//! ([`baseline::rationed_selection`]), all flown by the heuristic's rule; it sends the team whose
-//! copy ends with the largest sum of slot η over the slots left (the episode's η is their mean,
-//! and the slots already played are the same for every team). It sees the slots' future targets
-//! and currents, which no policy does; it is a bound, not a method. Its cost grows as N × S²/2
-//! slots per episode of S slots (`docs/BENCHMARKS.md`).
+//! The lookahead planners: what planning across tasks can gain over the rationing rule. At the
+//! start of each slot they try every team the rules choose from (the k nearest AUVs that can
+//! afford the trip, k = 1 … N): on a copy of the environment they fly the slot with that team,
+//! then play the rest of the episode with the rationing rule ([`baseline::rationed_selection`]),
+//! all flown by the heuristic's rule, and send the team whose copy ends with the largest sum of
+//! slot η over the slots left (the episode's η is their mean, and the slots already played are
+//! the same for every team).
+//!
+//! - `oracle-lookahead` plays one exact copy: it sees the episode's future target areas, which
+//!   no policy does, so it is a bound, not a method.
+//! - `lookahead` plays [`SAMPLED_FUTURES`] copies whose futures are drawn afresh
+//!   ([`Env::reseed_future`]) and ranks the teams by the mean: a planner with the simulator as
+//!   its model and no sight of the future, what a learner that plans could reach.
+//!
+//! Their cost grows as N × S²/2 slots per episode of S slots, times the futures
+//! (`docs/BENCHMARKS.md`).
 
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use uwsim::{AuvAction, Env};
 
@@ -15,10 +23,15 @@ use super::evaluate::Method;
 use crate::baseline;
 use crate::error::Result;
 
-/// The lookahead oracle's team for the slot `env` is about to begin (see the module's doc): of
-/// the teams [`baseline::team_of_size`] gives for k = 1 … N (each tried once), the one whose
-/// rest of the episode under the rationing rule sums the most slot η; ties to the smaller team.
-pub fn lookahead_selection(env: &Env) -> Result<Vec<bool>> {
+/// How many futures [`LookaheadPlanner`] draws per team in its sampled form.
+pub const SAMPLED_FUTURES: usize = 8;
+
+/// The team for the slot `env` is about to begin (see the module's doc): of the teams
+/// [`baseline::team_of_size`] gives for k = 1 … N (each tried once), the one whose rest of the
+/// episode under the rationing rule sums the most slot η, on the exact copy (`futures` empty) or
+/// on average over copies whose futures are drawn from each seed of `futures` (the same seeds
+/// for every team); ties to the smaller team.
+pub fn lookahead_selection(env: &Env, futures: &[u64]) -> Result<Vec<bool>> {
     let mut tried: Vec<Vec<bool>> = Vec::new();
     let mut best = (f64::NEG_INFINITY, Vec::new());
     for k in 1..=env.num_auvs() {
@@ -26,7 +39,17 @@ pub fn lookahead_selection(env: &Env) -> Result<Vec<bool>> {
         if tried.contains(&team) {
             continue;
         }
-        let eta_sum = episode_rest_efficiency(env, &team)?;
+        let eta_sum = if futures.is_empty() {
+            episode_rest_efficiency(env.clone(), &team)?
+        } else {
+            let mut total = 0.0;
+            for &seed in futures {
+                let mut sim = env.clone();
+                sim.reseed_future(seed);
+                total += episode_rest_efficiency(sim, &team)?;
+            }
+            total / futures.len() as f64
+        };
         if eta_sum > best.0 {
             best = (eta_sum, team.clone());
         }
@@ -35,11 +58,10 @@ pub fn lookahead_selection(env: &Env) -> Result<Vec<bool>> {
     Ok(best.1)
 }
 
-/// The sum of slot η (1/s) from the slot `env` is about to begin to the episode's end, on a copy
-/// of `env`: this slot with `team`, the later ones with the rationing rule's teams, every slice
-/// flown by [`baseline::heuristic_actions`].
-fn episode_rest_efficiency(env: &Env, team: &[bool]) -> Result<f64> {
-    let mut sim = env.clone();
+/// The sum of slot η (1/s) from the slot `sim` (a copy) is about to begin to the episode's end:
+/// this slot with `team`, the later ones with the rationing rule's teams, every slice flown by
+/// [`baseline::heuristic_actions`].
+fn episode_rest_efficiency(mut sim: Env, team: &[bool]) -> Result<f64> {
     let mut acts = vec![AuvAction::default(); sim.num_auvs()];
     let mut eta_sum = 0.0;
     let mut next = team.to_vec();
@@ -55,13 +77,32 @@ fn episode_rest_efficiency(env: &Env, team: &[bool]) -> Result<f64> {
     Ok(eta_sum)
 }
 
-/// The lookahead oracle as an evaluation method: [`lookahead_selection`]'s teams, flown by the
-/// heuristic's rule.
-pub struct LookaheadOracle;
+/// A lookahead planner as an evaluation method, its teams flown by the heuristic's rule: the
+/// exact-copy bound ([`LookaheadPlanner::oracle`]) or the sampled-future planner
+/// ([`LookaheadPlanner::sampled`]), whose futures' seeds come from the episode's sampling stream.
+#[derive(Debug, Clone, Copy)]
+pub struct LookaheadPlanner {
+    futures: usize,
+}
 
-impl Method for LookaheadOracle {
-    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
-        lookahead_selection(env)
+impl LookaheadPlanner {
+    /// `oracle-lookahead`: one exact copy, the episode's own future.
+    pub fn oracle() -> Self {
+        Self { futures: 0 }
+    }
+
+    /// `lookahead`: [`SAMPLED_FUTURES`] futures drawn afresh per slot.
+    pub fn sampled() -> Self {
+        Self {
+            futures: SAMPLED_FUTURES,
+        }
+    }
+}
+
+impl Method for LookaheadPlanner {
+    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+        let futures: Vec<u64> = (0..self.futures).map(|_| rng.random()).collect();
+        lookahead_selection(env, &futures)
     }
 
     fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
@@ -96,18 +137,44 @@ mod tests {
     fn lookahead_is_no_worse_than_the_rule_it_plays_out() {
         let scenario = tight();
         let rule = mean_efficiency(&scenario, &mut Rationed);
-        let bound = mean_efficiency(&scenario, &mut LookaheadOracle);
+        let bound = mean_efficiency(&scenario, &mut LookaheadPlanner::oracle());
         assert!(
             bound >= rule * (1.0 - 1e-9),
             "lookahead {bound} < rule {rule}"
         );
     }
 
+    // A reseeded copy plays a future of its own: the next slot's target area differs from the
+    // episode's, while the present (this slot's area) stays.
+    #[test]
+    fn a_sampled_future_is_not_the_episodes_own() {
+        let mut env = Env::new(tight()).unwrap();
+        env.reset(3);
+        let mut copy = env.clone();
+        copy.reseed_future(99);
+        assert_eq!(copy.target_area().centre_m, env.target_area().centre_m);
+        let team = baseline::team_of_size(&env, 1);
+        let mut acts = vec![AuvAction::default(); env.num_auvs()];
+        for sim in [&mut env, &mut copy] {
+            sim.begin_slot(&team).unwrap();
+            while sim.in_slot() {
+                baseline::heuristic_actions(sim, &mut acts);
+                sim.step(&acts).unwrap();
+            }
+        }
+        assert_ne!(copy.target_area().centre_m, env.target_area().centre_m);
+    }
+
     #[test]
     fn the_team_is_one_of_the_rules_candidates() {
         let mut env = Env::new(tight()).unwrap();
         env.reset(3);
-        let team = lookahead_selection(&env).unwrap();
+        let team = lookahead_selection(&env, &[]).unwrap();
+        let sampled = lookahead_selection(&env, &[1, 2]).unwrap();
+        assert_eq!(
+            sampled,
+            baseline::team_of_size(&env, sampled.iter().filter(|&&b| b).count())
+        );
         let k = team.iter().filter(|&&b| b).count();
         assert!(k >= 1);
         assert_eq!(team, baseline::team_of_size(&env, k));

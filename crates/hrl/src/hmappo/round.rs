@@ -122,6 +122,7 @@ impl Hmappo {
                 gamma: ctx.cfg.gamma,
                 discount: vec![None; ctx.envs.len() * n],
             }),
+            greedy_envs: ctx.cfg.greedy_flight_envs.min(ctx.envs.len()),
         };
         let ends = run_slices(ctx.envs, &self.actuator, &mut policy)?;
         let ended = policy.ended;
@@ -150,6 +151,9 @@ struct LowLevel<'a> {
     out: ActOutput,
     /// With `train.end_at_delivery`: which trajectories ended at their AUV's delivery.
     ended: Option<EndedTrajectories>,
+    /// `train.greedy_flight_envs`: the first this many environments fly the mean action and
+    /// record nothing.
+    greedy_envs: usize,
 }
 
 /// The trajectories of a slot that ended when their AUV delivered (`train.end_at_delivery`).
@@ -184,12 +188,24 @@ impl EndedTrajectories {
 }
 
 impl SlicePolicy for LowLevel<'_> {
-    fn act(&mut self, obs: &[f32], _envs: usize, live: &[bool]) -> Result<&[f32]> {
+    fn act(&mut self, obs: &[f32], envs: usize, live: &[bool]) -> Result<&[f32]> {
+        let g = self.greedy_envs;
+        let means = if g > 0 {
+            self.low.act_mean(&obs[..obs.len() / envs * g], g)?
+        } else {
+            Vec::new()
+        };
+        // Sampled for every row, so that the draws of the sampling environments do not depend
+        // on how many fly greedy; then the greedy environments' rows take the means.
         self.low.act(obs, live, self.rng, &mut self.out)?;
+        self.out.actions[..means.len()].copy_from_slice(&means);
         Ok(&self.out.actions)
     }
 
     fn record(&mut self, k: usize, _obs: &[f32], _raw: &[f32], env: &Env, _step: &StepResult) {
+        if k < self.greedy_envs {
+            return;
+        }
         let n = env.num_auvs();
         for a in (0..n).filter(|&a| env.selection()[a]) {
             let key = k * n + a;
@@ -212,6 +228,58 @@ impl SlicePolicy for LowLevel<'_> {
 mod tests {
     use super::*;
     use crate::buffer::tests::{one_wide, row};
+    use crate::config::TrainConfig;
+    use crate::hmappo::Trainer;
+    use rand::SeedableRng;
+    use uwsim::{LOW_OBS_DIM, Scenario};
+
+    /// What each level's networks give on fixed inputs: the AUVs' mean actions and the central
+    /// AUV's log-probabilities of its greedy teams.
+    fn outputs(agent: &Hmappo, env: &Env) -> (Vec<f32>, Vec<f64>) {
+        let n = agent.num_auvs();
+        let obs: Vec<f32> = (0..n * LOW_OBS_DIM).map(|i| (i % 7) as f32 * 0.1).collect();
+        let mean = agent.low.clone().act_mean(&obs, 1).unwrap();
+        let picks = agent
+            .select(
+                &agent.selector_obs([env]),
+                1,
+                &mut ChaCha8Rng::seed_from_u64(0),
+                true,
+            )
+            .unwrap();
+        (mean, picks[0].1.clone())
+    }
+
+    /// Whether a round of training with `greedy` of 4 environments flying the mean action moves
+    /// (the AUVs' networks, the central AUV's).
+    fn moved_after_a_round(greedy: usize) -> (bool, bool) {
+        let mut scenario = Scenario::default();
+        scenario.episode.slots_per_episode = 2;
+        scenario.episode.slices_per_slot = 20;
+        let cfg = TrainConfig {
+            episodes: 4,
+            num_envs: 4,
+            threads: 1,
+            eval_every: 0,
+            greedy_flight_envs: greedy,
+            ..TrainConfig::default()
+        };
+        let mut env = Env::new(scenario.clone()).unwrap();
+        env.reset(5);
+        let mut trainer = Trainer::new(scenario, cfg).unwrap();
+        let before = outputs(&trainer.agent, &env);
+        trainer.train_round().unwrap();
+        let after = outputs(&trainer.agent, &env);
+        (before.0 != after.0, before.1 != after.1)
+    }
+
+    // Environments that fly the mean action train the central AUV only: with all of them
+    // greedy the AUVs' networks stay as they were; with some sampling, both levels learn.
+    #[test]
+    fn greedy_flight_environments_train_only_the_central_auv() {
+        assert_eq!(moved_after_a_round(4), (false, true));
+        assert_eq!(moved_after_a_round(2), (true, true));
+    }
 
     // A trajectory that ends at delivery (the second slice) and folds the two later slices'
     // rewards into its last row gives its rows the returns of the whole trajectory.

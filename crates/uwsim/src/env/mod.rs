@@ -126,6 +126,14 @@ impl Env {
         self.auvs.len()
     }
 
+    /// Draws the episode's future from `seed` instead of its own: the target areas of the slots
+    /// after the one drawn now (the present state, the current field and this slot's area stay).
+    /// A planner that plays futures out on copies of the environment reseeds each copy, so that
+    /// it samples futures rather than sees the episode's own.
+    pub fn reseed_future(&mut self, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+
     /// Starts an episode from `seed`: random starts in the box, initial energies, capabilities,
     /// the current field and the first slot's target area. Returns the high-level observation.
     pub fn reset(&mut self, seed: u64) -> &[f32] {
