@@ -233,3 +233,16 @@ fn a_save_cut_short_at_any_step_leaves_the_last_checkpoint_loadable() {
         assert_eq!(previous.meta.episodes_done, 2);
     }
 }
+
+// The team-size selector (a categorical head, its own inputs) resumes bit for bit too, with the
+// rationing prior, and learns otherwise than the joint one; so do environments that fly greedy.
+#[test]
+fn the_team_size_selector_and_greedy_flight_resume_bit_for_bit() {
+    let (s, mut c) = tiny(Algo::Hmappo);
+    c.high_prior = TeamPrior::Rationed;
+    let joint = train_all(&s, &c);
+    c.high_selector = SelectorNet::TeamSize;
+    assert_ne!(bits(&train_all(&s, &c)), bits(&joint));
+    c.greedy_flight_envs = 1;
+    resumed_run_equals_uninterrupted(&s, &c);
+}

@@ -10,7 +10,15 @@
 //!   slot then trains the network N times, once per AUV, and a rule such as "send the AUVs near
 //!   the area that can afford the trip" is learned once for all of them.
 //!
-//! Either way the policy is N independent Bernoulli choices; only the network's shape differs.
+//! - **Team size** (ours, for long horizons): the joint network's N outputs are the logits of
+//!   one categorical choice, how many of the nearest AUVs that can afford the trip to send
+//!   (k = 1 … N, `uwsim::heuristic::team_of_size`). Its input is the observation, then for each
+//!   k that team's estimated η and its estimated energy over the slot's ration (what the rules
+//!   weigh, [`SIZE_OPTION_FEATURES`]), then the team prior's size, one-hot. Exploring sends a
+//!   team of another size, never a far AUV at random.
+//!
+//! Joint and per AUV, the policy is N independent Bernoulli choices; only the network's shape
+//! differs.
 //! Per AUV, one slot's input is N rows of [`PER_AUV_INPUT`] features laid end to end, which is
 //! the same buffer as N network rows.
 
@@ -32,6 +40,8 @@ pub enum SelectorNet {
     Joint,
     /// One network shared by the AUVs, one logit per AUV from that AUV's row.
     PerAuv,
+    /// The joint network's logits as one choice of a team size among N.
+    TeamSize,
 }
 
 impl SelectorNet {
@@ -43,8 +53,25 @@ impl SelectorNet {
     /// Network rows per slot for `n` AUVs: 1 (joint) or N (per AUV).
     pub fn rows_per_slot(self, n: usize) -> usize {
         match self {
-            Self::Joint => 1,
+            Self::Joint | Self::TeamSize => 1,
             Self::PerAuv => n,
+        }
+    }
+
+    /// Whether the choice is one team size (a categorical) rather than N AUVs' (Bernoulli).
+    pub fn is_team_size(&self) -> bool {
+        *self == Self::TeamSize
+    }
+
+    /// The team a choice dispatches in `env`: the chosen AUVs themselves, or for the team-size
+    /// selector (`choice` one-hot at k − 1) the k nearest that can afford the trip.
+    pub fn team(self, env: &Env, choice: &[bool]) -> Vec<bool> {
+        match self {
+            Self::Joint | Self::PerAuv => choice.to_vec(),
+            Self::TeamSize => {
+                let k = choice.iter().position(|&c| c).map_or(1, |i| i + 1);
+                uwsim::heuristic::team_of_size(env, k)
+            }
         }
     }
 
@@ -52,6 +79,7 @@ impl SelectorNet {
     pub fn net_input_dim(self, prior: TeamPrior, n: usize) -> usize {
         match self {
             Self::Joint => prior.actor_obs_dim(n),
+            Self::TeamSize => prior.actor_obs_dim(n) + SIZE_OPTION_FEATURES * n,
             Self::PerAuv => PER_AUV_INPUT,
         }
     }
@@ -59,7 +87,7 @@ impl SelectorNet {
     /// The network's outputs per row: N logits (joint) or one (per AUV).
     pub fn net_outputs(self, n: usize) -> usize {
         match self {
-            Self::Joint => n,
+            Self::Joint | Self::TeamSize => n,
             Self::PerAuv => 1,
         }
     }
@@ -75,7 +103,40 @@ impl SelectorNet {
         match self {
             Self::Joint => prior.actor_obs(env, out),
             Self::PerAuv => write_per_auv(env.high_observation(), env.num_auvs(), out),
+            Self::TeamSize => write_team_size(prior, env, out),
         }
+    }
+}
+
+/// Features per team size of the team-size selector's input.
+pub const SIZE_OPTION_FEATURES: usize = 2;
+
+/// The largest energy-over-ration feature (a team that cannot fly counts as this).
+const MAX_RATION_SHARE: f64 = 10.0;
+
+/// Appends the team-size selector's input in `env` to `out`: the high-level observation; for
+/// k = 1 … N the team of the k nearest that can afford the trip, its estimated η in 1/ks
+/// (`uwsim::heuristic::estimated_efficiency`) and its summed trip energy over the slot's
+/// ration (`uwsim::rationing::slot_ration_j`, at most [`MAX_RATION_SHARE`]); then, with a
+/// prior, the prior team's size one-hot (at index size − 1), last, where the offset reads it.
+fn write_team_size(prior: TeamPrior, env: &Env, out: &mut Vec<f32>) {
+    use uwsim::heuristic::{estimated_efficiency, team_of_size, trip_energy_j};
+    out.extend_from_slice(env.high_observation());
+    let n = env.num_auvs();
+    let ration_j = uwsim::rationing::slot_ration_j(env).max(f64::MIN_POSITIVE);
+    for k in 1..=n {
+        let team = team_of_size(env, k);
+        let energy_j: Option<f64> = (0..n)
+            .filter(|&i| team[i])
+            .map(|i| trip_energy_j(env, i))
+            .sum();
+        let share = energy_j.map_or(MAX_RATION_SHARE, |e| (e / ration_j).min(MAX_RATION_SHARE));
+        out.push((estimated_efficiency(env, &team) * 1000.0) as f32);
+        out.push(share as f32);
+    }
+    if let Some(team) = prior.team(env) {
+        let size = team.iter().filter(|&&b| b).count().max(1);
+        out.extend((1..=n).map(|k| f32::from(u8::from(k == size))));
     }
 }
 
@@ -149,5 +210,46 @@ mod tests {
             SelectorNet::Joint.slot_input_dim(TeamPrior::Heuristic, n),
             a.len()
         );
+    }
+
+    // The team-size selector's input: the observation, two features per size, then the prior
+    // team's size one-hot (last, where the offset reads it); a choice of size k dispatches the
+    // k nearest that can afford the trip.
+    #[test]
+    fn the_team_size_input_ends_with_the_prior_size_and_a_choice_is_the_k_nearest() {
+        let mut env = Env::new(Scenario::default()).unwrap();
+        env.reset(4);
+        let n = env.num_auvs();
+        let mut out = Vec::new();
+        SelectorNet::TeamSize.write(TeamPrior::Heuristic, &env, &mut out);
+        assert_eq!(
+            out.len(),
+            SelectorNet::TeamSize.slot_input_dim(TeamPrior::Heuristic, n)
+        );
+        assert_eq!(&out[..high_obs_dim(n)], env.high_observation());
+        let size = uwsim::heuristic::heuristic_selection(&env)
+            .iter()
+            .filter(|&&b| b)
+            .count();
+        let one_hot: Vec<f32> = (1..=n).map(|k| f32::from(u8::from(k == size))).collect();
+        assert_eq!(&out[out.len() - n..], &one_hot[..]);
+        let options = &out[high_obs_dim(n)..out.len() - n];
+        assert_eq!(options.len(), SIZE_OPTION_FEATURES * n);
+        // A larger team spends at least as much of the ration.
+        assert!(
+            options
+                .chunks(2)
+                .zip(options.chunks(2).skip(1))
+                .all(|(a, b)| b[1] >= a[1])
+        );
+        for k in 1..=n {
+            let choice: Vec<bool> = (1..=n).map(|j| j == k).collect();
+            assert_eq!(
+                SelectorNet::TeamSize.team(&env, &choice),
+                uwsim::heuristic::team_of_size(&env, k)
+            );
+        }
+        let bits = vec![true, false, true, false, false];
+        assert_eq!(SelectorNet::Joint.team(&env, &bits), bits);
     }
 }

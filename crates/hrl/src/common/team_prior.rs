@@ -68,6 +68,7 @@ mod tests {
     use crate::config::TrainConfig;
     use crate::hmappo::Hmappo;
     use crate::maddpg::Maddpg;
+    use crate::selector::SelectorNet;
     use rand::SeedableRng;
     use rand_chacha::ChaCha8Rng;
     use uwsim::heuristic::heuristic_actions;
@@ -105,6 +106,11 @@ mod tests {
         };
         let hmappo = Hmappo::new(env.scenario(), &cfg).unwrap();
         let maddpg = Maddpg::new(env.scenario(), &cfg);
+        let by_size = TrainConfig {
+            high_selector: SelectorNet::TeamSize,
+            ..cfg.clone()
+        };
+        let by_size = Hmappo::new(env.scenario(), &by_size).unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(0);
         for (state, team) in &slots {
             let obs = hmappo.selector_obs([state]);
@@ -113,6 +119,9 @@ mod tests {
             assert_eq!(&picks[0].0, team);
             let views = maddpg.slot_views(state);
             assert_eq!(&maddpg.teams(&views, 1, None).unwrap()[0].0, team);
+            let obs = by_size.selector_obs([state]);
+            let size = by_size.select(&obs, 1, &mut rng, true).unwrap();
+            assert_eq!(&by_size.selector.team(state, &size[0].0), team);
         }
     }
 

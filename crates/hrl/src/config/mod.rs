@@ -89,8 +89,9 @@ pub struct TrainConfig {
     pub high_prior_logit: f64,
     /// H-MAPPO only: the shape of the central AUV's selector network, one network over the
     /// whole observation (`"joint"`, the default) or one shared by the AUVs, each AUV's logit
-    /// from its own row (`"per_auv"`; see `crate::selector`). MADDPG has no central AUV and
-    /// ignores it: its participation actors read one AUV's view each already. Left out of the
+    /// from its own row (`"per_auv"`; see `crate::selector`), or the joint network choosing a
+    /// team size (`"team_size"`, H-MAPPO only). MADDPG has no central AUV and ignores the
+    /// first two: its participation actors read one AUV's view each already. Left out of the
     /// written settings when joint, so that runs from before the setting keep their settings
     /// hash and resume.
     #[serde(skip_serializing_if = "SelectorNet::is_joint")]
@@ -282,7 +283,7 @@ impl TrainConfig {
                 "the central AUV's choices have no transmit power; set it in [train.low]",
             );
         }
-        if !self.high_selector.is_joint() && self.high_prior != TeamPrior::None {
+        if self.high_selector == SelectorNet::PerAuv && self.high_prior != TeamPrior::None {
             c.fail(
                 "high_selector",
                 "\"per_auv\" takes no team prior (set high_prior = \"none\")",
@@ -298,6 +299,12 @@ impl TrainConfig {
             c.fail(
                 "greedy_flight_envs",
                 "splits H-MAPPO's environments; MADDPG explores with its own noise (algo = \"hmappo\")",
+            );
+        }
+        if self.high_selector.is_team_size() && self.algo == Algo::Maddpg {
+            c.fail(
+                "high_selector",
+                "\"team_size\" is H-MAPPO's selector; MADDPG's central AUV chooses AUVs (algo = \"hmappo\")",
             );
         }
         if self.end_at_delivery && self.algo == Algo::Maddpg {
@@ -403,6 +410,23 @@ mod tests {
         };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("end_at_delivery"), "{e}");
+        let c = TrainConfig {
+            algo: Algo::Maddpg,
+            high_selector: SelectorNet::TeamSize,
+            greedy_flight_envs: 2,
+            ..TrainConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("high_selector") && e.contains("greedy_flight_envs"),
+            "{e}"
+        );
+        let c = TrainConfig {
+            greedy_flight_envs: 33,
+            ..TrainConfig::default()
+        };
+        let e = c.validate().unwrap_err().to_string();
+        assert!(e.contains("greedy_flight_envs"), "{e}");
         let c = TrainConfig {
             high_selector: SelectorNet::PerAuv,
             ..TrainConfig::default()

@@ -44,7 +44,11 @@ impl Method for HmappoMethod<'_> {
     fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
         let obs = self.agent.selector_obs([env]);
         let picks = self.agent.select(&obs, 1, rng, true)?;
-        first_team(picks.into_iter().map(|p| p.0))
+        first_team(
+            picks
+                .into_iter()
+                .map(|p| self.agent.selector.team(env, &p.0)),
+        )
     }
 
     fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {

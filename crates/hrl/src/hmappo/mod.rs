@@ -52,7 +52,7 @@ impl Hmappo {
         let mut rng = ChaCha8Rng::seed_from_u64(derive(cfg.seed, Stream::Init, 0));
         let offset = cfg.high_prior.logit_offset(cfg.high_prior_logit);
         let selector = cfg.high_selector;
-        let actor = BernoulliActor::new(
+        let mut actor = BernoulliActor::new(
             selector.net_input_dim(cfg.high_prior, n),
             &cfg.actor_hidden,
             selector.net_outputs(n),
@@ -60,6 +60,9 @@ impl Hmappo {
             &mut rng,
             &device,
         );
+        if selector.is_team_size() {
+            actor = actor.one_of();
+        }
         let critic = Critic::new(high_obs_dim(n), &cfg.critic_hidden, &mut rng, &device);
         let high = ActorCritic::new(actor, critic, &cfg.high, device.clone(), "high")?
             .with_actor_rows(selector.rows_per_slot(n));
@@ -101,10 +104,11 @@ impl Hmappo {
         self.selector.slot_input_dim(self.team_prior, self.num_auvs)
     }
 
-    /// Selections for `envs` selector inputs ([`selector_obs`](Self::selector_obs)): sampled from `rng`, or the most likely
-    /// subset when `greedy`. An empty draw falls back to the single most likely AUV; the
-    /// returned log-probabilities are those of each choice of the selection actually taken
-    /// (their sum is the team's).
+    /// Selections for `envs` selector inputs ([`selector_obs`](Self::selector_obs)): sampled
+    /// from `rng`, or the most likely when `greedy`. An empty draw falls back to the single
+    /// most likely AUV; the returned log-probabilities are those of each choice of the
+    /// selection actually taken (their sum is the team's). The team-size selector's choice is
+    /// one-hot, with one log-probability; [`SelectorNet::team`] turns a choice into the team.
     pub fn select(
         &self,
         selector_obs: &[f32],
@@ -114,6 +118,10 @@ impl Hmappo {
     ) -> Result<Vec<(Vec<bool>, Vec<f64>)>> {
         let n = self.num_auvs;
         let logits = self.high.logits(selector_obs, envs)?;
+        if self.selector.is_team_size() {
+            let pick = |l: &[f32]| dist::choose_one(l, rng, greedy);
+            return Ok(logits.chunks_exact(n).map(pick).collect());
+        }
         Ok((0..envs)
             .map(|k| {
                 let l = &logits[k * n..(k + 1) * n];

@@ -104,7 +104,8 @@ impl Hmappo {
                     value: values[k],
                 },
             );
-            ctx.envs[k].begin_slot(bits)?;
+            let team = self.selector.team(&ctx.envs[k], bits);
+            ctx.envs[k].begin_slot(&team)?;
         }
         Ok(())
     }

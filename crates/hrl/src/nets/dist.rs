@@ -97,10 +97,68 @@ pub fn bernoulli_choice_log_probs(logits: &[f32], bits: &[bool]) -> Vec<f64> {
         .collect()
 }
 
+/// One categorical choice among `logits` (p = softmax): drawn from `rng` (one uniform draw) or,
+/// when `greedy`, the most likely (the first of equals). Returns the choice one-hot and its
+/// log-probability (a one-element vector, as [`bernoulli_choice_log_probs`]' sum is a team's).
+pub fn choose_one(logits: &[f32], rng: &mut impl Rng, greedy: bool) -> (Vec<bool>, Vec<f64>) {
+    let max = logits
+        .iter()
+        .map(|&l| l as f64)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let weights: Vec<f64> = logits.iter().map(|&l| (l as f64 - max).exp()).collect();
+    let total: f64 = weights.iter().sum();
+    let index = if greedy {
+        let best = weights.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        weights.iter().position(|&w| w == best).unwrap_or(0)
+    } else {
+        let mut left = rng.random::<f64>() * total;
+        let last = weights.len().saturating_sub(1);
+        weights
+            .iter()
+            .position(|&w| {
+                left -= w;
+                left < 0.0
+            })
+            .unwrap_or(last)
+    };
+    let mut choice = vec![false; logits.len()];
+    choice[index] = true;
+    (choice, vec![(weights[index] / total).ln()])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use rand::SeedableRng;
+
+    // The greedy choice is the largest logit; draws follow softmax (20 000 of them within 0.01
+    // of each probability), each with its log-probability.
+    #[test]
+    fn one_choice_follows_the_softmax() {
+        let logits = [0.5f32, 2.0, -1.0, 1.0];
+        let total: f64 = logits.iter().map(|&l| (l as f64).exp()).sum();
+        let p: Vec<f64> = logits.iter().map(|&l| (l as f64).exp() / total).collect();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        let (greedy, lp) = choose_one(&logits, &mut rng, true);
+        assert_eq!(greedy, [false, true, false, false]);
+        assert!((lp[0] - p[1].ln()).abs() < 1e-12);
+        let mut counts = [0usize; 4];
+        for _ in 0..20_000 {
+            let (c, lp) = choose_one(&logits, &mut rng, false);
+            let i = c.iter().position(|&b| b).unwrap();
+            assert_eq!(c.iter().filter(|&&b| b).count(), 1);
+            assert!((lp[0] - p[i].ln()).abs() < 1e-12);
+            counts[i] += 1;
+        }
+        for i in 0..4 {
+            let share = counts[i] as f64 / 20_000.0;
+            assert!(
+                (share - p[i]).abs() < 0.01,
+                "choice {i}: {share} vs {}",
+                p[i]
+            );
+        }
+    }
 
     // Closed form: a = 1.5, μ = 0.5, σ = e^{0.2}: z = 1/e^{0.2} = 0.818731;
     // ln p = −½·0.670320 − 0.2 − 0.918939 = −1.454099. Second dim a = μ = 0, σ = 1: −0.918939.

@@ -211,6 +211,10 @@ pub struct BernoulliActor {
     /// network's plus `prior_logit·(2·prior_i − 1)`.
     #[module(skip)]
     pub prior_logit: f64,
+    /// Whether the choices exclude each other: the logits are those of one categorical choice
+    /// among `choices` (the team-size selector), not of `choices` independent Bernoulli ones.
+    #[module(skip)]
+    pub one_of: bool,
 }
 
 impl BernoulliActor {
@@ -227,7 +231,14 @@ impl BernoulliActor {
         Self {
             mlp: Mlp::new(obs_dim, hidden, choices, POLICY_HEAD_GAIN, rng, device),
             prior_logit,
+            one_of: false,
         }
+    }
+
+    /// This network's logits read as one categorical choice among its outputs.
+    pub fn one_of(mut self) -> Self {
+        self.one_of = true;
+        self
     }
 
     /// Logits, `[batch, choices]`.

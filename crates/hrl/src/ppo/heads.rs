@@ -175,16 +175,8 @@ pub fn bernoulli(prior_logit: f64, pass: HeadPass<'_>) -> ActorTerms {
         ..
     } = pass;
     let n = residual.len() / mb.rows.max(1);
-    let obs_dim = mb.actor_obs.len() / mb.rows.max(1);
-    let g = prior_logit as f32;
-    let logit = |r: usize, j: usize| {
-        let z = residual[r * n + j];
-        if prior_logit == 0.0 {
-            return z;
-        }
-        let prior = mb.actor_obs[r * obs_dim + obs_dim - n + j];
-        z + (prior * (2.0 * g) - g)
-    };
+    let logits = prior_offset_logits(prior_logit, mb, residual);
+    let logit = |r: usize, j: usize| logits[r * n + j];
     let log_prob: Vec<f32> = (0..mb.rows)
         .map(|r| {
             (0..n)
@@ -220,6 +212,86 @@ pub fn bernoulli(prior_logit: f64, pass: HeadPass<'_>) -> ActorTerms {
     t.entropy = entropy / active;
     t.regularizer = reg_w as f64 * reg / active;
     t
+}
+
+/// The categorical head of the team-size selector: the logits l as [`bernoulli`]'s (the
+/// network's output offset by ±`prior_logit` towards the prior's one-hot choice, the last N
+/// columns of each row of `mb.actor_obs`), the action a one-hot choice among N. Returns the
+/// actor terms; writes ∂loss/∂residual into `d_output`.
+///
+/// log p = l_a − ln Σⱼ e^{lⱼ}, so ∂log p/∂lⱼ = aⱼ − pⱼ with p = softmax(l); the entropy
+/// H = −Σⱼ pⱼ ln pⱼ has ∂H/∂lⱼ = −pⱼ (ln pⱼ + H); the regularizer as [`bernoulli`]'s.
+pub fn categorical(prior_logit: f64, pass: HeadPass<'_>) -> ActorTerms {
+    let HeadPass {
+        mb,
+        cfg,
+        active,
+        output: residual,
+        scratch,
+        d_output: d_residual,
+        ..
+    } = pass;
+    let n = residual.len() / mb.rows.max(1);
+    let logits = prior_offset_logits(prior_logit, mb, residual);
+    let log_p: Vec<f32> = logits
+        .chunks_exact(n.max(1))
+        .flat_map(log_softmax)
+        .collect();
+    let log_prob: Vec<f32> = (0..mb.rows)
+        .map(|r| {
+            (0..n)
+                .map(|j| mb.actions[r * n + j] * log_p[r * n + j])
+                .sum()
+        })
+        .collect();
+    let mut t = surrogate(&log_prob, mb, cfg.clip, active, scratch);
+    let reg_w = cfg.mean_reg.max(0.0) as f32;
+    let (mut entropy, mut reg) = (0.0, 0.0);
+    let per_row = (1.0 / active) as f32;
+    for (r, &d_log_prob) in scratch.iter().enumerate() {
+        let m = mb.mask[r];
+        let row = &log_p[r * n..(r + 1) * n];
+        let h: f32 = -row.iter().map(|&lp| lp.exp() * lp).sum::<f32>();
+        entropy += (h * m) as f64;
+        for (j, &lp) in row.iter().enumerate() {
+            let k = r * n + j;
+            let p = lp.exp();
+            reg += (residual[k] * residual[k] * m) as f64;
+            let d_entropy = -p * (lp + h) * m * per_row;
+            d_residual[k] = d_log_prob * (mb.actions[k] - p) - cfg.entropy_coef as f32 * d_entropy
+                + 2.0 * reg_w * residual[k] * m * per_row;
+        }
+    }
+    t.entropy = entropy / active;
+    t.regularizer = reg_w as f64 * reg / active;
+    t
+}
+
+/// The selector's logits on the rows of `mb`: the network's output `residual` (`rows × N`)
+/// offset by ±`prior_logit` towards the prior's choices, the last N columns of each row of
+/// `mb.actor_obs` (the output itself without a prior).
+fn prior_offset_logits(prior_logit: f64, mb: &Rows<'_>, residual: &[f32]) -> Vec<f32> {
+    if prior_logit == 0.0 {
+        return residual.to_vec();
+    }
+    let n = residual.len() / mb.rows.max(1);
+    let obs_dim = mb.actor_obs.len() / mb.rows.max(1);
+    let g = prior_logit as f32;
+    residual
+        .iter()
+        .enumerate()
+        .map(|(k, &z)| {
+            let prior = mb.actor_obs[(k / n) * obs_dim + obs_dim - n + k % n];
+            z + (prior * (2.0 * g) - g)
+        })
+        .collect()
+}
+
+/// ln softmax of one row of logits.
+pub fn log_softmax(l: &[f32]) -> Vec<f32> {
+    let max = l.iter().copied().fold(f32::NEG_INFINITY, f32::max);
+    let log_sum = max + l.iter().map(|&x| (x - max).exp()).sum::<f32>().ln();
+    l.iter().map(|&x| x - log_sum).collect()
 }
 
 /// The clipped value loss of `values` (one per row, normalized units), rows `mb`'s part of
@@ -298,11 +370,14 @@ impl Head for GaussianHead {
     }
 }
 
-/// The central AUV's Bernoulli head: the logits' offset towards the team prior (0: none).
+/// The central AUV's head: the logits' offset towards the team prior (0: none), read as N
+/// independent Bernoulli choices or, with `one_of`, as one categorical choice among N.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BernoulliHead {
     /// The offset ±`prior_logit` of each logit towards the prior's choice.
     pub prior_logit: f64,
+    /// One categorical choice among the logits ([`categorical`]), not independent ones.
+    pub one_of: bool,
 }
 
 impl Head for BernoulliHead {
@@ -313,7 +388,11 @@ impl Head for BernoulliHead {
         &mut []
     }
     fn terms(&self, pass: HeadPass<'_>) -> ActorTerms {
-        bernoulli(self.prior_logit, pass)
+        if self.one_of {
+            categorical(self.prior_logit, pass)
+        } else {
+            bernoulli(self.prior_logit, pass)
+        }
     }
     fn shared_terms(&self, _cfg: &PpoConfig, _terms: &mut ActorTerms, _d_params: &mut [f32]) {}
 }

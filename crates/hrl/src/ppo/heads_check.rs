@@ -13,8 +13,8 @@ use super::autodiff_check::random;
 use super::heads::{self, ActorTerms, HeadPass};
 use super::minibatch::Minibatch;
 use super::reference::{
-    tensor_bernoulli_entropy, tensor_bernoulli_log_prob, tensor_gaussian_entropy,
-    tensor_gaussian_log_prob,
+    tensor_bernoulli_entropy, tensor_bernoulli_log_prob, tensor_categorical_entropy,
+    tensor_categorical_log_prob, tensor_gaussian_entropy, tensor_gaussian_log_prob,
 };
 use crate::backend::Backend;
 use crate::grad::assert_close;
@@ -187,37 +187,36 @@ fn the_gaussian_heads_losses_and_gradients_are_burns() {
     );
 }
 
-// The Bernoulli head with and without the team prior's offset: the logits are the residual
-// offset by ±g towards the prior's choices (the last N inputs); the surrogate, the entropy, the
-// residual's regularizer and the gradient on the residual.
-#[test]
-fn the_bernoulli_heads_losses_and_gradients_are_burns_with_and_without_the_prior() {
+/// A selector head (`head`, with its burn reference `log_prob` and `entropy`) with and without
+/// the prior: `actions(rng)` draws a row's action, `prior(r)` is row r's prior choice; checks
+/// the surrogate's parts, the entropy, the regularizer and the gradient on the residual.
+fn check_selector_head(
+    seed: u64,
+    head: fn(f64, HeadPass<'_>) -> ActorTerms,
+    log_prob: fn(Tensor<2>, Tensor<2>) -> Tensor<1>,
+    entropy: fn(Tensor<2>) -> Tensor<1>,
+    actions: impl Fn(&mut ChaCha8Rng) -> Vec<f32>,
+    prior: impl Fn(usize) -> Vec<f32>,
+) {
+    let n = 4;
     for g in [0.0, 1.5] {
         let cfg = config();
-        let mut rng = ChaCha8Rng::seed_from_u64(32);
-        let n = 4;
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let residual = random(ROWS * n, 1.5, &mut rng);
-        let bits: Vec<f32> = (0..ROWS * n)
-            .map(|_| rng.random_range(0..2) as f32)
-            .collect();
-        let mut mb = minibatch(bits, 3 + n, &mut rng);
+        let drawn: Vec<f32> = (0..ROWS).flat_map(|_| actions(&mut rng)).collect();
+        let mut mb = minibatch(drawn, 3 + n, &mut rng);
         for r in 0..ROWS {
-            for j in 0..n {
-                mb.actor_obs[r * (3 + n) + 3 + j] = ((r + j) % 2) as f32;
-            }
+            mb.actor_obs[r * (3 + n) + 3..(r + 1) * (3 + n)].copy_from_slice(&prior(r));
         }
         let offset: Vec<f32> = (0..ROWS * n)
             .map(|k| mb.actor_obs[(k / n) * (3 + n) + 3 + k % n] * (2.0 * g as f32) - g as f32)
             .collect();
         let logits = |res: Tensor<2>| res + t2(&offset, n);
-        let lp = values_of(tensor_bernoulli_log_prob(
-            logits(t2(&residual, n)),
-            t2(&mb.actions, n),
-        ));
+        let lp = values_of(log_prob(logits(t2(&residual, n)), t2(&mb.actions, n)));
         mb.old_log_prob = jitter(&lp, &mut rng);
         let active = mb.mask.iter().map(|&m| m as f64).sum::<f64>();
         let (mut scratch, mut d_residual) = (Vec::new(), vec![0.0; residual.len()]);
-        let t = heads::bernoulli(
+        let t = head(
             g,
             HeadPass {
                 mb: &mb.all(),
@@ -230,10 +229,10 @@ fn the_bernoulli_heads_losses_and_gradients_are_burns_with_and_without_the_prior
             },
         );
         let res_t = t2(&residual, n).require_grad();
-        let log_prob = tensor_bernoulli_log_prob(logits(res_t.clone()), t2(&mb.actions, n));
-        let (surrogate, kl, clipped) = burn_surrogate(log_prob, &mb, cfg.clip);
+        let lp_t = log_prob(logits(res_t.clone()), t2(&mb.actions, n));
+        let (surrogate, kl, clipped) = burn_surrogate(lp_t, &mb, cfg.clip);
         let mask = t1(&mb.mask);
-        let entropy = (tensor_bernoulli_entropy(logits(res_t.clone())) * mask.clone())
+        let entropy = (entropy(logits(res_t.clone())) * mask.clone())
             .sum()
             .div_scalar(active);
         let reg = (res_t.clone().square().sum_dim(1).squeeze_dim::<1>(1) * mask)
@@ -251,6 +250,41 @@ fn the_bernoulli_heads_losses_and_gradients_are_burns_with_and_without_the_prior
             &values_of(res_t.grad(&grads).unwrap()),
         );
     }
+}
+
+/// The one-hot code of choice `i` among 4.
+fn one_hot(i: usize) -> Vec<f32> {
+    (0..4).map(|j| f32::from(u8::from(i == j))).collect()
+}
+
+// The Bernoulli head with and without the team prior's offset: the logits are the residual
+// offset by ±g towards the prior's choices (the last N inputs); the surrogate, the entropy, the
+// residual's regularizer and the gradient on the residual.
+#[test]
+fn the_bernoulli_heads_losses_and_gradients_are_burns_with_and_without_the_prior() {
+    check_selector_head(
+        32,
+        heads::bernoulli,
+        tensor_bernoulli_log_prob,
+        tensor_bernoulli_entropy,
+        |rng| (0..4).map(|_| rng.random_range(0..2) as f32).collect(),
+        |r| (0..4).map(|j| ((r + j) % 2) as f32).collect(),
+    );
+}
+
+// The team-size selector's categorical head: log p = ln softmax(l)_a with the prior's offset on
+// its one-hot choice, the surrogate, the entropy and the regularizer, and their gradient on the
+// network's output.
+#[test]
+fn the_categorical_heads_losses_and_gradients_are_burns_with_and_without_the_prior() {
+    check_selector_head(
+        33,
+        heads::categorical,
+        tensor_categorical_log_prob,
+        tensor_categorical_entropy,
+        |rng| one_hot(rng.random_range(0..4)),
+        |r| one_hot(r % 4),
+    );
 }
 
 // The clipped value loss: its value over the masked rows and its gradient on the critic's

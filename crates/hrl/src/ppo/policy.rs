@@ -46,6 +46,7 @@ impl DensePolicy for BernoulliActor {
     fn to_dense(&self) -> Result<(DenseNet, BernoulliHead)> {
         let head = BernoulliHead {
             prior_logit: self.prior_logit,
+            one_of: self.one_of,
         };
         Ok((self.mlp.to_dense()?, head))
     }
@@ -53,6 +54,7 @@ impl DensePolicy for BernoulliActor {
         Self {
             mlp: self.mlp.with_dense(net),
             prior_logit: head.prior_logit,
+            one_of: head.one_of,
         }
     }
 }

@@ -5,7 +5,7 @@
 
 use burn::module::Module;
 use burn::tensor::Tensor;
-use burn::tensor::activation::{log_sigmoid, sigmoid};
+use burn::tensor::activation::{log_sigmoid, log_softmax, sigmoid};
 
 use crate::nets::{BernoulliActor, GaussianActor};
 
@@ -68,6 +68,25 @@ pub fn tensor_bernoulli_entropy(logits: Tensor<2>) -> Tensor<1> {
     let off = log_sigmoid(logits.neg());
     let h = (p.clone() * on + p.neg().add_scalar(1.0) * off).neg();
     h.sum_dim(1).reshape([batch])
+}
+
+/// Log-probability of one-hot choices `actions` under softmax(`logits`): Σⱼ aⱼ ln pⱼ.
+/// `[B, N]`, `[B, N]` → `[B]`.
+pub fn tensor_categorical_log_prob(logits: Tensor<2>, actions: Tensor<2>) -> Tensor<1> {
+    let batch = logits.dims()[0];
+    (actions * log_softmax(logits, 1))
+        .sum_dim(1)
+        .reshape([batch])
+}
+
+/// Entropy of softmax(`logits`), −Σⱼ pⱼ ln pⱼ. `[B, N]` → `[B]`.
+pub fn tensor_categorical_entropy(logits: Tensor<2>) -> Tensor<1> {
+    let batch = logits.dims()[0];
+    let log_p = log_softmax(logits, 1);
+    (log_p.clone().exp() * log_p)
+        .sum_dim(1)
+        .reshape([batch])
+        .neg()
 }
 
 /// What a policy network says about a minibatch's actions.
