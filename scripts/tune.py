@@ -1,0 +1,342 @@
+#!/usr/bin/env python3
+"""Hyper-parameter search for hmappo on Optuna (docs/TUNING.md).
+
+    scripts/tune.py run --space scripts/tune/space-scratch.toml \\
+        --storage sqlite:///runs/tune/scratch.db --study scratch \\
+        --scenario configs/paper-scratch.toml --scenario configs/scenarios/n7-eve-corner-eps0.02.toml \\
+        --seeds 1,2 --trials 40 [--set KEY=VALUE ...] [--eval-episodes 100] [--eval-seed 777]
+    scripts/tune.py report --storage sqlite:///runs/tune/scratch.db --study scratch [--out FILE]
+
+Each trial draws one value per parameter of the space file, then for every scenario and seed
+trains `hmappo train --config SCENARIO --seed S --set ...` in a run folder of its own and
+evaluates it with `hmappo eval --baselines heuristic --json` on fixed episodes. Its value is the
+mean over those runs of H-MAPPO's cooperation efficiency as a share of the heuristic's on the
+same episodes (1.0: the heuristic's level). While a run trains, each new row of its evals.csv
+(the greedy policy against the heuristic on the run's own evaluation episodes) is reported to
+Optuna, whose median pruner stops a trial that trails the others at the same point.
+
+The study lives in the storage (an SQLite file, or any RDB URL Optuna takes, which several
+machines or Slurm array tasks can share): `run` again with the same --study continues it until
+--trials trials have finished. `report` lists the best trials, the parameters' importances and
+the --set line that reproduces each trial.
+
+Needs Optuna (scripts/requirements-tune.txt) and a built hmappo binary; nothing else of the
+project needs Python.
+"""
+
+import argparse
+import csv
+import json
+import math
+import subprocess
+import sys
+import time
+import tomllib
+from pathlib import Path
+
+import optuna
+
+ROOT = Path(__file__).resolve().parent.parent
+INPUT_ERROR = 2  # hmappo's exit code for bad input
+
+
+class InputError(Exception):
+    """Bad input to the tuner or to hmappo: the study stops, naming it."""
+
+
+# ---------------------------------------------------------------------------------------------
+# The search space
+
+
+def load_space(path):
+    """The space file's parameters: {dotted key: spec}, each spec checked."""
+    try:
+        doc = tomllib.loads(Path(path).read_text())
+    except (OSError, tomllib.TOMLDecodeError) as e:
+        raise InputError(f"--space {path}: {e}") from e
+    params = doc.get("params")
+    if not isinstance(params, dict) or not params:
+        raise InputError(f"--space {path}: no [params.\"KEY\"] table")
+    for key, spec in params.items():
+        check_spec(path, key, spec)
+    return params
+
+
+def check_spec(path, key, spec):
+    """Refuses a parameter spec that Optuna cannot sample, naming the key and the reason."""
+    where = f"--space {path}: params.\"{key}\""
+    kind = spec.get("type")
+    if kind in ("float", "int"):
+        low, high = spec.get("low"), spec.get("high")
+        if not isinstance(low, (int, float)) or not isinstance(high, (int, float)):
+            raise InputError(f"{where}: a {kind} needs numbers low and high")
+        if not low < high:
+            raise InputError(f"{where}: low ({low}) must be below high ({high})")
+        if spec.get("log") and low <= 0:
+            raise InputError(f"{where}: a log scale needs low > 0")
+    elif kind == "categorical":
+        choices = spec.get("choices")
+        if not isinstance(choices, list) or len(choices) < 2:
+            raise InputError(f"{where}: a categorical needs at least two choices")
+    else:
+        raise InputError(f"{where}: type must be float, int or categorical, got {kind!r}")
+
+
+def suggest(trial, params):
+    """One value per parameter, drawn by the trial: {dotted key: value}."""
+    drawn = {}
+    for key, spec in params.items():
+        kind = spec["type"]
+        if kind == "float":
+            drawn[key] = trial.suggest_float(key, spec["low"], spec["high"], log=spec.get("log", False))
+        elif kind == "int":
+            drawn[key] = trial.suggest_int(key, int(spec["low"]), int(spec["high"]), log=spec.get("log", False))
+        else:
+            drawn[key] = trial.suggest_categorical(key, spec["choices"])
+    return drawn
+
+
+def set_value(value):
+    """A value as `hmappo --set` reads it (a TOML value; strings quoted)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, str):
+        return json.dumps(value)
+    return repr(value)
+
+
+def set_line(params):
+    """The --set flags that reproduce `params`, as one shell line."""
+    return " ".join(f"--set {k}='{set_value(v)}'" for k, v in sorted(params.items()))
+
+
+# ---------------------------------------------------------------------------------------------
+# One trial
+
+
+def hmappo(args, *argv, capture=True):
+    """Runs the hmappo binary; an InputError on exit code 2, a RuntimeError on any other failure."""
+    done = subprocess.run([args.hmappo, *argv], capture_output=capture, text=True)
+    if done.returncode == INPUT_ERROR:
+        raise InputError(f"hmappo {argv[0]}: {done.stderr.strip()}")
+    if done.returncode != 0:
+        raise RuntimeError(f"hmappo {argv[0]} exited {done.returncode}: {done.stderr.strip()[-2000:]}")
+    return done.stdout
+
+
+def eval_points(run):
+    """H-MAPPO's η as a share of the heuristic's at each row of the run's evals.csv so far."""
+    path = Path(run) / "evals.csv"
+    if not path.exists():
+        return []
+    with path.open() as f:
+        rows = list(csv.DictReader(f))
+    shares = []
+    for row in rows:
+        try:
+            eta, heur = float(row["efficiency"]), float(row["heuristic_efficiency"])
+        except (KeyError, ValueError):
+            continue  # a row being written
+        if heur > 0 and math.isfinite(eta):
+            shares.append(eta / heur)
+    return shares
+
+
+def train(args, trial, run, scenario, seed, sets, reported, finished):
+    """Trains one run, reporting its evaluation points as they appear; prunes the trial when the
+    pruner says so (the training is stopped). `reported` counts the trial's points so far (the
+    pruner's step); `finished` holds the final shares of the trial's earlier runs."""
+    cmd = [args.hmappo, "train", "--config", scenario, "--seed", str(seed), "--out", str(run),
+           "--threads", str(args.threads)]
+    for s in args.set + sets:
+        cmd += ["--set", s]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    seen = 0
+    while True:
+        code = proc.poll()
+        points = eval_points(run)
+        for share in points[seen:]:
+            trial.report(sum(finished + [share]) / (len(finished) + 1), reported[0])
+            reported[0] += 1
+            if trial.should_prune():
+                proc.terminate()
+                proc.wait()
+                raise optuna.TrialPruned()
+        seen = len(points)
+        if code is not None:
+            break
+        time.sleep(0.5)
+    err = proc.stderr.read()
+    if code == INPUT_ERROR:
+        raise InputError(f"hmappo train: {err.strip()}")
+    if code != 0:
+        raise RuntimeError(f"hmappo train exited {code}: {err.strip()[-2000:]}")
+
+
+def evaluate(args, run):
+    """H-MAPPO's η over the heuristic's on the study's fixed evaluation episodes, with both
+    methods' completion and covert share."""
+    out = hmappo(args, "eval", "--checkpoint", str(run), "--baselines", "heuristic",
+                 "--episodes", str(args.eval_episodes), "--seed", str(args.eval_seed), "--json",
+                 "--out", str(Path(run) / "tune-eval"))
+    methods = json.loads(out)["methods"]
+    mean = lambda m, k: methods[m][k]["mean"]
+    return {
+        "share": mean("hmappo", "efficiency") / mean("heuristic", "efficiency"),
+        "completion": mean("hmappo", "completion_ratio"),
+        "covertness": mean("hmappo", "covertness"),
+    }
+
+
+def objective(args, params):
+    """The trial's value: the mean share of the heuristic's η over every scenario and seed."""
+
+    def run_trial(trial):
+        drawn = suggest(trial, params)
+        sets = [f"{k}={set_value(v)}" for k, v in drawn.items()]
+        trial.set_user_attr("set_line", set_line(drawn))
+        folder = Path(args.runs) / args.study / f"trial-{trial.number:04d}"
+        reported, finished, results = [0], [], []
+        for scenario in args.scenario:
+            for seed in args.seeds:
+                run = folder / f"{Path(scenario).stem}-seed{seed}"
+                train(args, trial, run, scenario, seed, sets, reported, finished)
+                r = evaluate(args, run)
+                finished.append(r["share"])
+                results.append({"scenario": scenario, "seed": seed, **r})
+        trial.set_user_attr("runs", results)
+        for k in ("completion", "covertness"):
+            trial.set_user_attr(k, sum(r[k] for r in results) / len(results))
+        return sum(finished) / len(finished)
+
+    return run_trial
+
+
+def run(args):
+    params = load_space(args.space)
+    if args.storage.startswith("sqlite:///"):
+        Path(args.storage.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
+    for scenario in args.scenario:
+        if not Path(scenario).is_file():
+            raise InputError(f"--scenario {scenario}: no such file")
+    study = optuna.create_study(
+        storage=args.storage,
+        study_name=args.study,
+        direction="maximize",
+        load_if_exists=True,
+        sampler=optuna.samplers.TPESampler(seed=args.sampler_seed),
+        pruner=optuna.pruners.MedianPruner(n_startup_trials=args.startup_trials),
+    )
+    done = [t for t in study.trials if t.state in (optuna.trial.TrialState.COMPLETE,
+                                                   optuna.trial.TrialState.PRUNED)]
+    left = args.trials - len(done)
+    if left <= 0:
+        print(f"study {args.study}: {len(done)} trials finished already (--trials {args.trials})")
+        return
+    study.optimize(objective(args, params), n_trials=left, catch=(RuntimeError,))
+    print(report(study, args.top))
+
+
+# ---------------------------------------------------------------------------------------------
+# The report
+
+
+def report(study, top):
+    """Markdown: the best trials with their --set lines, the parameters' importances, the counts."""
+    states = optuna.trial.TrialState
+    complete = [t for t in study.trials if t.state == states.COMPLETE]
+    lines = [f"# Study `{study.study_name}`", ""]
+    counts = {s.name.lower(): sum(t.state == s for t in study.trials) for s in states}
+    lines.append(", ".join(f"{n} {k}" for k, n in counts.items() if n) or "no trials")
+    lines += ["", "## Best trials", "",
+              "| trial | η / heuristic | completion | covert share | --set |", "|---|---|---|---|---|"]
+    for t in sorted(complete, key=lambda t: t.value, reverse=True)[:top]:
+        lines.append(f"| {t.number} | {t.value:.3f} | {t.user_attrs.get('completion', float('nan')):.3f} "
+                     f"| {t.user_attrs.get('covertness', float('nan')):.3f} | `{t.user_attrs.get('set_line', '')}` |")
+    lines += ["", "## Parameter importances", ""]
+    try:
+        importances = optuna.importance.get_param_importances(study)
+        lines += [f"- `{k}`: {v:.3f}" for k, v in importances.items()]
+    except (ValueError, RuntimeError) as e:
+        lines.append(f"not computed: {e}")
+    return "\n".join(lines) + "\n"
+
+
+def report_command(args):
+    try:
+        study = optuna.load_study(study_name=args.study, storage=args.storage)
+    except KeyError as e:
+        raise InputError(f"--study {args.study}: not in {args.storage}") from e
+    text = report(study, args.top)
+    if args.out:
+        Path(args.out).write_text(text)
+    else:
+        print(text, end="")
+
+
+# ---------------------------------------------------------------------------------------------
+# The command line
+
+
+def seeds(text):
+    try:
+        out = [int(s) for s in text.split(",") if s]
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of seeds: {text}") from e
+    if not out:
+        raise argparse.ArgumentTypeError("no seed given")
+    return out
+
+
+def positive(text):
+    n = int(text)
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {n}")
+    return n
+
+
+def parser():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
+                                formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run (or continue) a study")
+    r.add_argument("--space", required=True, help="the search space, a TOML file of [params.\"KEY\"] tables")
+    r.add_argument("--scenario", action="append", required=True,
+                   help="a config file to train on; repeat for several (each trial trains on all)")
+    r.add_argument("--seeds", type=seeds, default=[1, 2], help="training seeds per scenario [1,2]")
+    r.add_argument("--trials", type=positive, required=True, help="finished trials the study should reach")
+    r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="a setting fixed for every trial (e.g. train.episodes=4000); repeatable")
+    r.add_argument("--eval-episodes", type=positive, default=100, help="evaluation episodes per run [100]")
+    r.add_argument("--eval-seed", type=int, default=777, help="seed of the evaluation episodes [777]")
+    r.add_argument("--runs", default="runs/tune", help="where the trials' run folders go [runs/tune]")
+    r.add_argument("--threads", type=positive, default=1, help="threads per training [1]")
+    r.add_argument("--sampler-seed", type=int, default=0, help="seed of Optuna's TPE sampler [0]")
+    r.add_argument("--startup-trials", type=int, default=5, help="trials before the pruner prunes [5]")
+    for q in (r, sub.add_parser("report", help="the best trials and the parameters' importances")):
+        q.add_argument("--storage", required=True, help="the study's storage, e.g. sqlite:///runs/tune/study.db")
+        q.add_argument("--study", required=True, help="the study's name")
+        q.add_argument("--top", type=positive, default=10, help="best trials listed [10]")
+    sub.choices["report"].add_argument("--out", help="write the report here instead of stdout")
+    r.add_argument("--hmappo", default=str(ROOT / "target" / "release" / "hmappo"),
+                   help="the hmappo binary [target/release/hmappo]")
+    return p
+
+
+def main():
+    args = parser().parse_args()
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    try:
+        if args.command == "run":
+            if not Path(args.hmappo).is_file():
+                raise InputError(f"--hmappo {args.hmappo}: no such file (cargo build --release)")
+            run(args)
+        else:
+            report_command(args)
+    except InputError as e:
+        print(f"error: {e}", file=sys.stderr)
+        sys.exit(INPUT_ERROR)
+
+
+if __name__ == "__main__":
+    main()
