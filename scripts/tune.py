@@ -11,7 +11,7 @@ Each trial draws one value per parameter of the space file, then for every scena
 trains `hmappo train --config SCENARIO --seed S --set ...` in a run folder of its own and
 evaluates it with `hmappo eval --baselines heuristic --json` on fixed episodes. Its value is the
 mean over those runs of H-MAPPO's cooperation efficiency as a share of the heuristic's on the
-same episodes (1.0: the heuristic's level). While a run trains, each new row of its evals.csv
+same episodes (1.0: the heuristic's level; --baseline names another, e.g. rationed). While a run trains, each new row of its evals.csv
 (the greedy policy against the heuristic on the run's own evaluation episodes) is reported to
 Optuna, whose median pruner stops a trial that trails the others at the same point.
 
@@ -142,10 +142,12 @@ def eval_points(run):
     return shares
 
 
-def train(args, trial, run, scenario, seed, sets, reported, finished):
+def train(args, trial, run, scenario, seed, sets, reported, curve_ends):
     """Trains one run, reporting its evaluation points as they appear; prunes the trial when the
     pruner says so (the training is stopped). `reported` counts the trial's points so far (the
-    pruner's step); `finished` holds the final shares of the trial's earlier runs."""
+    pruner's step); `curve_ends` holds the last evals.csv share of each of the trial's earlier
+    runs, to which this run's last one is appended. Each point reported is their running mean
+    (shares of the heuristic's η on the runs' own evaluation episodes, whatever --baseline)."""
     cmd = [args.hmappo, "train", "--config", scenario, "--seed", str(seed), "--out", str(run),
            "--threads", str(args.threads)]
     for s in args.set + sets:
@@ -156,7 +158,7 @@ def train(args, trial, run, scenario, seed, sets, reported, finished):
         code = proc.poll()
         points = eval_points(run)
         for share in points[seen:]:
-            trial.report(sum(finished + [share]) / (len(finished) + 1), reported[0])
+            trial.report(sum(curve_ends + [share]) / (len(curve_ends) + 1), reported[0])
             reported[0] += 1
             if trial.should_prune():
                 proc.terminate()
@@ -171,43 +173,43 @@ def train(args, trial, run, scenario, seed, sets, reported, finished):
         raise InputError(f"hmappo train: {err.strip()}")
     if code != 0:
         raise RuntimeError(f"hmappo train exited {code}: {err.strip()[-2000:]}")
+    if points:
+        curve_ends.append(points[-1])
 
 
 def evaluate(args, run):
-    """H-MAPPO's η over the heuristic's on the study's fixed evaluation episodes, with both
-    methods' completion and covert share."""
-    out = hmappo(args, "eval", "--checkpoint", str(run), "--baselines", "heuristic",
+    """H-MAPPO's η over the --baseline's (the heuristic's by default) on the study's fixed
+    evaluation episodes, with H-MAPPO's completion and covert share."""
+    out = hmappo(args, "eval", "--checkpoint", str(run), "--baselines", args.baseline,
                  "--episodes", str(args.eval_episodes), "--seed", str(args.eval_seed), "--json",
                  "--out", str(Path(run) / "tune-eval"))
     methods = json.loads(out)["methods"]
     mean = lambda m, k: methods[m][k]["mean"]
     return {
-        "share": mean("hmappo", "efficiency") / mean("heuristic", "efficiency"),
+        "share": mean("hmappo", "efficiency") / mean(args.baseline, "efficiency"),
         "completion": mean("hmappo", "completion_ratio"),
         "covertness": mean("hmappo", "covertness"),
     }
 
 
 def objective(args, params):
-    """The trial's value: the mean share of the heuristic's η over every scenario and seed."""
+    """The trial's value: the mean share of the --baseline's η over every scenario and seed."""
 
     def run_trial(trial):
         drawn = suggest(trial, params)
         sets = [f"{k}={set_value(v)}" for k, v in drawn.items()]
         trial.set_user_attr("set_line", set_line(drawn))
         folder = Path(args.runs) / args.study / f"trial-{trial.number:04d}"
-        reported, finished, results = [0], [], []
+        reported, curve_ends, results = [0], [], []
         for scenario in args.scenario:
             for seed in args.seeds:
                 run = folder / f"{Path(scenario).stem}-seed{seed}"
-                train(args, trial, run, scenario, seed, sets, reported, finished)
-                r = evaluate(args, run)
-                finished.append(r["share"])
-                results.append({"scenario": scenario, "seed": seed, **r})
+                train(args, trial, run, scenario, seed, sets, reported, curve_ends)
+                results.append({"scenario": scenario, "seed": seed, **evaluate(args, run)})
         trial.set_user_attr("runs", results)
         for k in ("completion", "covertness"):
             trial.set_user_attr(k, sum(r[k] for r in results) / len(results))
-        return sum(finished) / len(finished)
+        return sum(r["share"] for r in results) / len(results)
 
     return run_trial
 
@@ -227,13 +229,22 @@ def run(args):
         sampler=optuna.samplers.TPESampler(seed=args.sampler_seed),
         pruner=optuna.pruners.MedianPruner(n_startup_trials=args.startup_trials),
     )
+    baseline = study.user_attrs.get("baseline")
+    if baseline is None:
+        study.set_user_attr("baseline", args.baseline)
+    elif baseline != args.baseline:
+        raise InputError(f"--baseline {args.baseline}: study {args.study} scores against {baseline}")
     done = [t for t in study.trials if t.state in (optuna.trial.TrialState.COMPLETE,
                                                    optuna.trial.TrialState.PRUNED)]
     left = args.trials - len(done)
     if left <= 0:
         print(f"study {args.study}: {len(done)} trials finished already (--trials {args.trials})")
         return
-    study.optimize(objective(args, params), n_trials=left, catch=(RuntimeError,))
+    finished = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED)
+    # Other processes may work on the same study: stop when the study, not this process, has
+    # finished --trials trials.
+    enough = optuna.study.MaxTrialsCallback(args.trials, states=finished)
+    study.optimize(objective(args, params), n_trials=left, catch=(RuntimeError,), callbacks=[enough])
     print(report(study, args.top))
 
 
@@ -249,7 +260,8 @@ def report(study, top):
     counts = {s.name.lower(): sum(t.state == s for t in study.trials) for s in states}
     lines.append(", ".join(f"{n} {k}" for k, n in counts.items() if n) or "no trials")
     lines += ["", "## Best trials", "",
-              "| trial | η / heuristic | completion | covert share | --set |", "|---|---|---|---|---|"]
+              f"| trial | η / {study.user_attrs.get('baseline', 'heuristic')} | completion | covert share | --set |",
+              "|---|---|---|---|---|"]
     for t in sorted(complete, key=lambda t: t.value, reverse=True)[:top]:
         lines.append(f"| {t.number} | {t.value:.3f} | {t.user_attrs.get('completion', float('nan')):.3f} "
                      f"| {t.user_attrs.get('covertness', float('nan')):.3f} | `{t.user_attrs.get('set_line', '')}` |")
@@ -309,9 +321,13 @@ def parser():
                    help="a setting fixed for every trial (e.g. train.episodes=4000); repeatable")
     r.add_argument("--eval-episodes", type=positive, default=100, help="evaluation episodes per run [100]")
     r.add_argument("--eval-seed", type=int, default=777, help="seed of the evaluation episodes [777]")
+    r.add_argument("--baseline", default="heuristic",
+                   help="the hmappo eval baseline the share is of, e.g. rationed [heuristic]; "
+                        "pruning compares shares of the heuristic's (evals.csv) either way")
     r.add_argument("--runs", default="runs/tune", help="where the trials' run folders go [runs/tune]")
     r.add_argument("--threads", type=positive, default=1, help="threads per training [1]")
-    r.add_argument("--sampler-seed", type=int, default=0, help="seed of Optuna's TPE sampler [0]")
+    r.add_argument("--sampler-seed", type=int, default=0,
+                   help="seed of Optuna's TPE sampler; give each process of one study its own [0]")
     r.add_argument("--startup-trials", type=int, default=5, help="trials before the pruner prunes [5]")
     for q in (r, sub.add_parser("report", help="the best trials and the parameters' importances")):
         q.add_argument("--storage", required=True, help="the study's storage, e.g. sqlite:///runs/tune/study.db")
