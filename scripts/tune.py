@@ -227,7 +227,9 @@ def run(args):
         direction="maximize",
         load_if_exists=True,
         sampler=optuna.samplers.TPESampler(seed=args.sampler_seed),
-        pruner=optuna.pruners.MedianPruner(n_startup_trials=args.startup_trials),
+        pruner=optuna.pruners.MedianPruner(
+            n_startup_trials=args.startup_trials, n_warmup_steps=args.warmup_points
+        ),
     )
     baseline = study.user_attrs.get("baseline")
     if baseline is None:
@@ -329,6 +331,9 @@ def parser():
     r.add_argument("--sampler-seed", type=int, default=0,
                    help="seed of Optuna's TPE sampler; give each process of one study its own [0]")
     r.add_argument("--startup-trials", type=int, default=5, help="trials before the pruner prunes [5]")
+    r.add_argument("--warmup-points", type=int, default=10,
+                   help="evaluation points of a trial before it may be pruned (its first run's "
+                        "early points say little) [10]")
     for q in (r, sub.add_parser("report", help="the best trials and the parameters' importances")):
         q.add_argument("--storage", required=True, help="the study's storage, e.g. sqlite:///runs/tune/study.db")
         q.add_argument("--study", required=True, help="the study's name")
