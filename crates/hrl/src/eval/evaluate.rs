@@ -122,14 +122,27 @@ impl Method for Mixed<'_> {
 /// The heuristic rule for both the team and the actions.
 pub struct Heuristic;
 
-impl Method for Heuristic {
-    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
-        Ok(baseline::heuristic_selection(env))
+/// A rule that picks teams only, flown by the heuristic's actions: every such rule is a
+/// [`Method`] through this one implementation.
+pub trait TeamRule {
+    /// The team for the slot `env` is about to begin.
+    fn choose_team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>>;
+}
+
+impl<R: TeamRule> Method for R {
+    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+        self.choose_team(env, rng)
     }
 
     fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
         baseline::heuristic_actions(env, out);
         Ok(())
+    }
+}
+
+impl TeamRule for Heuristic {
+    fn choose_team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+        Ok(baseline::heuristic_selection(env))
     }
 }
 
@@ -137,14 +150,9 @@ impl Method for Heuristic {
 /// ([`baseline::team_of_size`]), flown by the heuristic's rule.
 pub struct FixedTeam(pub usize);
 
-impl Method for FixedTeam {
-    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+impl TeamRule for FixedTeam {
+    fn choose_team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
         Ok(baseline::team_of_size(env, self.0))
-    }
-
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
-        baseline::heuristic_actions(env, out);
-        Ok(())
     }
 }
 
@@ -152,14 +160,9 @@ impl Method for FixedTeam {
 /// charge ([`baseline::rationed_selection`]), flown by the heuristic's rule.
 pub struct Rationed;
 
-impl Method for Rationed {
-    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+impl TeamRule for Rationed {
+    fn choose_team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
         Ok(baseline::rationed_selection(env))
-    }
-
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
-        baseline::heuristic_actions(env, out);
-        Ok(())
     }
 }
 
@@ -198,8 +201,8 @@ impl Oracle {
     }
 }
 
-impl Method for Oracle {
-    fn team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+impl TeamRule for Oracle {
+    fn choose_team(&mut self, env: &Env, _: &mut ChaCha8Rng) -> Result<Vec<bool>> {
         let team = if self.greedy {
             baseline::greedy_oracle_selection(env)?
         } else {
@@ -208,11 +211,6 @@ impl Method for Oracle {
         self.slots += 1;
         self.not_everyone += usize::from(!team.iter().all(|&g| g));
         Ok(team)
-    }
-
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
-        baseline::heuristic_actions(env, out);
-        Ok(())
     }
 }
 

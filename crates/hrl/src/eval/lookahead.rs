@@ -19,7 +19,7 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use uwsim::{AuvAction, Env};
 
-use super::evaluate::Method;
+use super::evaluate::TeamRule;
 use crate::baseline;
 use crate::error::Result;
 
@@ -99,22 +99,17 @@ impl LookaheadPlanner {
     }
 }
 
-impl Method for LookaheadPlanner {
-    fn team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
+impl TeamRule for LookaheadPlanner {
+    fn choose_team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
         let futures: Vec<u64> = (0..self.futures).map(|_| rng.random()).collect();
         lookahead_selection(env, &futures)
-    }
-
-    fn actions(&mut self, env: &Env, out: &mut [AuvAction]) -> Result<()> {
-        baseline::heuristic_actions(env, out);
-        Ok(())
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::eval::evaluate::{Rationed, evaluate};
+    use crate::eval::evaluate::{Method, Rationed, evaluate};
     use uwsim::Scenario;
 
     /// A short episode whose batteries cover about half its tasks.
