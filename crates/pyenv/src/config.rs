@@ -59,7 +59,8 @@ fn resolve(defaults: &Table, key: &str) -> Result<(String, String), String> {
     match holders.as_slice() {
         [one] => Ok(((*one).clone(), key.to_owned())),
         [] => Err(format!(
-            "override {key}: not a scenario field (name a field of scenario.<table>, or use table__field)"
+            "override {key}: not a scenario field (name a field of scenario.<table>, or use table__field){}",
+            suggestions(defaults, key)
         )),
         many => Err(format!(
             "override {key}: ambiguous, held by {}; write table__{key}",
@@ -68,6 +69,25 @@ fn resolve(defaults: &Table, key: &str) -> Result<(String, String), String> {
                 .collect::<Vec<_>>()
                 .join(" and ")
         )),
+    }
+}
+
+/// "; did you mean …" with the fields whose names contain `key` (`energy_price` →
+/// `energy_price_per_kj`), or nothing when none does.
+fn suggestions(defaults: &Table, key: &str) -> String {
+    let near: Vec<String> = defaults
+        .iter()
+        .filter_map(|(table, v)| Some((table, v.as_table()?)))
+        .flat_map(|(table, t)| {
+            t.keys()
+                .filter(|field| field.contains(key))
+                .map(move |field| format!("{field} (scenario.{table}.{field})"))
+        })
+        .collect();
+    if near.is_empty() {
+        String::new()
+    } else {
+        format!("; did you mean {}?", near.join(" or "))
     }
 }
 
@@ -109,7 +129,16 @@ mod tests {
         let e = load(None, &o("num_auvs", Value::String("x".into()))).unwrap_err();
         assert!(e.contains("scenario.fleet.num_auvs"), "{e}");
         let e = load(None, &o("no_such_field", Value::Integer(1))).unwrap_err();
-        assert!(e.contains("no_such_field"), "{e}");
+        assert!(
+            e.contains("no_such_field") && !e.contains("did you mean"),
+            "{e}"
+        );
+        // A field named without its unit is found by the part it names.
+        let e = load(None, &o("energy_price", Value::Float(0.45))).unwrap_err();
+        assert!(
+            e.contains("did you mean energy_price_per_kj (scenario.reward.energy_price_per_kj)?"),
+            "{e}"
+        );
         let e = load(Some("/no/such/file.toml"), &[]).unwrap_err();
         assert!(e.contains("/no/such/file.toml"), "{e}");
     }

@@ -131,6 +131,7 @@ def test_an_empty_team_passes_the_slot():
         ({"epsilon": "tight"}, "scenario.covert.epsilon"),
         ({"fleet__p_max_w": -1.0}, "scenario.fleet.p_max_w"),
         ({"no_such_field": 1}, "no_such_field"),
+        ({"energy_price": 0.45}, "did you mean energy_price_per_kj"),
     ],
 )
 def test_a_bad_override_names_the_field(override, field):
@@ -149,6 +150,8 @@ def test_a_bad_config_or_action_is_a_value_error(tmp_path):
     env.reset(seed=0)
     with pytest.raises(ValueError, match="central"):
         env.step({})
+    with pytest.raises(ValueError, match=r"actions\['central'\]: a team flag must be 0 or 1"):
+        env.step({"central": np.array([1, 0, 0.5, 0, 0])})
     env.step({"central": np.ones(5, np.int8)})
     with pytest.raises(ValueError, match="auv_3"):
         env.step({f"auv_{i}": np.zeros(4) for i in range(3)})

@@ -1,6 +1,7 @@
 """TorchRL: the PettingZoo wrapper over ``parallel_env`` and the batched ``hmappo_env.torchrl``
 env, through TorchRL's own spec check and rollouts of two whole episodes."""
 
+import numpy as np
 import pytest
 
 torch = pytest.importorskip("torch", reason="the torchrl extra is not installed (pip install './crates/pyenv[torchrl]')")
@@ -18,8 +19,7 @@ SCENARIOS = [{"config": str(PAPER)}, {"num_auvs": 7, "epsilon": 0.02}]
 
 def _steps_per_episode_at_most(env_kwargs):
     """Slots x (the selection step + T slices): the longest episode."""
-    vec = hmappo_env.VecEnv(num_envs=1, **env_kwargs)
-    return vec._core.slots_per_episode * (1 + vec._core.slices_per_slot)
+    return hmappo_env.VecEnv(num_envs=1, **env_kwargs).max_steps
 
 
 @pytest.mark.parametrize("kwargs", SCENARIOS, ids=["paper", "7auvs-eps0.02"])
@@ -94,6 +94,37 @@ def test_a_pickled_env_goes_on_to_the_bit():
         a, b = out["next"], twin_out["next"]
         assert (a.exclude("slot") == b.exclude("slot")).all(), "the same step after the copy"
         assert torch.equal(a["slot"].nan_to_num(-1.0), b["slot"].nan_to_num(-1.0))
+
+
+def test_the_heuristic_plays_the_vec_envs_baseline():
+    from torchrl.envs.utils import step_mdp
+
+    env = HmappoTorchEnv(num_envs=2, seed=3, central="learned")
+    vec = hmappo_env.VecEnv(num_envs=2, seed=3)
+    assert env.max_steps == vec.max_steps == 10 * 101
+    td = env.reset()
+    vec.reset()
+    slots = 0
+    for _ in range(env.max_steps):
+        out = env.step(td.update(env.heuristic()))
+        step = vec.step(*vec.heuristic())
+        ended = step.slot_end > 0
+        assert np.array_equal(out["next", "slot_end"].numpy(), step.slot_end.astype(np.int64))
+        assert np.array_equal(out["next", "slot"].numpy()[ended], step.slot[ended])
+        slots += int(ended.sum())
+        if bool(out["next", "done"].any()):
+            break  # the TorchRL env waits for a reset there, the VecEnv has reset itself
+        td = step_mdp(out)
+    assert slots >= 10 + 1, "one environment's whole episode and the other's first slots"
+
+
+def test_a_team_outside_zero_and_one_is_refused():
+    env = HmappoTorchEnv(num_envs=2, seed=0, central="learned")
+    td = env.reset()
+    td.update(env.heuristic())
+    td["central", "action"][1, 0, 2] = 7
+    with pytest.raises(ValueError, match=r"\('central', 'action'\): a team flag must be 0 or 1"):
+        env.step(td)
 
 
 def test_bad_arguments_are_value_errors():

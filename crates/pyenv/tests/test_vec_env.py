@@ -103,3 +103,35 @@ def test_the_heuristic_fills_what_the_next_step_reads():
     flying = step.active[:, 1:]
     assert np.abs(actions[flying]).sum() > 0.0 and not actions[~flying].any()
     assert np.all(np.abs(actions) <= 1.0 + 1e-6)
+
+
+@pytest.mark.parametrize("bad", [np.nan, -1.0, 0.3, 7.0])
+def test_a_team_flag_is_zero_or_one(bad):
+    vec = hmappo_env.VecEnv(num_envs=2, seed=0)
+    vec.reset()
+    selection = np.zeros((2, 5))
+    selection[1, 3] = bad
+    with pytest.raises(ValueError, match=r"selection: a team flag must be 0 or 1.*\(1, 3\)"):
+        vec.step(selection, np.zeros((2, 5, 4), np.float32))
+    # 0/1 of any numeric type, or bools, are a team.
+    ones = np.zeros((2, 5), np.int64)
+    ones[:, 0] = 1
+    step = vec.step(ones, np.zeros((2, 5, 4), np.float32))
+    assert step.active[:, 1].all() and not step.active[:, 2:].any()
+
+
+@pytest.mark.parametrize("central, extra", [("learned", 1), ("heuristic", 0)])
+def test_the_episode_facts_are_public(central, extra):
+    vec = hmappo_env.VecEnv(num_envs=1, central=central, slices_per_slot=7, slots_per_episode=3)
+    assert (vec.slices_per_slot, vec.slots_per_episode) == (7, 3)
+    assert vec.max_steps == 3 * (7 + extra)
+    par = hmappo_env.parallel_env(slices_per_slot=7, slots_per_episode=3)
+    assert (par.slices_per_slot, par.slots_per_episode, par.max_steps) == (7, 3, 24)
+    # An episode whose AUVs never deliver (they hover) takes exactly max_steps.
+    vec.reset(seed=2)
+    team = np.ones((1, 5), bool)
+    steps, done = 0, False
+    while not done:
+        step = vec.step(team, np.full((1, 5, 4), -1.0, np.float32) * [1, 0, 0, 0])
+        steps, done = steps + 1, bool(step.done[0])
+    assert steps == vec.max_steps

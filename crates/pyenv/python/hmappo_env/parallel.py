@@ -40,7 +40,9 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from hmappo_env._core import Core
+from hmappo_env._episode import set_episode_facts
 from hmappo_env._seeding import Seeds
+from hmappo_env._team import team_flags
 
 CENTRAL = "central"
 
@@ -75,6 +77,7 @@ class HmappoParallelEnv(ParallelEnv):
         self.agents = []
         self.render_mode = render_mode
         self.slot_fields = tuple(self._core.slot_fields)
+        set_episode_facts(self, self._core, True)
         self._info_keys = ("active", "slot_end") + tuple(f"slot_{f}" for f in self.slot_fields)
         self._seeds = Seeds(seed, 1)
         self._active = np.zeros(n + 1, dtype=bool)
@@ -161,7 +164,7 @@ class HmappoParallelEnv(ParallelEnv):
             team = np.asarray(team).reshape(-1)
             if team.shape != (self.num_auvs,):
                 raise ValueError(f"actions[{CENTRAL!r}]: expected {self.num_auvs} flags, got shape {team.shape}")
-            self._selection[0] = team != 0
+            self._selection[0] = team_flags(team, f"actions[{CENTRAL!r}]")
         for i in range(self.num_auvs):
             if not self._active[i + 1]:
                 continue

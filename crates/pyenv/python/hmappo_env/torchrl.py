@@ -58,7 +58,9 @@ except ImportError as missing:
     ) from missing
 
 from hmappo_env._core import Core
+from hmappo_env._episode import set_episode_facts
 from hmappo_env._seeding import Seeds
+from hmappo_env._team import team_flags
 from hmappo_env.vector import check_num_envs
 
 __all__ = ["HmappoTorchEnv"]
@@ -92,6 +94,7 @@ class HmappoTorchEnv(EnvBase):
         self.central, self.prior = central, prior
         self.learned_central = central == "learned"
         self.slot_fields = tuple(core.slot_fields)
+        set_episode_facts(self, core, self.learned_central)
         self._no_team = np.zeros((self.num_envs, self.num_auvs), dtype=bool)
         self._no_ends = np.zeros(self.num_envs, dtype=np.int64)
         self._no_over = np.zeros((self.num_envs, 1), dtype=bool)
@@ -150,7 +153,8 @@ class HmappoTorchEnv(EnvBase):
         actions = tensordict.get(("auv", "action")).detach().to("cpu", torch.float32).numpy()
         team = self._no_team
         if self.learned_central:
-            team = tensordict.get(("central", "action")).detach().cpu().numpy().reshape(self._no_team.shape) != 0
+            chosen = tensordict.get(("central", "action")).detach().cpu().numpy()
+            team = team_flags(chosen.reshape(self._no_team.shape), "('central', 'action')")
         return self._pack(self._core.step(team, actions), step=True)
 
     # -- outputs -----------------------------------------------------------------------------
@@ -201,6 +205,21 @@ class HmappoTorchEnv(EnvBase):
         if self.learned_central:
             out["central"] = TensorDict(central, batch_size=(k, 1), device=dev)
         return TensorDict(out, batch_size=(k,), device=dev)
+
+    def heuristic(self) -> TensorDictBase:
+        """The heuristic's decisions for the next step, as ``step`` reads them: ``("auv",
+        "action")`` [K, N, 4] (its raw flight and power where the AUVs are active, 0 elsewhere;
+        with ``prior="heuristic"`` that is the prior itself, so zeros fly it too) and, with
+        ``central="learned"``, ``("central", "action")`` [K, 1, N] (its team where the central
+        AUV is active). ``env.step(td.update(env.heuristic()))`` plays the heuristic baseline of
+        ``hmappo eval``, as ``VecEnv.heuristic`` does."""
+        selection, actions = self._core.heuristic()
+        k, n = self.num_envs, self.num_auvs
+        out = {"auv": TensorDict({"action": torch.from_numpy(actions)}, batch_size=(k, n))}
+        if self.learned_central:
+            team = torch.from_numpy(selection.astype(np.int8)).reshape(k, 1, n)
+            out["central"] = TensorDict({"action": team}, batch_size=(k, 1))
+        return TensorDict(out, batch_size=(k,), device=self.device)
 
     def render(self, env: int = 0) -> str:
         """One line on environment ``env``'s slot, slice and team."""

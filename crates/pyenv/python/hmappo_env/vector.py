@@ -24,7 +24,9 @@ from typing import NamedTuple
 import numpy as np
 
 from hmappo_env._core import Core
+from hmappo_env._episode import set_episode_facts
 from hmappo_env._seeding import Seeds
+from hmappo_env._team import team_flags
 
 
 class VecStep(NamedTuple):
@@ -82,6 +84,7 @@ class VecEnv:
         self.auv_obs_dim = self._core.low_obs_dim
         self.action_dim = self._core.action_dim
         self.slot_fields = tuple(self._core.slot_fields)
+        set_episode_facts(self, self._core, central == "learned")
         self._selection_shape = (self.num_envs, self.num_auvs)
         self._action_shape = (self.num_envs, self.num_auvs, self.action_dim)
 
@@ -95,14 +98,12 @@ class VecEnv:
         return self._core.reset(self._seeds.for_reset(seed, self._core))
 
     def step(self, selection, actions) -> VecStep:
-        """One step: ``selection`` [K, N] (nonzero = selected; read where the central AUV is
-        active), ``actions`` [K, N, 4] raw AUV actions in [-1, 1] (read where the AUV is active;
+        """One step: ``selection`` [K, N] (1 or True = selected, 0 or False not; any other value
+        raises ``ValueError``; read where the central AUV is active), ``actions`` [K, N, 4] raw AUV actions in [-1, 1] (read where the AUV is active;
         power on a log scale, then thrust x, y, z as shares of V_max; with ``prior="heuristic"``
         residuals on the heuristic's). Every value must be finite; values outside [-1, 1] are
         clipped to it (after the prior is added)."""
-        sel = np.asarray(selection)
-        if sel.dtype != np.bool_:
-            sel = sel != 0
+        sel = team_flags(selection, "selection")
         act = np.asarray(actions, dtype=np.float32)
         if sel.shape != self._selection_shape:
             raise ValueError(f"selection: expected shape {self._selection_shape}, got {sel.shape}")
