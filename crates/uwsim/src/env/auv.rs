@@ -125,7 +125,10 @@ impl AuvState {
         }
         let s = ctx.scenario;
         let power_w = action.power_w.clamp(s.fleet.p_min_w, s.fleet.p_max_w);
-        let mut events = SliceEvents::default();
+        let mut events = SliceEvents {
+            working_s: s.episode.slice_s,
+            ..SliceEvents::default()
+        };
         let mut spent = 0.0;
         let mut transmit_s = if s.energy.count_slice_transmit_energy {
             s.episode.slice_s

@@ -20,18 +20,22 @@ pub struct SliceEvents {
     pub deficit_j: f64,
     /// Energy the AUV spent in the slice, J.
     pub spent_j: f64,
+    /// Seconds of the slice the AUV spent at its task (the slice's length until it delivered).
+    pub working_s: f64,
 }
 
 /// Low-level reward R_n(t,τ) = w_c 1\[D ≤ 2ε²\] − (w_breach + w_x ln(γ/γ*)) 1\[D > 2ε²\] + w_p Δd
 /// + w_b 1\[arrival\]
-/// + w_u ΔD′/D′ − w_e ReLU(−E)/1 kJ − w_s E_spent/1 kJ.
+/// + w_u ΔD′/D′ − w_e ReLU(−E)/1 kJ − w_s E_spent/1 kJ − w_t Δτ 1\[not delivered\].
 ///
 /// The paper's reward has the covertness, progress, arrival and energy terms. The breach penalty
 /// spells out its "rewards or penalties"; the upload term w_u (the share of the data delivered in
 /// the slice) is an addition: without it the upload, where covertness binds, would reach no
 /// low-level reward. So is the energy price w_s (0 by default): the battery lasts the episode while
 /// the low level's horizon ends with the slot, and without a price nothing charges for energy
-/// until the battery is empty.
+/// until the battery is empty. So is the time price w_t (0 by default): per second the AUV has
+/// not yet delivered, it charges at the slice what η's T_task charges the slot, so that a faster
+/// flight or upload pays within a few slices rather than only through the discount.
 pub fn low_level(events: &SliceEvents, w: &RewardConfig) -> f64 {
     covertness(events.team_covert, events.snr_over_bound, w) + individual(events, w)
 }
@@ -47,7 +51,7 @@ pub fn covertness(team_covert: bool, snr_over_bound: f64, w: &RewardConfig) -> f
     }
 }
 
-/// The AUV's own terms: progress, arrival, upload progress and energy deficit.
+/// The AUV's own terms: progress, arrival, upload progress, energy deficit and price, time.
 pub fn individual(events: &SliceEvents, w: &RewardConfig) -> f64 {
     let arrival = if events.first_arrival {
         w.arrival_bonus
@@ -57,6 +61,7 @@ pub fn individual(events: &SliceEvents, w: &RewardConfig) -> f64 {
     w.progress_per_m * events.progress_m + arrival + w.upload_bonus * events.delivered_share
         - w.deficit_per_kj * events.deficit_j / 1000.0
         - w.energy_price_per_kj * events.spent_j / 1000.0
+        - w.time_price_per_s * events.working_s
 }
 
 /// The AUVs' share of the slot's outcome, w_η ς·scale/T_task, paid to every selected AUV in the
@@ -96,9 +101,16 @@ mod tests {
             delivered_share: 0.25,
             deficit_j: 0.0,
             spent_j: 3000.0,
+            working_s: 2.0,
         };
-        // 0 + 0.2·4 + 5 + 5·0.25 − 0.3·3 = 6.15
+        // 0 + 0.2·4 + 5 + 5·0.25 − 0.3·3 = 6.15 (the time is not priced by default)
         assert!((low_level(&e, &w) - 6.15).abs() < 1e-12);
+        let timed = RewardConfig {
+            time_price_per_s: 0.1,
+            ..RewardConfig::default()
+        };
+        // 6.15 − 0.1·2
+        assert!((low_level(&e, &timed) - 5.95).abs() < 1e-12);
         let with_bonus = RewardConfig {
             covert_bonus: 0.05,
             energy_price_per_kj: 0.0,

@@ -207,6 +207,7 @@ impl Scenario {
             ("reward.low_reward_weight", r.low_reward_weight),
             ("reward.efficiency_weight", r.efficiency_weight),
             ("reward.team_efficiency_bonus", r.team_efficiency_bonus),
+            ("reward.time_price_per_s", r.time_price_per_s),
         ] {
             c.finite(name, v);
         }

@@ -350,6 +350,10 @@ pub struct Reward {
     /// selected AUV in the slot's last slice (an addition, 0 by default: it gives the AUVs the
     /// slot's outcome that R_global gives the central AUV; `configs/paper-scratch.toml` uses it).
     pub team_efficiency_bonus: f64,
+    /// w_t: price per second an AUV of the team has not yet delivered, charged every slice of
+    /// its task (an addition, 0 by default: the slice-level view of T_task, which otherwise
+    /// reaches the AUVs only through w_η at the slot's end and the discount).
+    pub time_price_per_s: f64,
 }
 
 impl Default for Reward {
@@ -369,6 +373,7 @@ impl Default for Reward {
             low_reward_weight: 1.0,
             efficiency_weight: 10.0,
             team_efficiency_bonus: 0.0,
+            time_price_per_s: 0.0,
         }
     }
 }
