@@ -20,6 +20,11 @@ machines or Slurm array tasks can share): `run` again with the same --study cont
 --trials trials have finished. `report` lists the best trials, the parameters' importances and
 the --set line that reproduces each trial.
 
+With --min-covert X, a trial is feasible only when every run's covert share is at least X: the
+sampler (Optuna's constrained TPE) learns where the feasible region lies, and the report ranks
+the feasible trials first. Without it the objective alone decides, and a learner may buy η with
+breaches.
+
 Needs Optuna (scripts/requirements-tune.txt) and a built hmappo binary; nothing else of the
 project needs Python.
 """
@@ -32,6 +37,7 @@ import subprocess
 import sys
 import time
 import tomllib
+import warnings
 from pathlib import Path
 
 import optuna
@@ -192,6 +198,27 @@ def evaluate(args, run):
     }
 
 
+CONSTRAINT = "constraint"
+
+
+def covert_violation(args, results):
+    """Optuna's constraint value (feasible when ≤ 0): how far the least covert run falls below
+    --min-covert; 0 without it."""
+    if args.min_covert is None:
+        return [0.0]
+    return [args.min_covert - min(r["covertness"] for r in results)]
+
+
+def constraint_of(trial):
+    """A trial's constraint for the sampler (a trial of a study without --min-covert has none:
+    feasible)."""
+    return trial.user_attrs.get(CONSTRAINT, [0.0])
+
+
+def feasible(trial):
+    return all(c <= 0 for c in constraint_of(trial))
+
+
 def objective(args, params):
     """The trial's value: the mean share of the --baseline's η over every scenario and seed."""
 
@@ -199,6 +226,8 @@ def objective(args, params):
         drawn = suggest(trial, params)
         sets = [f"{k}={set_value(v)}" for k, v in drawn.items()]
         trial.set_user_attr("set_line", set_line(drawn))
+        # Infeasible until measured: a pruned or failed trial never shows its covert share.
+        trial.set_user_attr(CONSTRAINT, [0.0] if args.min_covert is None else [1.0])
         folder = Path(args.runs) / args.study / f"trial-{trial.number:04d}"
         reported, curve_ends, results = [0], [], []
         for scenario in args.scenario:
@@ -209,6 +238,7 @@ def objective(args, params):
         trial.set_user_attr("runs", results)
         for k in ("completion", "covertness"):
             trial.set_user_attr(k, sum(r[k] for r in results) / len(results))
+        trial.set_user_attr(CONSTRAINT, covert_violation(args, results))
         return sum(r["share"] for r in results) / len(results)
 
     return run_trial
@@ -221,21 +251,27 @@ def run(args):
     for scenario in args.scenario:
         if not Path(scenario).is_file():
             raise InputError(f"--scenario {scenario}: no such file")
+    with warnings.catch_warnings():
+        # Optuna 5 deprecates constraints_func for Trial.set_constraint, which a trial may set only
+        # once (here a trial is infeasible until measured); Optuna 4 has only the former.
+        warnings.filterwarnings("ignore", message=".*constraints_func.*", category=FutureWarning)
+        sampler = optuna.samplers.TPESampler(seed=args.sampler_seed, constraints_func=constraint_of)
     study = optuna.create_study(
         storage=args.storage,
         study_name=args.study,
         direction="maximize",
         load_if_exists=True,
-        sampler=optuna.samplers.TPESampler(seed=args.sampler_seed),
+        sampler=sampler,
         pruner=optuna.pruners.MedianPruner(
             n_startup_trials=args.startup_trials, n_warmup_steps=args.warmup_points
         ),
     )
-    baseline = study.user_attrs.get("baseline")
-    if baseline is None:
-        study.set_user_attr("baseline", args.baseline)
-    elif baseline != args.baseline:
-        raise InputError(f"--baseline {args.baseline}: study {args.study} scores against {baseline}")
+    for key, value, flag in (("baseline", args.baseline, "--baseline"),
+                             ("min_covert", args.min_covert, "--min-covert")):
+        if key not in study.user_attrs:
+            study.set_user_attr(key, value)
+        elif study.user_attrs[key] != value:
+            raise InputError(f"{flag} {value}: study {args.study} was run with {study.user_attrs[key]}")
     done = [t for t in study.trials if t.state in (optuna.trial.TrialState.COMPLETE,
                                                    optuna.trial.TrialState.PRUNED)]
     left = args.trials - len(done)
@@ -261,12 +297,16 @@ def report(study, top):
     lines = [f"# Study `{study.study_name}`", ""]
     counts = {s.name.lower(): sum(t.state == s for t in study.trials) for s in states}
     lines.append(", ".join(f"{n} {k}" for k, n in counts.items() if n) or "no trials")
-    lines += ["", "## Best trials", "",
-              f"| trial | η / {study.user_attrs.get('baseline', 'heuristic')} | completion | covert share | --set |",
-              "|---|---|---|---|---|"]
-    for t in sorted(complete, key=lambda t: t.value, reverse=True)[:top]:
+    floor = study.user_attrs.get("min_covert")
+    lines += ["", "## Best trials", ""]
+    if floor is not None:
+        lines += [f"Feasible trials (every run's covert share ≥ {floor}) first, then the others.", ""]
+    lines += [f"| trial | η / {study.user_attrs.get('baseline', 'heuristic')} | completion | covert share | feasible | --set |",
+              "|---|---|---|---|---|---|"]
+    for t in sorted(complete, key=lambda t: (feasible(t), t.value), reverse=True)[:top]:
         lines.append(f"| {t.number} | {t.value:.3f} | {t.user_attrs.get('completion', float('nan')):.3f} "
-                     f"| {t.user_attrs.get('covertness', float('nan')):.3f} | `{t.user_attrs.get('set_line', '')}` |")
+                     f"| {t.user_attrs.get('covertness', float('nan')):.3f} | {'yes' if feasible(t) else 'no'} "
+                     f"| `{t.user_attrs.get('set_line', '')}` |")
     lines += ["", "## Parameter importances", ""]
     try:
         importances = optuna.importance.get_param_importances(study)
@@ -326,6 +366,8 @@ def parser():
     r.add_argument("--baseline", default="heuristic",
                    help="the hmappo eval baseline the share is of, e.g. rationed [heuristic]; "
                         "pruning compares shares of the heuristic's (evals.csv) either way")
+    r.add_argument("--min-covert", type=float, default=None, metavar="X",
+                   help="a trial is feasible only when every run's covert share is ≥ X (a constraint of the sampler)")
     r.add_argument("--runs", default="runs/tune", help="where the trials' run folders go [runs/tune]")
     r.add_argument("--threads", type=positive, default=1, help="threads per training [1]")
     r.add_argument("--sampler-seed", type=int, default=0,
