@@ -3,12 +3,13 @@
 
     scripts/tune.py run --space scripts/tune/space-scratch.toml \\
         --storage sqlite:///runs/tune/scratch.db --study scratch \\
-        --scenario configs/paper-scratch.toml --scenario configs/scenarios/n7-eve-corner-eps0.02.toml \\
-        --seeds 1,2 --trials 40 [--set KEY=VALUE ...] [--eval-episodes 100] [--eval-seed 777]
+        --scenario configs/paper.toml --scenario configs/scenarios/n7-eve-corner-eps0.02.toml \\
+        --overlay configs/paper-scratch.toml --seeds 1,2 --trials 40 [--set KEY=VALUE ...] \\
+        [--eval-episodes 100] [--eval-seed 777] [--min-covert 0.99]
     scripts/tune.py report --storage sqlite:///runs/tune/scratch.db --study scratch [--out FILE]
 
 Each trial draws one value per parameter of the space file, then for every scenario and seed
-trains `hmappo train --config SCENARIO --seed S --set ...` in a run folder of its own and
+trains `hmappo train --config SCENARIO --overlay ... --seed S --set ...` in a run folder of its own and
 evaluates it with `hmappo eval --baselines heuristic --json` on fixed episodes. Its value is the
 mean over those runs of H-MAPPO's cooperation efficiency as a share of the heuristic's on the
 same episodes (1.0: the heuristic's level; --baseline names another, e.g. rationed). While a run trains, each new row of its evals.csv
@@ -156,6 +157,8 @@ def train(args, trial, run, scenario, seed, sets, reported, curve_ends):
     (shares of the heuristic's η on the runs' own evaluation episodes, whatever --baseline)."""
     cmd = [args.hmappo, "train", "--config", scenario, "--seed", str(seed), "--out", str(run),
            "--threads", str(args.threads)]
+    for f in args.overlay:
+        cmd += ["--overlay", f]
     for s in args.set + sets:
         cmd += ["--set", s]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
@@ -251,6 +254,9 @@ def run(args):
     for scenario in args.scenario:
         if not Path(scenario).is_file():
             raise InputError(f"--scenario {scenario}: no such file")
+    for overlay in args.overlay:
+        if not Path(overlay).is_file():
+            raise InputError(f"--overlay {overlay}: no such file")
     with warnings.catch_warnings():
         # Optuna 5 deprecates constraints_func for Trial.set_constraint, which a trial may set only
         # once (here a trial is infeasible until measured); Optuna 4 has only the former.
@@ -359,6 +365,8 @@ def parser():
                    help="a config file to train on; repeat for several (each trial trains on all)")
     r.add_argument("--seeds", type=seeds, default=[1, 2], help="training seeds per scenario [1,2]")
     r.add_argument("--trials", type=positive, required=True, help="finished trials the study should reach")
+    r.add_argument("--overlay", action="append", default=[], metavar="FILE",
+                   help="a recipe applied to every scenario, as hmappo's --overlay (e.g. configs/paper-scratch.toml); repeatable")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a setting fixed for every trial (e.g. train.episodes=4000); repeatable")
     r.add_argument("--eval-episodes", type=positive, default=100, help="evaluation episodes per run [100]")

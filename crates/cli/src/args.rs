@@ -111,9 +111,11 @@ pub struct SweepArgs {
         default_value = "hmappo"
     )]
     pub algos: Vec<hrl::config::Algo>,
-    /// Training episodes per point [default: the config's train.episodes].
-    #[arg(long, value_name = "N")]
-    pub episodes: Option<usize>,
+    /// Training episodes per point, comma-separated: several make a budget axis (the
+    /// sample-efficiency curve, `figures/budget`), each point's folder then ending in `-ep<N>`
+    /// [default: the config's train.episodes].
+    #[arg(long, value_name = "LIST", value_delimiter = ',')]
+    pub episodes: Vec<usize>,
     /// Evaluation episodes per point and method.
     #[arg(long, value_name = "N", default_value_t = 100, value_parser = clap::value_parser!(u64).range(1..=100_000))]
     pub eval_episodes: u64,
@@ -176,9 +178,15 @@ impl std::str::FromStr for Shard {
     }
 }
 
-/// `--set KEY=VALUE`, shared by every command that reads a config.
+/// `--overlay FILE` and `--set KEY=VALUE`, shared by every command that reads a config.
 #[derive(Debug, Clone, Default, Args)]
 pub struct Overrides {
+    /// Apply the fields FILE sets itself (not those of the files it extends) over the config
+    /// file, before any --set; repeatable, applied in order. E.g. --config
+    /// configs/scenarios/n7-eve-corner-eps0.02.toml --overlay configs/paper-scratch.toml learns
+    /// that scenario with the paper's scratch formulation
+    #[arg(long = "overlay", value_name = "FILE")]
+    pub overlay: Vec<std::path::PathBuf>,
     /// Override one config field by its dotted TOML path, after the config file; repeatable,
     /// applied in order. VALUE is a TOML value (0.02, true, [64, 64], "none") or a bare word.
     /// E.g. --set scenario.covert.epsilon=0.02 --set train.num_envs=16

@@ -204,6 +204,21 @@ pub fn read(path: &Path) -> Result<Vec<EvalPoint>> {
     Ok(points)
 }
 
+/// The convergence line of a run: the least-squares slope, per 1000 training episodes, of the
+/// learner's η as a share of the heuristic's over the evaluation points of the last quarter of
+/// the `budget` (episode ≥ 0.75 · budget), with its 95 % half-width. A slope whose interval
+/// includes zero or lies below it says the curve has stopped rising. `None` with fewer than
+/// three such points.
+pub fn last_quarter_slope(points: &[EvalPoint], budget: usize) -> Option<(f64, f64)> {
+    let from = 0.75 * budget as f64;
+    let (xs, ys): (Vec<f64>, Vec<f64>) = points
+        .iter()
+        .filter(|p| p.episode >= from && p.heuristic.mean > 0.0)
+        .map(|p| (p.episode / 1000.0, p.efficiency.mean / p.heuristic.mean))
+        .unzip();
+    hrl::stats::slope_ci95(&xs, &ys)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -247,5 +262,41 @@ mod tests {
         std::fs::write(&path, "episode,other\n1,2\n").unwrap();
         assert!(keep_rows_up_to(&path, 200).is_err());
         assert!(read(&dir.path().join("none.csv")).unwrap().is_empty());
+    }
+
+    // The slope is of the share of the heuristic's η, per 1000 episodes, over the last quarter.
+    #[test]
+    fn the_convergence_line_reads_the_last_quarter_of_the_budget() {
+        let point = |episode: f64, share: f64| EvalPoint {
+            episode,
+            efficiency: Estimate {
+                mean: 2.0 * share,
+                ci95: 0.0,
+            },
+            heuristic: Estimate {
+                mean: 2.0,
+                ci95: 0.0,
+            },
+        };
+        // Rising steeply, then a share rising by 0.01 per 1000 episodes from episode 3000 on.
+        let points: Vec<EvalPoint> = (0..=8)
+            .map(|i| {
+                let e = 500.0 * i as f64;
+                point(
+                    e,
+                    if e < 3000.0 {
+                        e / 4000.0
+                    } else {
+                        0.75 + 1e-5 * (e - 3000.0)
+                    },
+                )
+            })
+            .collect();
+        let (slope, half) = last_quarter_slope(&points, 4000).unwrap();
+        assert!(
+            (slope - 0.01).abs() < 1e-12 && half.abs() < 1e-9,
+            "{slope} ± {half}"
+        );
+        assert!(last_quarter_slope(&points[..7], 4000).is_none());
     }
 }

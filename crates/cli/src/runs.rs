@@ -13,6 +13,7 @@ use hrl::evaluate::{
 use hrl::lookahead::LookaheadPlanner;
 use uwsim::Scenario;
 
+use crate::args::Overrides;
 use crate::report::{MethodMetrics, summarize};
 use crate::settings::{InputError, Settings};
 
@@ -28,7 +29,7 @@ pub struct Run {
 
 /// Loads a checkpoint with the settings of the run it belongs to (`config.toml` beside it, with
 /// the `--set` overrides `sets` applied); `dir` is the run folder or its `checkpoint/`.
-pub fn load_run(dir: &Path, sets: &[String]) -> Result<(Settings, Agent)> {
+pub fn load_run(dir: &Path, overrides: &Overrides) -> Result<(Settings, Agent)> {
     let (run, ckpt) = run_and_checkpoint(dir);
     let cfg = run.join("config.toml");
     if !dir.is_dir() || !cfg.is_file() {
@@ -43,7 +44,7 @@ pub fn load_run(dir: &Path, sets: &[String]) -> Result<(Settings, Agent)> {
         ))
         .into());
     }
-    let settings = Settings::load(Some(&cfg), sets)
+    let settings = Settings::load(Some(&cfg), overrides)
         .with_context(|| format!("--checkpoint {}: the run's config", dir.display()))?;
     let (agent, opened) = checkpoint::load_agent(&ckpt, &settings.scenario, &settings.train)
         .map_err(|e| InputError(format!("--checkpoint {}: {e}", dir.display())))?;

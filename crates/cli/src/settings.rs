@@ -8,6 +8,8 @@ use hrl::config::TrainConfig;
 use serde::{Deserialize, Serialize};
 use uwsim::Scenario;
 use uwsim::config::ConfigDoc;
+
+use crate::args::Overrides;
 pub use uwsim::config::PAPER_TOML;
 
 /// An error in what the user gave us (a flag or a config); the binary exits with code 2.
@@ -41,11 +43,14 @@ pub struct SettingsDoc {
 }
 
 impl SettingsDoc {
-    /// Loads `path` (the built-in paper config when `None`) and applies the `--set KEY=VALUE`
-    /// overrides `sets` in order.
-    pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Self> {
+    /// Loads `path` (the built-in paper config when `None`), then applies the `--overlay` files
+    /// and the `--set KEY=VALUE` overrides of `overrides`, each in order.
+    pub fn load(path: Option<&Path>, overrides: &Overrides) -> Result<Self> {
         let mut doc = ConfigDoc::load(path).map_err(InputError)?;
-        for assignment in sets {
+        for file in &overrides.overlay {
+            doc.overlay(file).map_err(InputError)?;
+        }
+        for assignment in &overrides.set {
             doc.set_assignment(assignment).map_err(InputError)?;
         }
         Ok(Self {
@@ -109,8 +114,8 @@ impl Settings {
 
     /// Loads `path` (the built-in paper config when `None`), applies the `--set KEY=VALUE`
     /// overrides `sets` in order, and validates the result.
-    pub fn load(path: Option<&Path>, sets: &[String]) -> Result<Self> {
-        SettingsDoc::load(path, sets)?.settings()
+    pub fn load(path: Option<&Path>, overrides: &Overrides) -> Result<Self> {
+        SettingsDoc::load(path, overrides)?.settings()
     }
 
     /// The typed, validated settings of a document; `origin` names it in messages.
@@ -142,7 +147,7 @@ mod tests {
 
     #[test]
     fn paper_config_is_the_default_scenario_and_table_ii() {
-        let s = Settings::load(None, &[]).unwrap();
+        let s = Settings::load(None, &Overrides::default()).unwrap();
         assert_eq!(s.scenario, Scenario::default());
         assert_eq!(s.train, TrainConfig::default());
     }
@@ -171,7 +176,7 @@ mod tests {
                     "{} does not extend {parent}",
                     p.display()
                 );
-                Settings::load(Some(&p), &[]).unwrap();
+                Settings::load(Some(&p), &Overrides::default()).unwrap();
                 others += 1;
             }
         }
@@ -184,7 +189,7 @@ mod tests {
     #[test]
     fn smoke_config_parses() {
         let smoke = concat!(env!("CARGO_MANIFEST_DIR"), "/../../configs/smoke.toml");
-        Settings::load(Some(Path::new(smoke)), &[]).unwrap();
+        Settings::load(Some(Path::new(smoke)), &Overrides::default()).unwrap();
     }
 
     #[test]

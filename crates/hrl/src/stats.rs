@@ -228,22 +228,55 @@ pub fn mean_ci95(xs: &[f64]) -> (f64, f64) {
     (mean, 1.96 * sem)
 }
 
-/// Mean and half-width of the 95 % confidence interval with Student's t quantile t₀.₉₇₅(n − 1):
-/// for a handful of samples, such as seeds, where 1.96 would understate the interval.
-pub fn mean_ci95_t(xs: &[f64]) -> (f64, f64) {
-    // t₀.₉₇₅ for 1..=10 degrees of freedom; linear to 2.042 at 30; 1.96 beyond.
+/// Student's t quantile t₀.₉₇₅(df): tabled to 10 degrees of freedom, linear to 2.042 at 30,
+/// 1.96 beyond; 0 for no degree of freedom (no interval can be given).
+fn t975(df: usize) -> f64 {
     const T: [f64; 10] = [
         12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306, 2.262, 2.228,
     ];
-    let (mean, sem) = mean_sem(xs);
-    let df = xs.len().saturating_sub(1);
-    let t = match df {
+    match df {
         0 => 0.0,
         1..=10 => T[df - 1],
         11..=30 => 2.228 - (df - 10) as f64 * (2.228 - 2.042) / 20.0,
         _ => 1.96,
-    };
-    (mean, t * sem)
+    }
+}
+
+/// Mean and half-width of the 95 % confidence interval with Student's t quantile t₀.₉₇₅(n − 1):
+/// for a handful of samples, such as seeds, where 1.96 would understate the interval.
+pub fn mean_ci95_t(xs: &[f64]) -> (f64, f64) {
+    let (mean, sem) = mean_sem(xs);
+    (mean, t975(xs.len().saturating_sub(1)) * sem)
+}
+
+/// The least-squares line through the points `(xs[i], ys[i])`: its slope and the half-width of
+/// the slope's 95 % confidence interval, t₀.₉₇₅(n − 2) · s / √Σ(x − x̄)², with s² the residuals'
+/// sum of squares over n − 2. `None` for fewer than three points or when every x is the same.
+pub fn slope_ci95(xs: &[f64], ys: &[f64]) -> Option<(f64, f64)> {
+    let n = xs.len().min(ys.len());
+    if n < 3 {
+        return None;
+    }
+    let (xs, ys) = (&xs[..n], &ys[..n]);
+    let x_mean = xs.iter().sum::<f64>() / n as f64;
+    let y_mean = ys.iter().sum::<f64>() / n as f64;
+    let sxx: f64 = xs.iter().map(|x| (x - x_mean).powi(2)).sum();
+    if sxx <= 0.0 {
+        return None;
+    }
+    let sxy: f64 = xs
+        .iter()
+        .zip(ys)
+        .map(|(x, y)| (x - x_mean) * (y - y_mean))
+        .sum();
+    let slope = sxy / sxx;
+    let residuals: f64 = xs
+        .iter()
+        .zip(ys)
+        .map(|(x, y)| (y - y_mean - slope * (x - x_mean)).powi(2))
+        .sum();
+    let s = (residuals / (n - 2) as f64).sqrt();
+    Some((slope, t975(n - 2) * s / sxx.sqrt()))
 }
 
 #[cfg(test)]
@@ -259,6 +292,20 @@ mod tests {
         let (m, h) = mean_ci95_t(&[1.0, 2.0, 3.0]);
         assert!((m - 2.0).abs() < 1e-12 && (h - 2.484_339).abs() < 1e-6);
         assert_eq!(mean_ci95_t(&[5.0]), (5.0, 0.0));
+    }
+
+    #[test]
+    fn slope_of_known_points() {
+        // y = 2x + (1, −1, −1, 1): slope 2; residuals after the fit (the offsets have no
+        // slope of their own) sum to 4, s = √(4/2), Σ(x − x̄)² = 5, t(2) = 4.303.
+        let (b, h) = slope_ci95(&[0.0, 1.0, 2.0, 3.0], &[1.0, 1.0, 3.0, 7.0]).unwrap();
+        assert!((b - 2.0).abs() < 1e-12);
+        assert!((h - 4.303 * (2.0f64).sqrt() / 5.0f64.sqrt()).abs() < 1e-9);
+        // A line exactly: no width.
+        let (b, h) = slope_ci95(&[1.0, 2.0, 3.0], &[5.0, 4.0, 3.0]).unwrap();
+        assert!((b + 1.0).abs() < 1e-12 && h.abs() < 1e-12);
+        assert!(slope_ci95(&[1.0, 2.0], &[1.0, 2.0]).is_none());
+        assert!(slope_ci95(&[1.0; 4], &[1.0, 2.0, 3.0, 4.0]).is_none());
     }
 
     #[test]

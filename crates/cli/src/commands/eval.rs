@@ -55,7 +55,7 @@ pub fn run(args: &EvalArgs) -> Result<()> {
     let loaded: Vec<(Settings, Agent)> = args
         .checkpoint
         .iter()
-        .map(|c| load_run(c, &args.overrides.set))
+        .map(|c| load_run(c, &args.overrides))
         .collect::<Result<_>>()?;
     let runs = name_runs(loaded);
     let scenario = runs[0].settings.scenario.clone();

@@ -9,7 +9,7 @@ use crate::settings::{EPSILON, InputError, SettingsDoc};
 /// Runs `hmappo link`.
 pub fn run(args: &LinkArgs) -> Result<()> {
     check_flags(args)?;
-    let scenario = SettingsDoc::load(args.config.as_deref(), &args.overrides.set)?
+    let scenario = SettingsDoc::load(args.config.as_deref(), &args.overrides)?
         .with_some("--freq-khz", "scenario.acoustics.freq_khz", args.freq_khz)?
         .with_some("--shipping", "scenario.acoustics.shipping", args.shipping)?
         .with_some("--wind-mps", "scenario.acoustics.wind_mps", args.wind_mps)?

@@ -17,7 +17,7 @@ use crate::tables::documents::{TradeoffDoc, TradeoffPoint};
 
 /// Runs `hmappo tradeoff`.
 pub fn run(args: &TradeoffArgs) -> Result<()> {
-    let doc = SettingsDoc::load(Some(&args.config), &args.overrides.set)?;
+    let doc = SettingsDoc::load(Some(&args.config), &args.overrides)?;
     let settings = doc.settings()?;
     let scenarios = args
         .epsilon

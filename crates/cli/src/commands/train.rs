@@ -26,7 +26,7 @@ pub fn run(args: &TrainArgs) -> Result<()> {
 
 /// The config with the command line's overrides applied, validated.
 fn resolve_settings(args: &TrainArgs) -> Result<Settings> {
-    let mut s = SettingsDoc::load(Some(&args.config), &args.overrides.set)?
+    let mut s = SettingsDoc::load(Some(&args.config), &args.overrides)?
         .with_some("--epsilon", EPSILON, args.epsilon)?
         .settings()?;
     if let Some(seed) = args.seed {

@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+mod budget;
 mod convergence;
 mod eval_curves;
 mod radar;
@@ -11,6 +12,7 @@ mod sweep;
 mod tradeoff;
 mod trajectories;
 
+pub use budget::budget;
 pub use convergence::convergence;
 pub use eval_curves::{CurvePanel, RunCurve, eval_curves};
 pub use radar::{RadarMethod, radar};

@@ -10,34 +10,57 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use uwsim::acoustics::covert::kl_limit;
 
-use super::{FAMILY, axis_number, both_with, legend, method_colour, range};
+use super::{FAMILY, axis_number, both_with, legend, range};
 
-/// One method's points on one panel: (ε, mean, 95 % half-width), sorted by ε.
+/// One method's points on one panel: (x, mean, 95 % half-width), sorted by x (ε here, the
+/// training budget in the sample-efficiency figure).
 #[derive(Debug, Clone)]
 pub struct SweepSeries {
-    /// The method's name.
+    /// The method's name, in the legend.
     pub name: String,
+    /// The line's colour ([`super::method_colour`] of the method, where one method has one line).
+    pub colour: RGBColor,
     /// The points.
     pub points: Vec<(f64, f64, f64)>,
 }
 
-/// The ε axis of a panel: the series' ε values widened by 30 % on the log scale (0.005 to 0.2
-/// when there are fewer than two).
-fn epsilon_axis(series: &[SweepSeries]) -> (f64, f64) {
-    let eps = || series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
-    let lo = eps().fold(f64::INFINITY, f64::min);
-    let hi = eps().fold(f64::NEG_INFINITY, f64::max);
+/// A panel's logarithmic x axis: its description and the range shown when the series have
+/// fewer than two distinct x values.
+#[derive(Debug, Clone, Copy)]
+pub struct LogAxis {
+    /// The axis's description.
+    pub desc: &'static str,
+    /// The range when the series give none.
+    pub fallback: (f64, f64),
+    /// How many tick labels to ask for.
+    pub labels: usize,
+}
+
+/// The ε axis of the sweep figure.
+const EPSILON: LogAxis = LogAxis {
+    desc: "covertness parameter ε",
+    fallback: (0.005, 0.2),
+    labels: 4,
+};
+
+/// The x range of a panel: the series' x values widened by 30 % on the log scale (the axis's
+/// fallback when there are fewer than two).
+fn log_range(series: &[SweepSeries], axis: LogAxis) -> (f64, f64) {
+    let xs = || series.iter().flat_map(|s| s.points.iter().map(|p| p.0));
+    let lo = xs().fold(f64::INFINITY, f64::min);
+    let hi = xs().fold(f64::NEG_INFINITY, f64::max);
     if lo.is_finite() && hi > lo {
         (lo / 1.3, hi * 1.3)
     } else {
-        (0.005, 0.2)
+        axis.fallback
     }
 }
 
-/// One panel; `bounds` are the metric's own limits (a share lies in [0, 1]), at which the
-/// intervals' bars are cut.
-fn panel<DB: DrawingBackend>(
+/// One panel over `axis`; `bounds` are the metric's own limits (a share lies in [0, 1]), at
+/// which the intervals' bars are cut.
+pub(super) fn panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
+    axis: LogAxis,
     title: &str,
     y_desc: &str,
     series: &[SweepSeries],
@@ -52,7 +75,7 @@ where
         .iter()
         .flat_map(|s| s.points.iter().flat_map(|p| bar(p, bounds)))
         .collect();
-    let (lo, hi) = epsilon_axis(series);
+    let (lo, hi) = log_range(series, axis);
     let (y_lo, y_hi) = range(&ys);
     let mut chart = ChartBuilder::on(area)
         .caption(title, (FAMILY, 22))
@@ -63,8 +86,8 @@ where
         .map_err(err)?;
     chart
         .configure_mesh()
-        .x_desc("covertness parameter ε")
-        .x_labels(4)
+        .x_desc(axis.desc)
+        .x_labels(axis.labels)
         .y_desc(y_desc)
         .x_label_formatter(&|x| format!("{x}"))
         .y_label_formatter(&axis_number(y_lo, y_hi))
@@ -73,7 +96,7 @@ where
         .draw()
         .map_err(err)?;
     for s in series {
-        let colour = method_colour(&s.name);
+        let colour = s.colour;
         chart
             .draw_series(LineSeries::new(
                 s.points.iter().map(|p| (p.0, p.1)),
@@ -85,7 +108,7 @@ where
                 PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
             });
         for p in &s.points {
-            // The interval as a vertical bar with short caps (caps ±4 % of ε on the log axis).
+            // The interval as a vertical bar with short caps (caps ±4 % of x on the log axis).
             let (e, m) = (p.0, p.1);
             let [low, high] = bar(p, bounds);
             let (l, r) = (e / 1.04, e * 1.04);
@@ -155,7 +178,7 @@ where
     DB::ErrorType: 'static,
 {
     let err = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow!("drawing the divergence: {e:?}");
-    let (lo, hi) = epsilon_axis(mean);
+    let (lo, hi) = log_range(mean, EPSILON);
     let bound = kl_limit;
     let (y_lo, y_hi) = divergence_range(mean, max, [bound(lo), bound(hi)]);
     let mut chart = ChartBuilder::on(area)
@@ -187,7 +210,7 @@ where
         .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(2)));
     for (series, largest) in [(mean, false), (max, true)] {
         for s in series {
-            let colour = method_colour(&s.name);
+            let colour = s.colour;
             let pts: Vec<(f64, f64)> = s
                 .points
                 .iter()
@@ -235,6 +258,7 @@ pub fn sweep(stem: &Path, series: SweepPanels) -> Result<()> {
         let positive = (0.0, f64::INFINITY);
         panel(
             &panels[0],
+            EPSILON,
             "Cooperation efficiency",
             "η (1/s)",
             eff,
@@ -243,6 +267,7 @@ pub fn sweep(stem: &Path, series: SweepPanels) -> Result<()> {
         )?;
         panel(
             &panels[2],
+            EPSILON,
             "Covertness",
             "share of covert slices",
             cov,
@@ -263,6 +288,7 @@ mod tests {
         let stem = dir.path().join("sweep");
         let s = vec![SweepSeries {
             name: "hmappo".into(),
+            colour: crate::plot::method_colour("hmappo"),
             points: vec![(0.01, 1e-4, 1e-5), (0.1, 3e-4, 2e-5)],
         }];
         let panels = SweepPanels {

@@ -3,6 +3,7 @@
 //! table with the command that made its document. `hmappo results` writes them;
 //! `hmappo results --check` fails when the committed pages differ from what it would write.
 
+mod budget;
 mod sections;
 mod studies;
 
@@ -29,11 +30,12 @@ pub fn results_page(results: &Path) -> Result<String> {
     page += &studies::tradeoff(results)?;
     page += &studies::sweep(results)?;
     page += &studies::scenarios(results)?;
+    page += &budget::budget(results)?;
     Ok(page)
 }
 
-/// Draws the page's generated figures into `figures`: `eval-curves.{png,svg}` and
-/// `scenarios.{png,svg}`.
+/// Draws the page's generated figures into `figures`: `eval-curves.{png,svg}`,
+/// `scenarios.{png,svg}` and `budget.{png,svg}`.
 pub fn draw_figures(results: &Path, figures: &Path) -> Result<()> {
     crate::plot::eval_curves(
         &figures.join("eval-curves"),
@@ -42,6 +44,11 @@ pub fn draw_figures(results: &Path, figures: &Path) -> Result<()> {
     crate::plot::scenarios(
         &figures.join("scenarios"),
         &crate::tables::comparison::read(&results.join(studies::SCENARIOS))?,
+    )?;
+    let rows = crate::tables::documents::read_sweep(&results.join(budget::BUDGET))?;
+    crate::plot::budget(
+        &figures.join("budget"),
+        &crate::tables::budget::cells(&rows)?,
     )
 }
 

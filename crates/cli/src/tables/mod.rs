@@ -1,8 +1,9 @@
 //! The results' data, below the pages and the figures that show it: the documents that `hmappo
 //! eval`, `sweep` and `tradeoff` write, as they are read back ([`documents`]), the comparison
-//! across the scenarios of a sweep ([`comparison`]) and markdown tables ([`table`]). The results
+//! across the scenarios of a sweep ([`comparison`]), a sweep over budgets ([`budget`]) and markdown tables ([`table`]). The results
 //! pages (`crate::results`), the figures (`crate::plot`) and the commands use them.
 
+pub mod budget;
 pub mod comparison;
 pub mod documents;
 pub mod table;

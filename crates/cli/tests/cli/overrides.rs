@@ -1,5 +1,5 @@
-//! `--set KEY=VALUE` from the command line: the value reaches the run's `config.toml`, and a
-//! wrong key or value exits 2 naming the key, before anything is written.
+//! `--set KEY=VALUE` and `--overlay FILE` from the command line: the value reaches the run's
+//! `config.toml`, and a wrong key, value or file exits 2 naming it, before anything is written.
 
 use crate::util::{SMOKE, hmappo, ok};
 
@@ -26,6 +26,59 @@ fn a_set_field_is_recorded_in_the_runs_config() {
     assert_eq!(cfg["train"]["episodes"].as_integer(), Some(8));
     // The file's own values stay where no override names them.
     assert_eq!(cfg["train"]["num_envs"].as_integer(), Some(8));
+}
+
+/// An overlay applies the fields its file sets itself (the scratch formulation's) over another
+/// config, and not those of the file it extends; `--set` comes after it.
+#[test]
+fn an_overlay_applies_its_own_fields_then_the_sets() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("run");
+    let scratch = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../configs/paper-scratch.toml"
+    );
+    ok(&[
+        "train",
+        "--config",
+        SMOKE,
+        "--overlay",
+        scratch,
+        "--set",
+        "train.low.entropy_coef=0.002",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    let cfg: toml::Table = std::fs::read_to_string(out.join("config.toml"))
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(cfg["train"]["low_prior"].as_str(), Some("none"));
+    assert_eq!(cfg["train"]["high_selector"].as_str(), Some("per_auv"));
+    assert_eq!(cfg["train"]["low"]["entropy_coef"].as_float(), Some(0.002));
+    // The smoke budget stays: paper-scratch.toml's own file does not set it, and the paper
+    // config it extends is not applied.
+    assert_eq!(cfg["train"]["num_envs"].as_integer(), Some(8));
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[train]\nno_such_field = 1\n").unwrap();
+    for (file, needle) in [
+        ("/no/such/recipe.toml", "--overlay /no/such/recipe.toml"),
+        (bad.to_str().unwrap(), "no_such_field"),
+    ] {
+        let res = hmappo(&[
+            "train",
+            "--config",
+            SMOKE,
+            "--overlay",
+            file,
+            "--out",
+            out.to_str().unwrap(),
+            "--force",
+        ]);
+        assert_eq!(res.status.code(), Some(2), "{file}");
+        let err = String::from_utf8_lossy(&res.stderr);
+        assert!(err.contains(needle), "{file}: {err}");
+    }
 }
 
 #[test]

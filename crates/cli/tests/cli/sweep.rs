@@ -60,9 +60,22 @@ fn sweep_then_rerun_then_shards_and_collect() {
     assert!(!sharded.join("sweep.csv").exists());
     hmappo(&["sweep", "--collect", sharded.to_str().unwrap()]);
     assert_eq!(
-        std::fs::read_to_string(sharded.join("sweep.csv")).unwrap(),
-        csv
+        without_wall_time(&std::fs::read_to_string(sharded.join("sweep.csv")).unwrap()),
+        without_wall_time(&csv)
     );
+}
+
+/// `sweep.csv` without its `train_s` column, the one that is not the same bits from run to run.
+fn without_wall_time(csv: &str) -> String {
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let at = header.iter().position(|h| *h == "train_s").unwrap();
+    csv.lines()
+        .map(|l| {
+            let mut cells: Vec<&str> = l.split(',').collect();
+            cells.remove(at);
+            cells.join(",") + "\n"
+        })
+        .collect()
 }
 
 /// Two scenarios in one sweep, each at its own ε: one row per scenario in `scenarios.md`, the
@@ -141,5 +154,60 @@ fn bad_sweep_flags_are_named() {
         assert_eq!(out.status.code(), Some(2), "{args:?}");
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains(needle), "{args:?}: {err}");
+    }
+}
+
+/// Several budgets make a budget axis: one point per budget, its folder named by it, the budget
+/// and the run's own columns in `sweep.csv`, and the sample-efficiency figure.
+#[test]
+fn a_sweep_over_budgets_draws_the_sample_efficiency_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("budgets");
+    let args = [
+        "sweep",
+        "--config",
+        SMOKE,
+        "--episodes",
+        "4,8",
+        "--eval-episodes",
+        "2",
+        "--baselines",
+        "heuristic",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    hmappo(&args);
+    for n in [4, 8] {
+        assert!(
+            out.join(format!("smoke-eps0.05-seed1-hmappo-ep{n}/point.json"))
+                .exists()
+        );
+    }
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert!(
+        lines[0].ends_with(",episodes,train_s,share_slope_per_kep,share_slope_per_kep_ci95"),
+        "{csv}"
+    );
+    // The learner's rows carry the budget and a wall time; the heuristic's only the budget.
+    let hmappo: Vec<&&str> = lines
+        .iter()
+        .filter(|l| l.starts_with("smoke,0.05,1,hmappo,hmappo,"))
+        .collect();
+    assert_eq!(hmappo.len(), 2, "{csv}");
+    for (row, n) in hmappo.iter().zip(["4", "8"]) {
+        let cells: Vec<&str> = row.split(',').collect();
+        let at = cells.len() - 4;
+        assert_eq!(cells[at], n, "{row}");
+        assert!(cells[at + 1].parse::<f64>().unwrap() > 0.0, "{row}");
+    }
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("smoke,0.05,1,hmappo,heuristic,") && l.ends_with(",4,,,")),
+        "{csv}"
+    );
+    for ext in ["png", "svg"] {
+        assert!(out.join(format!("figures/budget.{ext}")).exists());
     }
 }

@@ -4,9 +4,10 @@
 //! A config file is TOML with the tables `[scenario.*]` and `[train.*]`. It may start with
 //! `extends = "FILE"` (a path relative to the file's own folder): it then holds only what differs
 //! from that file, whose tables it overrides key by key (`configs/smoke.toml` extends
-//! `configs/paper.toml`, the one full configuration). Overrides (`--set KEY=VALUE` on the
-//! command line, keyword arguments in Python) then set single fields by their dotted TOML path,
-//! `scenario.covert.epsilon`. Typing and validation come last, by the caller's types:
+//! `configs/paper.toml`, the one full configuration). Overlays ([`ConfigDoc::overlay`],
+//! `--overlay FILE`) then apply the fields another file sets itself, and overrides (`--set
+//! KEY=VALUE` on the command line, keyword arguments in Python) single fields by their dotted
+//! TOML path, `scenario.covert.epsilon`. Typing and validation come last, by the caller's types:
 //! [`ConfigDoc::typed`] names the TOML path of a value of the wrong type or an unknown key, and
 //! the override that put it there.
 
@@ -118,6 +119,24 @@ impl ConfigDoc {
         }
         at.insert(leaf.to_string(), value);
         self.overrides.push(key.to_owned());
+        Ok(())
+    }
+
+    /// Applies the fields that the file `path` sets itself, not those of the files it extends,
+    /// as overrides ([`set`](Self::set) for each): a learner's recipe such as
+    /// `configs/paper-scratch.toml` on another scenario's file. The error names the file.
+    pub fn overlay(&mut self, path: &Path) -> Result<(), String> {
+        let origin = path.display();
+        let at = |e: String| format!("--overlay {origin}: {e}");
+        let text =
+            std::fs::read_to_string(path).map_err(|e| at(format!("cannot read config: {e}")))?;
+        let mut table = parse_table(&text).map_err(at)?;
+        take_extends(&mut table).map_err(at)?;
+        let mut fields = Vec::new();
+        leaves(&table, "", &mut fields);
+        for (key, value) in fields {
+            self.set(&key, value).map_err(at)?;
+        }
         Ok(())
     }
 
@@ -253,6 +272,21 @@ fn take_extends(table: &mut Table) -> Result<Option<PathBuf>, String> {
     }
 }
 
+/// Every field of `table` below `prefix` as (dotted path, value), tables walked into.
+fn leaves(table: &Table, prefix: &str, out: &mut Vec<(String, Value)>) {
+    for (name, value) in table {
+        let key = if prefix.is_empty() {
+            name.clone()
+        } else {
+            format!("{prefix}.{name}")
+        };
+        match value {
+            Value::Table(t) => leaves(t, &key, out),
+            v => out.push((key, v.clone())),
+        }
+    }
+}
+
 /// Writes `over` into `base`, table by table: a key of `over` replaces `base`'s, except that two
 /// tables merge.
 fn merge(base: &mut Table, over: Table) {
@@ -357,6 +391,36 @@ mod tests {
         let d = doc("[scenario.fleet]\nnum_auvs = \"five\"\n");
         let e = d.typed::<Scenario>("scenario").unwrap_err();
         assert!(e.starts_with("t: scenario.fleet.num_auvs"), "{e}");
+    }
+
+    #[test]
+    fn an_overlay_sets_only_the_fields_of_its_own_file() {
+        let dir = std::env::temp_dir().join(format!("uwsim-overlay-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("base.toml"), "[scenario.fleet]\nnum_auvs = 4\n").unwrap();
+        std::fs::write(
+            dir.join("recipe.toml"),
+            "extends = \"base.toml\"\n[scenario.covert]\nepsilon = 0.02\n[train.low]\nentropy_coef = 0.001\n",
+        )
+        .unwrap();
+        let mut doc = ConfigDoc::load(None).unwrap();
+        doc.overlay(&dir.join("recipe.toml")).unwrap();
+        let t = doc.table();
+        let get = |a: &str, b: &str, c: &str| t[a][b][c].clone();
+        assert_eq!(get("scenario", "covert", "epsilon"), Value::Float(0.02));
+        assert_eq!(get("train", "low", "entropy_coef"), Value::Float(0.001));
+        // The file it extends is not applied: the paper's five AUVs stay.
+        assert_eq!(get("scenario", "fleet", "num_auvs"), Value::Integer(5));
+        assert_eq!(doc.overrides(), 2);
+        let e = doc.overlay(&dir.join("missing.toml")).unwrap_err();
+        assert!(
+            e.starts_with("--overlay ") && e.contains("missing.toml"),
+            "{e}"
+        );
+        std::fs::write(dir.join("bad.toml"), "[other]\nx = 1\n").unwrap();
+        let e = doc.overlay(&dir.join("bad.toml")).unwrap_err();
+        assert!(e.contains("bad.toml") && e.contains("other"), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -1,50 +1,26 @@
-//! `hmappo sweep`: trains and evaluates every (scenario, ε, seed, learner) point in its own run
-//! folder, writes each point's evaluation to `point.json`, and merges the finished points into
-//! `sweep.csv` and a figure: `figures/sweep.{png,svg}` against ε for one scenario, or, for
-//! several, `figures/scenarios.{png,svg}` and the table `scenarios.md` comparing the methods per
-//! scenario. A rerun skips finished points and resumes an interrupted one; `--shard I/N` runs a
-//! subset and `--collect DIR` merges afterwards.
+//! `hmappo sweep`: trains and evaluates every (scenario, ε, seed, learner, budget) point in its
+//! own run folder, writes each point's evaluation to `point.json` (`point.rs`), and merges the
+//! finished points into `sweep.csv` and a figure (`collect.rs`). A rerun skips finished points
+//! and resumes an interrupted one; `--shard I/N` runs a subset and `--collect DIR` merges
+//! afterwards.
 
-use std::collections::BTreeMap;
+mod collect;
+mod point;
+
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
-use anyhow::{Context, Result};
+use anyhow::Result;
 use hrl::config::Algo;
-use hrl::stats::mean_ci95_t;
-use serde::{Deserialize, Serialize};
 
-use crate::args::SweepArgs;
-use crate::plot::{self, SweepSeries};
-use crate::report::{Estimate, METRICS, config_name, default_out_for};
+use crate::args::{Overrides, SweepArgs};
+use crate::report::{config_name, default_out_for};
 use crate::run_lock::RunLock;
 use crate::runs::{Run, evaluate_all, load_run};
 use crate::settings::{EPSILON, InputError, Settings, SettingsDoc, create_out};
-use crate::tables::comparison as scenarios;
 use crate::training::{Outcome, train_in};
-
-/// One point of the sweep and its evaluation (`point.json`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PointDoc {
-    /// The scenario: the name of the point's config file (empty in points written before
-    /// sweeps took several configs).
-    #[serde(default)]
-    pub scenario: String,
-    /// ε of the point.
-    pub epsilon: f64,
-    /// Training seed.
-    pub seed: u64,
-    /// The learner trained.
-    pub algo: Algo,
-    /// Training episodes.
-    pub episodes: usize,
-    /// Evaluation episodes per method.
-    pub eval_episodes: u64,
-    /// Seed of the evaluation episodes.
-    pub eval_seed: u64,
-    /// Metrics per method: the learner and the baselines.
-    pub methods: BTreeMap<String, BTreeMap<String, Estimate>>,
-}
+use collect::collect;
+use point::PointDoc;
 
 /// One scenario of the sweep: its config's name and settings.
 #[derive(Debug, Clone)]
@@ -64,19 +40,28 @@ struct Point {
     epsilon: f64,
     seed: u64,
     algo: Algo,
+    /// Training episodes, when `--episodes` gave them (else the config's).
+    episodes: Option<usize>,
+    /// Whether the folder names the budget (`--episodes` listed several).
+    budget_axis: bool,
     /// Whether the baselines are evaluated here (the first learner's points).
     baselines: bool,
 }
 
 impl Point {
-    /// The point's run folder, under the sweep's, for the scenario named `scenario`.
+    /// The point's run folder, under the sweep's, for the scenario named `scenario`; it ends in
+    /// `-ep<N>` on a budget axis.
     fn folder(&self, scenario: &str) -> String {
-        format!(
+        let mut name = format!(
             "{scenario}-eps{}-seed{}-{}",
             self.epsilon,
             self.seed,
             self.algo.name()
-        )
+        );
+        if let (true, Some(n)) = (self.budget_axis, self.episodes) {
+            name += &format!("-ep{n}");
+        }
+        name
     }
 }
 
@@ -108,8 +93,12 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         .collect();
     for (k, (i, p)) in mine.iter().enumerate() {
         let scenario = &scenarios[p.scenario];
+        let budget = p
+            .episodes
+            .map(|n| format!(", {n} episodes"))
+            .unwrap_or_default();
         eprintln!(
-            "point {}/{} (#{i} of {}): {}, epsilon {}, seed {}, {}",
+            "point {}/{} (#{i} of {}): {}, epsilon {}, seed {}, {}{budget}",
             k + 1,
             mine.len(),
             points.len(),
@@ -158,7 +147,7 @@ fn scenario_configs(args: &SweepArgs) -> Result<Vec<ScenarioConfig>> {
             ))
             .into());
         }
-        let doc = SettingsDoc::load(Some(path), &args.overrides.set)?;
+        let doc = SettingsDoc::load(Some(path), &args.overrides)?;
         let settings = doc.settings()?;
         out.push(ScenarioConfig {
             name,
@@ -170,7 +159,8 @@ fn scenario_configs(args: &SweepArgs) -> Result<Vec<ScenarioConfig>> {
 }
 
 /// Every point of the sweep: the scenario outermost, then ε (`--epsilon`, or the scenario's
-/// own), the seed (`--seeds`, or the scenario's own), the learner.
+/// own), the seed (`--seeds`, or the scenario's own), the learner, the budget (`--episodes`, or
+/// the scenario's own).
 fn points(args: &SweepArgs, scenarios: &[ScenarioConfig]) -> Result<Vec<Point>> {
     let mut out = Vec::new();
     for (index, s) in scenarios.iter().enumerate() {
@@ -193,16 +183,25 @@ fn points(args: &SweepArgs, scenarios: &[ScenarioConfig]) -> Result<Vec<Point>> 
         } else {
             args.seeds.clone()
         };
+        let budgets: Vec<Option<usize>> = if args.episodes.is_empty() {
+            vec![None]
+        } else {
+            args.episodes.iter().copied().map(Some).collect()
+        };
         for &epsilon in &epsilons {
             for &seed in &seeds {
                 for (j, &algo) in args.algos.iter().enumerate() {
-                    out.push(Point {
-                        scenario: index,
-                        epsilon,
-                        seed,
-                        algo,
-                        baselines: j == 0,
-                    });
+                    for &episodes in &budgets {
+                        out.push(Point {
+                            scenario: index,
+                            epsilon,
+                            seed,
+                            algo,
+                            episodes,
+                            budget_axis: budgets.len() > 1,
+                            baselines: j == 0,
+                        });
+                    }
                 }
             }
         }
@@ -221,7 +220,7 @@ fn point_settings(scenario: &ScenarioConfig, args: &SweepArgs, p: &Point) -> Res
         .settings()?;
     s.train.seed = p.seed;
     s.train.algo = p.algo;
-    if let Some(e) = args.episodes {
+    if let Some(e) = p.episodes {
         s.train.episodes = e;
     }
     s.validate("sweep point")?;
@@ -239,7 +238,7 @@ fn run_point(
     let dir = out.join(p.folder(&scenario.name));
     let _lock = RunLock::acquire(&dir)?;
     let doc_path = dir.join("point.json");
-    if let Some(doc) = read_point(&doc_path)? {
+    if let Some(doc) = PointDoc::read(&doc_path)? {
         let same = doc.episodes == settings.train.episodes
             && doc.eval_episodes == args.eval_episodes
             && doc.eval_seed == args.eval_seed;
@@ -254,10 +253,12 @@ fn run_point(
         .into());
     }
     let resume = hrl::checkpoint::exists(&dir.join("checkpoint"));
+    let started = Instant::now();
     if train_in(&dir, &settings, resume)? == Outcome::Interrupted {
         return Ok(Outcome::Interrupted);
     }
-    let (settings, agent) = load_run(&dir.join("checkpoint"), &[])?;
+    let train_s = (!resume).then(|| started.elapsed().as_secs_f64());
+    let (settings, agent) = load_run(&dir.join("checkpoint"), &Overrides::default())?;
     let runs = [Run {
         name: p.algo.name().to_string(),
         settings,
@@ -285,150 +286,11 @@ fn run_point(
         eval_episodes: args.eval_episodes,
         eval_seed: args.eval_seed,
         methods,
+        train_s,
+        share_slope_per_kep: PointDoc::slope_of(&dir, runs[0].settings.train.episodes)?,
     };
-    let tmp = dir.join("point.json.tmp");
-    std::fs::write(&tmp, serde_json::to_string_pretty(&doc)?)
-        .with_context(|| format!("cannot write {}", tmp.display()))?;
-    std::fs::rename(&tmp, &doc_path)
-        .with_context(|| format!("cannot write {}", doc_path.display()))?;
+    doc.write(&doc_path)?;
     Ok(Outcome::Finished)
-}
-
-fn read_point(path: &Path) -> Result<Option<PointDoc>> {
-    if !path.exists() {
-        return Ok(None);
-    }
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
-    let doc = serde_json::from_str(&text)
-        .map_err(|e| InputError(format!("{}: not a sweep point: {e}", path.display())))?;
-    Ok(Some(doc))
-}
-
-/// Reads every `*/point.json` under `dir` (sorted by scenario, ε, seed, learner).
-fn finished_points(dir: &Path) -> Result<Vec<PointDoc>> {
-    let entries = std::fs::read_dir(dir)
-        .map_err(|e| InputError(format!("--collect {}: {e}", dir.display())))?;
-    let mut docs = Vec::new();
-    for entry in entries.flatten() {
-        if let Some(doc) = read_point(&entry.path().join("point.json"))? {
-            docs.push(doc);
-        }
-    }
-    docs.sort_by(|a, b| {
-        (&a.scenario, a.epsilon, a.seed, a.algo.name())
-            .partial_cmp(&(&b.scenario, b.epsilon, b.seed, b.algo.name()))
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    Ok(docs)
-}
-
-/// Writes `dir/sweep.csv` from the finished points, then the figure: against ε for one
-/// scenario, across the scenarios (with `dir/scenarios.md`) for several.
-fn collect(dir: &Path) -> Result<()> {
-    let docs = finished_points(dir)?;
-    if docs.is_empty() {
-        return Err(InputError(format!("{}: no finished sweep points", dir.display())).into());
-    }
-    let path = dir.join("sweep.csv");
-    std::fs::write(&path, sweep_csv(&docs))
-        .with_context(|| format!("cannot write {}", path.display()))?;
-    let figures = dir.join("figures");
-    if docs.iter().all(|d| d.scenario == docs[0].scenario) {
-        draw_over_epsilon(&figures, &docs)?;
-    } else {
-        let compared = scenarios::read(&path)?;
-        let table = dir.join("scenarios.md");
-        std::fs::write(&table, scenarios::markdown(&compared))
-            .with_context(|| format!("cannot write {}", table.display()))?;
-        plot::scenarios(&figures.join("scenarios"), &compared)?;
-        print!("{}", scenarios::markdown(&compared));
-    }
-    eprintln!(
-        "{} points: wrote {} and {}",
-        docs.len(),
-        path.display(),
-        figures.display()
-    );
-    Ok(())
-}
-
-/// `sweep.csv`: after the scenario, ε, seed, learner and method, each metric's mean and 95 %
-/// half-width.
-fn sweep_csv(docs: &[PointDoc]) -> String {
-    let mut csv = String::from("scenario,epsilon,seed,algo,method");
-    for (m, _) in METRICS {
-        csv += &format!(",{m},{m}_ci95");
-    }
-    csv += "\n";
-    for d in docs {
-        for (method, metrics) in &d.methods {
-            csv += &format!(
-                "{},{},{},{},{method}",
-                d.scenario,
-                d.epsilon,
-                d.seed,
-                d.algo.name()
-            );
-            for (m, _) in METRICS {
-                let e = metrics.get(m).copied().unwrap_or(Estimate {
-                    mean: f64::NAN,
-                    ci95: f64::NAN,
-                });
-                csv += &format!(",{},{}", e.mean, e.ci95);
-            }
-            csv += "\n";
-        }
-    }
-    csv
-}
-
-/// `figures/sweep.{png,svg}`: η, Eve's divergence and the covert share against ε.
-fn draw_over_epsilon(figures: &Path, docs: &[PointDoc]) -> Result<()> {
-    let series = |metric: &str| over_seeds(docs, metric);
-    let (efficiency, kl_mean) = (series("efficiency"), series("eve_kl_mean"));
-    let (kl_max, covertness) = (series("eve_kl_max"), series("covertness"));
-    let panels = plot::SweepPanels {
-        efficiency: &efficiency,
-        kl_mean: &kl_mean,
-        kl_max: &kl_max,
-        covertness: &covertness,
-    };
-    plot::sweep(&figures.join("sweep"), panels)
-}
-
-/// Per method and ε, the mean of the points' means over seeds with a Student-t 95 % interval.
-fn over_seeds(docs: &[PointDoc], metric: &str) -> Vec<SweepSeries> {
-    let mut by_method: BTreeMap<&str, BTreeMap<u64, (f64, Vec<f64>)>> = BTreeMap::new();
-    for d in docs {
-        for (method, metrics) in &d.methods {
-            if let Some(e) = metrics.get(metric) {
-                let entry = by_method
-                    .entry(method)
-                    .or_default()
-                    .entry(d.epsilon.to_bits())
-                    .or_insert((d.epsilon, Vec::new()));
-                entry.1.push(e.mean);
-            }
-        }
-    }
-    by_method
-        .into_iter()
-        .map(|(name, points)| {
-            let mut pts: Vec<(f64, f64, f64)> = points
-                .into_values()
-                .map(|(eps, xs)| {
-                    let (m, h) = mean_ci95_t(&xs);
-                    (eps, m, h)
-                })
-                .collect();
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            SweepSeries {
-                name: name.to_string(),
-                points: pts,
-            }
-        })
-        .collect()
 }
 
 #[cfg(test)]
@@ -442,8 +304,15 @@ mod tests {
             epsilon: 0.05,
             seed: 2,
             algo: Algo::Maddpg,
+            episodes: Some(5000),
+            budget_axis: false,
             baselines: false,
         };
         assert_eq!(p.folder("paper"), "paper-eps0.05-seed2-maddpg");
+        let on_axis = Point {
+            budget_axis: true,
+            ..p
+        };
+        assert_eq!(on_axis.folder("paper"), "paper-eps0.05-seed2-maddpg-ep5000");
     }
 }
