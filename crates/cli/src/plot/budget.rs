@@ -7,7 +7,6 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::Result;
-use hrl::stats::mean_ci95_t;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -58,20 +57,11 @@ fn lines(budgets: &Budgets, value: impl Fn(&Cell) -> Vec<f64>) -> Vec<SweepSerie
             let index = seen.entry(learner).or_default();
             let colour = line_colour(learner, *index);
             *index += 1;
-            let points = cells
+            let samples = cells
                 .iter()
                 .map(|(&budget, c)| (budget as f64, value(c)))
-                .filter(|(_, ys)| !ys.is_empty())
-                .map(|(x, ys)| {
-                    let (m, h) = mean_ci95_t(&ys);
-                    (x, m, h)
-                })
-                .collect();
-            SweepSeries {
-                name: format!("{learner} ({config})"),
-                colour,
-                points,
-            }
+                .filter(|(_, ys)| !ys.is_empty());
+            SweepSeries::over_seeds(format!("{learner} ({config})"), colour, samples)
         })
         .collect()
 }

@@ -24,6 +24,30 @@ pub struct SweepSeries {
     pub points: Vec<(f64, f64, f64)>,
 }
 
+impl SweepSeries {
+    /// The series of samples over seeds, one (x, samples) pair per point: each x's mean with a
+    /// Student-t 95 % half-width, sorted by x.
+    pub fn over_seeds(
+        name: String,
+        colour: RGBColor,
+        samples: impl IntoIterator<Item = (f64, Vec<f64>)>,
+    ) -> Self {
+        let mut points: Vec<(f64, f64, f64)> = samples
+            .into_iter()
+            .map(|(x, ys)| {
+                let (m, h) = hrl::stats::mean_ci95_t(&ys);
+                (x, m, h)
+            })
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        Self {
+            name,
+            colour,
+            points,
+        }
+    }
+}
+
 /// A panel's logarithmic x axis: its description and the range shown when the series have
 /// fewer than two distinct x values.
 #[derive(Debug, Clone, Copy)]

@@ -52,9 +52,10 @@ pub fn budget(results: &Path) -> Result<String> {
         let (m, h) = mean_ci95_t(xs);
         fixed_pm(m, h, digits)
     };
-    for ((config, learner), budgets) in cells(&rows)? {
+    let budgets = cells(&rows)?;
+    for ((config, learner), per_budget) in &budgets {
         let mut before: Option<f64> = None;
-        for (budget, c) in budgets {
+        for (budget, c) in per_budget {
             let share = mean_ci95_t(&c.share).0;
             let change = before.map_or("—".to_string(), |b| {
                 format!("{:+.1} %", 100.0 * (share / b - 1.0))
@@ -80,7 +81,7 @@ pub fn budget(results: &Path) -> Result<String> {
         }
     }
     s += &t.markdown();
-    s += &summary(&cells(&rows)?);
+    s += &summary(&budgets);
     s += "\n![η as a share of the heuristic's, and the training's wall time, against the \
           budget](figures/budget.png)\n\n";
     Ok(s)

@@ -7,7 +7,6 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use hrl::stats::mean_ci95_t;
 
 use super::point::{PointDoc, finished_points};
 use crate::plot::{self, SweepSeries, method_colour};
@@ -122,30 +121,10 @@ fn over_seeds(docs: &[PointDoc], metric: &str) -> Vec<SweepSeries> {
     }
     by_method
         .into_iter()
-        .map(|(name, points)| series(name.to_string(), method_colour(name), points))
-        .collect()
-}
-
-/// A series from its points' samples over seeds, keyed by x: each x's mean with a Student-t
-/// 95 % interval, sorted by x.
-fn series(
-    name: String,
-    colour: plotters::style::RGBColor,
-    samples: BTreeMap<u64, (f64, Vec<f64>)>,
-) -> SweepSeries {
-    let mut points: Vec<(f64, f64, f64)> = samples
-        .into_values()
-        .map(|(x, ys)| {
-            let (m, h) = mean_ci95_t(&ys);
-            (x, m, h)
+        .map(|(name, points)| {
+            SweepSeries::over_seeds(name.to_string(), method_colour(name), points.into_values())
         })
-        .collect();
-    points.sort_by(|a, b| a.0.total_cmp(&b.0));
-    SweepSeries {
-        name,
-        colour,
-        points,
-    }
+        .collect()
 }
 
 #[cfg(test)]
