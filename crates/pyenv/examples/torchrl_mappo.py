@@ -37,7 +37,13 @@ import time
 import torch
 from tensordict.nn import NormalParamExtractor, TensorDictModule
 from torch import nn
-from torchrl.collectors import Collector
+try:
+    from torchrl.collectors import Collector
+except ImportError as old:  # torchrl before 0.15 names it SyncDataCollector
+    raise ImportError(
+        "examples/torchrl_mappo.py needs torchrl >= 0.15 (its Collector); "
+        "the env itself runs on torchrl 0.8.1 and newer"
+    ) from old
 from torchrl.envs import RewardScaling, TransformedEnv
 from torchrl.envs.utils import ExplorationType, set_exploration_type
 from torchrl.modules import MultiAgentMLP, ProbabilisticActor, TanhNormal
