@@ -42,23 +42,21 @@ struct Point {
     algo: Algo,
     /// Training episodes, when `--episodes` gave them (else the config's).
     episodes: Option<usize>,
-    /// Whether the folder names the budget (`--episodes` listed several).
-    budget_axis: bool,
     /// Whether the baselines are evaluated here (the first learner's points).
     baselines: bool,
 }
 
 impl Point {
     /// The point's run folder, under the sweep's, for the scenario named `scenario`; it ends in
-    /// `-ep<N>` on a budget axis.
-    fn folder(&self, scenario: &str) -> String {
+    /// `-ep<N>` on a budget axis (`--episodes` listing several budgets).
+    fn folder(&self, scenario: &str, budget_axis: bool) -> String {
         let mut name = format!(
             "{scenario}-eps{}-seed{}-{}",
             self.epsilon,
             self.seed,
             self.algo.name()
         );
-        if let (true, Some(n)) = (self.budget_axis, self.episodes) {
+        if let (true, Some(n)) = (budget_axis, self.episodes) {
             name += &format!("-ep{n}");
         }
         name
@@ -198,7 +196,6 @@ fn points(args: &SweepArgs, scenarios: &[ScenarioConfig]) -> Result<Vec<Point>> 
                             seed,
                             algo,
                             episodes,
-                            budget_axis: budgets.len() > 1,
                             baselines: j == 0,
                         });
                     }
@@ -235,7 +232,7 @@ fn run_point(
     p: &Point,
 ) -> Result<Outcome> {
     let settings = point_settings(scenario, args, p)?;
-    let dir = out.join(p.folder(&scenario.name));
+    let dir = out.join(p.folder(&scenario.name, args.episodes.len() > 1));
     let _lock = RunLock::acquire(&dir)?;
     let doc_path = dir.join("point.json");
     if let Some(doc) = PointDoc::read(&doc_path)? {
@@ -305,14 +302,9 @@ mod tests {
             seed: 2,
             algo: Algo::Maddpg,
             episodes: Some(5000),
-            budget_axis: false,
             baselines: false,
         };
-        assert_eq!(p.folder("paper"), "paper-eps0.05-seed2-maddpg");
-        let on_axis = Point {
-            budget_axis: true,
-            ..p
-        };
-        assert_eq!(on_axis.folder("paper"), "paper-eps0.05-seed2-maddpg-ep5000");
+        assert_eq!(p.folder("paper", false), "paper-eps0.05-seed2-maddpg");
+        assert_eq!(p.folder("paper", true), "paper-eps0.05-seed2-maddpg-ep5000");
     }
 }
