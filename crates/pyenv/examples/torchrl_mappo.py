@@ -50,7 +50,7 @@ from torchrl.modules import MultiAgentMLP, ProbabilisticActor, TanhNormal
 from torchrl.objectives import ClipPPOLoss, ValueEstimators
 
 from hmappo_env import SLOT_FIELDS
-from hmappo_env.torchrl import HmappoTorchEnv
+from hmappo_env.torchrl import HmappoTorchEnv, start_at_the_prior
 
 EFFICIENCY = SLOT_FIELDS.index("efficiency_per_s")  # its column of "slot"
 
@@ -72,15 +72,6 @@ def parse_override(text: str) -> tuple[str, object]:
         return key, json.loads(value)
     except json.JSONDecodeError:
         return key, value
-
-
-def start_at_the_prior(mlp: MultiAgentMLP) -> None:
-    """Zeroes the output layer: every residual's mean starts at 0 (the heuristic's action) and
-    its scale at the scale mapping's bias, as the Rust learners' actors start."""
-    layers = sorted({key[0] for key in mlp.params.keys(True, True)}, key=int)
-    with torch.no_grad():
-        for name in ("weight", "bias"):
-            mlp.params[layers[-1], name].zero_()
 
 
 def make_actor(env: HmappoTorchEnv, hidden: int, scale: float) -> ProbabilisticActor:

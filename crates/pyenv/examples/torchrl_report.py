@@ -13,10 +13,10 @@ import json
 import sys
 from pathlib import Path
 
+from readme_section import replace_section
+
 REPO = Path(__file__).resolve().parents[3]
 RESULTS = REPO / "crates" / "pyenv" / "results" / "torchrl"
-README = REPO / "crates" / "pyenv" / "README.md"
-BEGIN, END = "<!-- torchrl-example:begin -->", "<!-- torchrl-example:end -->"
 
 
 def scenario(run: dict) -> str:
@@ -74,16 +74,7 @@ def main() -> None:
     runs.sort(key=lambda r: (bool(r.get("overrides")), scenario(r), r["seed"]))
     if not runs:
         sys.exit(f"{RESULTS}: no results")
-    text = README.read_text()
-    if BEGIN not in text or END not in text:
-        sys.exit(f"{README}: the markers {BEGIN} and {END} are missing")
-    head, rest = text.split(BEGIN, 1)
-    _, tail = rest.split(END, 1)
-    new = f"{head}{BEGIN}\n{table(runs)}\n{END}{tail}"
-    if args.check:
-        sys.exit(0 if new == text else "the README's TorchRL table is not that of crates/pyenv/results/torchrl (run without --check)")
-    README.write_text(new)
-
+    replace_section("torchrl-example", table(runs), args.check)
 
 if __name__ == "__main__":
     main()

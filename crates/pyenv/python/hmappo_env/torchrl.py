@@ -63,7 +63,7 @@ from hmappo_env._seeding import Seeds
 from hmappo_env._team import team_flags
 from hmappo_env.vector import check_num_envs
 
-__all__ = ["HmappoTorchEnv"]
+__all__ = ["HmappoTorchEnv", "start_at_the_prior"]
 
 _DELIVERED, _TIME_LIMIT = 1, 2
 
@@ -224,6 +224,27 @@ class HmappoTorchEnv(EnvBase):
     def render(self, env: int = 0) -> str:
         """One line on environment ``env``'s slot, slice and team."""
         return self._core.describe(env)
+
+
+def start_at_the_prior(net: torch.nn.Module) -> None:
+    """Zeroes the output layer of every MLP in ``net`` (TorchRL's ``MultiAgentMLP``, whose layers
+    are stacked parameters, and ``MLP``): a policy whose mean and scale come out of it starts
+    with every residual's mean at 0, the heuristic's action with ``prior="heuristic"``, and its
+    scale at the scale mapping's value at 0, as the Rust learners' actors start."""
+    from torchrl.modules import MLP, MultiAgentMLP
+
+    stacked = [m for m in net.modules() if isinstance(m, MultiAgentMLP)]
+    inside = {id(sub) for m in stacked for sub in m.modules()}  # a MultiAgentMLP's template MLP
+    plain = [m for m in net.modules() if isinstance(m, MLP) and id(m) not in inside]
+    with torch.no_grad():
+        for module in stacked:
+            layers = sorted({key[0] for key in module.params.keys(True, True)}, key=int)
+            for name in ("weight", "bias"):
+                module.params[layers[-1], name].zero_()
+        for module in plain:
+            last = [m for m in module.modules() if isinstance(m, torch.nn.Linear)][-1]
+            last.weight.zero_()
+            last.bias.zero_()
 
 
 def _done_flags(shape, device) -> dict:
