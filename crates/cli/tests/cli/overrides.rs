@@ -1,27 +1,36 @@
 //! `--set KEY=VALUE` and `--overlay FILE` from the command line: the value reaches the run's
 //! `config.toml`, and a wrong key, value or file exits 2 naming it, before anything is written.
 
+use std::path::Path;
+
 use crate::util::{SMOKE, hmappo, ok};
+
+/// Trains the smoke config with `extra` arguments into `dir/run` and returns the run's
+/// recorded `config.toml`.
+fn trained_config(dir: &Path, extra: &[&str]) -> toml::Table {
+    let out = dir.join("run");
+    let mut args = vec!["train", "--config", SMOKE];
+    args.extend_from_slice(extra);
+    args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+    ok(&args);
+    std::fs::read_to_string(out.join("config.toml"))
+        .unwrap()
+        .parse()
+        .unwrap()
+}
 
 #[test]
 fn a_set_field_is_recorded_in_the_runs_config() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("run");
-    ok(&[
-        "train",
-        "--config",
-        SMOKE,
-        "--set",
-        "scenario.covert.epsilon=0.02",
-        "--set",
-        "train.episodes=8",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let cfg: toml::Table = std::fs::read_to_string(out.join("config.toml"))
-        .unwrap()
-        .parse()
-        .unwrap();
+    let cfg = trained_config(
+        dir.path(),
+        &[
+            "--set",
+            "scenario.covert.epsilon=0.02",
+            "--set",
+            "train.episodes=8",
+        ],
+    );
     assert_eq!(cfg["scenario"]["covert"]["epsilon"].as_float(), Some(0.02));
     assert_eq!(cfg["train"]["episodes"].as_integer(), Some(8));
     // The file's own values stay where no override names them.
@@ -33,32 +42,26 @@ fn a_set_field_is_recorded_in_the_runs_config() {
 #[test]
 fn an_overlay_applies_its_own_fields_then_the_sets() {
     let dir = tempfile::tempdir().unwrap();
-    let out = dir.path().join("run");
     let scratch = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../configs/paper-scratch.toml"
     );
-    ok(&[
-        "train",
-        "--config",
-        SMOKE,
-        "--overlay",
-        scratch,
-        "--set",
-        "train.low.entropy_coef=0.002",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    let cfg: toml::Table = std::fs::read_to_string(out.join("config.toml"))
-        .unwrap()
-        .parse()
-        .unwrap();
+    let cfg = trained_config(
+        dir.path(),
+        &[
+            "--overlay",
+            scratch,
+            "--set",
+            "train.low.entropy_coef=0.002",
+        ],
+    );
     assert_eq!(cfg["train"]["low_prior"].as_str(), Some("none"));
     assert_eq!(cfg["train"]["high_selector"].as_str(), Some("per_auv"));
     assert_eq!(cfg["train"]["low"]["entropy_coef"].as_float(), Some(0.002));
     // The smoke budget stays: paper-scratch.toml's own file does not set it, and the paper
     // config it extends is not applied.
     assert_eq!(cfg["train"]["num_envs"].as_integer(), Some(8));
+    let out = dir.path().join("run"); // the run trained above: a bad overlay must leave it alone
     let bad = dir.path().join("bad.toml");
     std::fs::write(&bad, "[train]\nno_such_field = 1\n").unwrap();
     for (file, needle) in [
