@@ -24,7 +24,7 @@ pub type MethodMetrics = BTreeMap<String, Estimate>;
 pub type Metric = (&'static str, fn(&EpisodeStats) -> f64);
 
 /// The metrics of `eval.json` (and the columns of `sweep.csv`), in order.
-pub const METRICS: [Metric; 14] = [
+pub const METRICS: [Metric; 15] = [
     ("efficiency", |s| s.efficiency),
     ("completion_ratio", |s| s.completion_ratio),
     ("arrival_ratio", |s| s.arrival_ratio),
@@ -39,18 +39,45 @@ pub const METRICS: [Metric; 14] = [
     ("upload_s", |s| s.upload_s),
     ("energy_j", |s| s.energy_j),
     ("selected_mean", |s| s.selected_mean),
+    ("fleet_charge_left", |s| s.charge_left()),
 ];
 
-/// Every metric of [`METRICS`] over `stats`: mean and 95 % half-width over episodes.
+/// The name in `eval.json` of the fleet's charge after slot `slot` (1-based), a share of its
+/// charge at the episode's start: `fleet_charge_after_slot_01`, … (zero-padded, so that the
+/// names sort in slot order).
+pub fn charge_after_slot(slot: usize) -> String {
+    format!("fleet_charge_after_slot_{slot:02}")
+}
+
+/// Every metric of [`METRICS`] over `stats`, and the fleet's charge after each slot
+/// ([`charge_after_slot`]): mean and 95 % half-width over episodes.
 pub fn summarize(stats: &[EpisodeStats]) -> MethodMetrics {
-    METRICS
+    let estimate = |xs: &[f64]| {
+        let (mean, ci95) = mean_ci95(xs);
+        Estimate { mean, ci95 }
+    };
+    let mut metrics: MethodMetrics = METRICS
         .iter()
         .map(|(name, f)| {
-            let xs: Vec<f64> = stats.iter().map(f).collect();
-            let (mean, ci95) = mean_ci95(&xs);
-            (name.to_string(), Estimate { mean, ci95 })
+            (
+                name.to_string(),
+                estimate(&stats.iter().map(f).collect::<Vec<_>>()),
+            )
         })
-        .collect()
+        .collect();
+    let slots = stats
+        .iter()
+        .map(|s| s.charge_by_slot.len())
+        .max()
+        .unwrap_or(0);
+    for k in 0..slots {
+        let xs: Vec<f64> = stats
+            .iter()
+            .filter_map(|s| s.charge_by_slot.get(k).copied())
+            .collect();
+        metrics.insert(charge_after_slot(k + 1), estimate(&xs));
+    }
+    metrics
 }
 
 /// `runs/<prefix>-<config file name>`, the default output folder of `sweep` and `tradeoff`.

@@ -60,7 +60,7 @@ impl UpdateStats {
 }
 
 /// What one episode measured (the columns of `metrics.csv`).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct EpisodeStats {
     /// Index of the episode in the run (0-based).
     pub episode: usize,
@@ -93,6 +93,9 @@ pub struct EpisodeStats {
     pub energy_j: f64,
     /// AUVs selected per slot, mean.
     pub selected_mean: f64,
+    /// What the fleet's batteries hold after each slot, as a share of their charge at the
+    /// episode's start, one value per slot.
+    pub charge_by_slot: Vec<f64>,
     /// The team's D(P0‖P1) per slice, mean, nats.
     pub kl_mean: f64,
     /// Eve's D(P0‖P1) over the slices in which at least one AUV transmits, mean, nats.
@@ -129,6 +132,7 @@ pub struct EpisodeAccumulator {
     task_efficiency: f64,
     energy_j: f64,
     selected: f64,
+    charge_by_slot: Vec<f64>,
 }
 
 impl EpisodeAccumulator {
@@ -161,6 +165,7 @@ impl EpisodeAccumulator {
         };
         self.energy_j += o.energy_j;
         self.selected += o.selected as f64;
+        self.charge_by_slot.push(o.fleet_charge_share);
     }
 
     /// The episode's statistics (update statistics left at zero for the caller to fill).
@@ -181,12 +186,21 @@ impl EpisodeAccumulator {
             task_efficiency: self.task_efficiency / s,
             energy_j: self.energy_j,
             selected_mean: self.selected / s,
+            charge_by_slot: self.charge_by_slot.clone(),
             kl_mean: self.kl_sum / self.slices.max(1) as f64,
             eve_kl_mean: self.eve.kl_mean(),
             eve_kl_max: self.eve.kl_max,
             detection_error_lb_min: self.eve.detection_error_lb_min(),
             ..EpisodeStats::default()
         }
+    }
+}
+
+impl EpisodeStats {
+    /// What the fleet's batteries hold at the episode's end, as a share of their charge at its
+    /// start (1 before any slot).
+    pub fn charge_left(&self) -> f64 {
+        self.charge_by_slot.last().copied().unwrap_or(1.0)
     }
 }
 

@@ -125,14 +125,16 @@ fn draw_figures(out: &Path, doc: &EvalDoc, scenario: &Scenario, trace: &[SlotTra
     plot::trajectories(&figures.join("trajectories"), trace, &world)
 }
 
-/// The terminal table's columns by default: the four metrics of the paper's radar and the team
-/// size, in the units of the docs (metric, title, factor from eval.json's unit, decimals).
-const HEADLINE: [(&str, &str, f64, usize); 5] = [
+/// The terminal table's columns by default: the four metrics of the paper's radar, the team
+/// size and the share of the fleet's charge left at the episode's end, in the units of the docs
+/// (metric, title, factor from eval.json's unit, decimals).
+const HEADLINE: [(&str, &str, f64, usize); 6] = [
     ("efficiency", "η (1e-3/s)", 1e3, 2),
     ("completion_ratio", "completion", 1.0, 3),
     ("covertness", "covert share", 1.0, 3),
     ("task_efficiency", "ς/kJ (1e-3)", 1e3, 2),
     ("selected_mean", "team", 1.0, 2),
+    ("fleet_charge_left", "charge left", 1.0, 2),
 ];
 
 /// The terminal table: every method's headline metrics (mean ± 95 % half-width), or with `all`

@@ -4,6 +4,7 @@
 use std::path::Path;
 
 mod budget;
+mod charge;
 mod convergence;
 mod eval_curves;
 mod radar;
@@ -13,6 +14,7 @@ mod tradeoff;
 mod trajectories;
 
 pub use budget::budget;
+pub use charge::{ChargePanel, charge, panels as charge_panels};
 pub use convergence::convergence;
 pub use eval_curves::{CurvePanel, RunCurve, eval_curves};
 pub use radar::{RadarMethod, radar};

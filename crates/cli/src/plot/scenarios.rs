@@ -197,6 +197,7 @@ mod tests {
             completion: 0.9,
             covertness: 1.0,
             team: 3.0,
+            charge_left: 0.5,
             seeds: 3,
         };
         let s: Vec<ScenarioAt> = ["n3-eve-central", "n12-eve-far"]

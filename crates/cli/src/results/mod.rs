@@ -4,6 +4,7 @@
 //! `hmappo results --check` fails when the committed pages differ from what it would write.
 
 mod budget;
+mod long_horizon;
 mod sections;
 mod studies;
 
@@ -30,12 +31,13 @@ pub fn results_page(results: &Path) -> Result<String> {
     page += &studies::tradeoff(results)?;
     page += &studies::sweep(results)?;
     page += &studies::scenarios(results)?;
+    page += &long_horizon::long_horizon(results)?;
     page += &budget::budget(results)?;
     Ok(page)
 }
 
 /// Draws the page's generated figures into `figures`: `eval-curves.{png,svg}`,
-/// `scenarios.{png,svg}` and `budget.{png,svg}`.
+/// `scenarios.{png,svg}`, `long-horizon-charge.{png,svg}` and `budget.{png,svg}`.
 pub fn draw_figures(results: &Path, figures: &Path) -> Result<()> {
     crate::plot::eval_curves(
         &figures.join("eval-curves"),
@@ -44,6 +46,11 @@ pub fn draw_figures(results: &Path, figures: &Path) -> Result<()> {
     crate::plot::scenarios(
         &figures.join("scenarios"),
         &crate::tables::comparison::read(&results.join(studies::SCENARIOS))?,
+    )?;
+    let charge = crate::tables::charge::read(&results.join(long_horizon::CHARGE))?;
+    crate::plot::charge(
+        &figures.join(long_horizon::FIGURE),
+        &crate::plot::charge_panels(&charge),
     )?;
     let rows = crate::tables::documents::read_sweep(&results.join(budget::BUDGET))?;
     crate::plot::budget(

@@ -36,6 +36,9 @@ pub struct MethodAt {
     pub covertness: f64,
     /// AUVs selected per slot.
     pub team: f64,
+    /// What the fleet's batteries hold at the episode's end, a share of their start (NaN in a
+    /// sweep written before the column).
+    pub charge_left: f64,
     /// Seeds the means are over.
     pub seeds: usize,
 }
@@ -99,7 +102,7 @@ pub fn compare(rows: &[SweepRow]) -> Vec<ScenarioAt> {
 }
 
 /// The values of `metric` of `method`'s rows, one per seed.
-fn values(rows: &[&SweepRow], method: &str, metric: &str) -> Vec<f64> {
+pub(super) fn values(rows: &[&SweepRow], method: &str, metric: &str) -> Vec<f64> {
     rows.iter()
         .filter(|r| r.method == method)
         .filter_map(|r| r.values.get(metric).copied())
@@ -117,7 +120,7 @@ fn method_mean(rows: &[&SweepRow], method: &str, metric: &str) -> f64 {
 }
 
 /// `method`'s figures over `rows` (one scenario at one ε), with `oracle` the oracle's mean η.
-fn method_at(rows: &[&SweepRow], method: &str, oracle: f64) -> Option<MethodAt> {
+pub(super) fn method_at(rows: &[&SweepRow], method: &str, oracle: f64) -> Option<MethodAt> {
     let eta = values(rows, method, "efficiency");
     if eta.is_empty() {
         return None;
@@ -129,6 +132,7 @@ fn method_at(rows: &[&SweepRow], method: &str, oracle: f64) -> Option<MethodAt> 
         completion: method_mean(rows, method, "completion_ratio"),
         covertness: method_mean(rows, method, "covertness"),
         team: method_mean(rows, method, "selected_mean"),
+        charge_left: method_mean(rows, method, "fleet_charge_left"),
         seeds: eta.len(),
     })
 }
@@ -174,7 +178,7 @@ pub fn markdown(scenarios: &[ScenarioAt]) -> String {
 }
 
 /// `f` of a method's figures, or "–" when the sweep does not have the method.
-fn cell(v: Option<&MethodAt>, f: impl Fn(&MethodAt) -> String) -> String {
+pub(super) fn cell(v: Option<&MethodAt>, f: impl Fn(&MethodAt) -> String) -> String {
     v.map_or_else(|| "–".to_string(), f)
 }
 

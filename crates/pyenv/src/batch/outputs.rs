@@ -5,7 +5,7 @@
 use uwsim::{LOW_OBS_DIM, SlotOutcome, high_obs_dim};
 
 /// Columns of a slot-outcome row, in order (see [`SlotRow`]).
-pub const SLOT_FIELDS: [&str; 11] = [
+pub const SLOT_FIELDS: [&str; 12] = [
     "coverage",
     "task_time_s",
     "efficiency_per_s",
@@ -17,6 +17,7 @@ pub const SLOT_FIELDS: [&str; 11] = [
     "selected",
     "energy_j",
     "high_reward",
+    "fleet_charge_share",
 ];
 
 /// How the slot of a step ended (`slot_end` codes).
@@ -50,6 +51,7 @@ pub(super) fn slot_row(o: &SlotOutcome) -> SlotRow {
         o.selected as f32,
         o.energy_j as f32,
         o.high_reward as f32,
+        o.fleet_charge_share as f32,
     ]
 }
 

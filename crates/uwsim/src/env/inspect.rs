@@ -102,6 +102,25 @@ impl Env {
         self.auvs[n].battery.remaining_j()
     }
 
+    /// What the fleet's batteries hold, J (a battery in deficit counts 0).
+    pub fn fleet_charge_j(&self) -> f64 {
+        self.auvs
+            .iter()
+            .map(|a| a.battery.remaining_j().max(0.0))
+            .sum()
+    }
+
+    /// [`Env::fleet_charge_j`] as a share of the fleet's charge at the episode's start (0 for a
+    /// fleet that started empty).
+    pub fn fleet_charge_share(&self) -> f64 {
+        let start_j: f64 = self.auvs.iter().map(|a| a.battery.initial_j()).sum();
+        if start_j > 0.0 {
+            self.fleet_charge_j() / start_j
+        } else {
+            0.0
+        }
+    }
+
     /// The current field of this episode.
     pub fn current(&self) -> &OceanCurrent {
         &self.current

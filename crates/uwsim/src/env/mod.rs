@@ -422,6 +422,7 @@ impl Env {
             energy_j: chosen()
                 .map(|a| a.record.energy_j)
                 .fold(0.0, |acc, e| acc + e),
+            fleet_charge_share: self.fleet_charge_share(),
             covert_fraction: if self.slice == 0 {
                 1.0 // a passed slot: nobody transmitted
             } else {

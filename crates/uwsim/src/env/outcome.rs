@@ -113,6 +113,9 @@ pub struct SlotOutcome {
     pub completion_ratio: f64,
     /// Energy spent by the team in the slot, J.
     pub energy_j: f64,
+    /// The fleet's charge at the slot's end as a share of its charge at the episode's start
+    /// ([`Env::fleet_charge_share`](super::Env::fleet_charge_share)).
+    pub fleet_charge_share: f64,
     /// Share of the slot's slices in which the team was covert.
     pub covert_fraction: f64,
     /// Slices the slot lasted.

@@ -15,8 +15,7 @@ use crate::Env;
 pub fn slot_ration_j(env: &Env) -> f64 {
     let slots = env.scenario().episode.slots_per_episode;
     let left = slots.saturating_sub(env.slot()).max(1);
-    let charge_j: f64 = (0..env.num_auvs()).map(|n| env.energy_j(n).max(0.0)).sum();
-    charge_j / left as f64
+    env.fleet_charge_j() / left as f64
 }
 
 /// The rationing heuristic's team for the slot `env` is about to begin: of the teams of the k

@@ -1,7 +1,8 @@
 //! Merging a sweep's finished points: `sweep.csv` and the figure that fits the sweep's axes —
 //! against the budget (`figures/budget`) when the points have several budgets, against ε
 //! (`figures/sweep`) for one scenario, across the scenarios (`figures/scenarios` and
-//! `scenarios.md`) for several.
+//! `scenarios.md`, and the fleet's charge over the slots, `charge.csv` and `figures/charge`)
+//! for several.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -13,7 +14,7 @@ use crate::plot::{self, SweepSeries, method_colour};
 use crate::report::{Estimate, METRICS};
 use crate::settings::InputError;
 use crate::tables::comparison as scenarios;
-use crate::tables::{budget, documents::read_sweep};
+use crate::tables::{budget, charge, documents::read_sweep};
 
 /// Writes `dir/sweep.csv` from the finished points, then the figure.
 pub fn collect(dir: &Path) -> Result<()> {
@@ -37,6 +38,13 @@ pub fn collect(dir: &Path) -> Result<()> {
             .with_context(|| format!("cannot write {}", table.display()))?;
         plot::scenarios(&figures.join("scenarios"), &compared)?;
         print!("{}", scenarios::markdown(&compared));
+        let rows = charge_rows(&docs);
+        if !rows.is_empty() {
+            let path = dir.join("charge.csv");
+            std::fs::write(&path, charge::csv(&rows))
+                .with_context(|| format!("cannot write {}", path.display()))?;
+            plot::charge(&figures.join("charge"), &plot::charge_panels(&rows))?;
+        }
     }
     eprintln!(
         "{} points: wrote {} and {}",
@@ -88,6 +96,18 @@ fn sweep_csv(docs: &[PointDoc]) -> String {
         }
     }
     csv
+}
+
+/// Every method's fleet charge after each slot at every point (`charge.csv`'s rows).
+fn charge_rows(docs: &[PointDoc]) -> Vec<charge::ChargeRow> {
+    docs.iter()
+        .flat_map(|d| {
+            let point = (d.scenario.as_str(), d.epsilon, d.seed, d.algo.name());
+            d.methods
+                .iter()
+                .flat_map(move |(method, metrics)| charge::rows_of(point, method, metrics))
+        })
+        .collect()
 }
 
 /// `figures/sweep.{png,svg}`: η, Eve's divergence and the covert share against ε.
