@@ -114,10 +114,13 @@ pub fn team_of_size(env: &Env, k: usize) -> Vec<bool> {
 /// estimates) are worked out once for every k.
 pub fn heuristic_selection(env: &Env) -> Vec<bool> {
     let found = candidates(env);
+    let mut prefixes = TeamPrefixes::new(env, &found.0);
     let mut best = (f64::NEG_INFINITY, team_of_first(env, &found, 1));
     for k in 1..=found.0.len().max(1) {
         let team = team_of_first(env, &found, k);
-        let eta = estimated_efficiency(env, &team);
+        let eta = prefixes
+            .next_efficiency()
+            .unwrap_or_else(|| estimated_efficiency(env, &team));
         if eta >= best.0 {
             best = (eta, team);
         }
@@ -127,46 +130,115 @@ pub fn heuristic_selection(env: &Env) -> Vec<bool> {
 
 /// The heuristic's estimate of the η (Eq. 10 with Eq. 9's coverage) of the slot about to begin,
 /// if `team` flies it as [`heuristic_actions`] does and all of its uploads overlap: the slot's
-/// sub-targets are placed for the team (on a copy of the environment); each member travels
+/// sub-targets are placed for the team as the environment places them; each member travels
 /// straight to its sub-target at the cruising speed, scans it, then uploads its D′ = φπr² bits
 /// at the Shannon rate to the central AUV that a power putting its SNR at Eve at 1/k of
 /// [`COVERT_MARGIN`]·γ* gives (clamped to [P_min, P_max]); T_task is the slowest member's time.
-/// A team that cannot finish within the slot scores 0. The estimate ignores the current and the
+/// A team that cannot finish within the slot scores 0, and so does one outside a slot's start
+/// (a slot running, the episode over) or an empty one. The estimate ignores the current and the
 /// dispatch, and assumes the worst overlap (uploads that start at different times share less).
 pub fn estimated_efficiency(env: &Env, team: &[bool]) -> f64 {
-    let mut slot = env.clone();
-    if slot.begin_slot(team).is_err() {
+    if env.in_slot() || env.episode_done() || team.len() != env.num_auvs() {
+        return 0.0;
+    }
+    let members: Vec<usize> = (0..team.len()).filter(|&n| team[n]).collect();
+    let radii: Vec<f64> = members.iter().map(|&n| env.radius_m(n)).collect();
+    let at: Vec<Vector3<f64>> = members.iter().map(|&n| env.position_m(n)).collect();
+    let centres = crate::task::place_subtargets(env.target_area(), &radii, &at);
+    estimate(env, members.iter().copied().zip(centres))
+}
+
+/// The estimate of [`estimated_efficiency`] for the members and sub-target centres of
+/// `placed`, in the order of the members' indices (the coverage sums their areas in that
+/// order); 0 for no members.
+fn estimate(env: &Env, placed: impl Iterator<Item = (usize, Vector3<f64>)> + Clone) -> f64 {
+    let k = placed.clone().count();
+    if k == 0 {
         return 0.0;
     }
     let s = env.scenario();
-    let members: Vec<usize> = (0..team.len()).filter(|&n| team[n]).collect();
-    let snr_share_at_eve = COVERT_MARGIN * slot.max_covert_snr() / members.len() as f64;
+    let snr_share_at_eve = COVERT_MARGIN * env.max_covert_snr() / k as f64;
     let scan_s = std::f64::consts::TAU / s.task.scan_rate_rad_per_s;
-    let task_s = members
-        .iter()
-        .map(|&n| {
-            let travel_s = (slot.subtarget_m(n) - env.position_m(n)).norm() / CRUISE_SPEED_MPS;
-            travel_s + scan_s + upload_time_s(&slot, n, snr_share_at_eve)
+    let task_s = placed
+        .clone()
+        .map(|(n, at)| {
+            let travel_s = (at - env.position_m(n)).norm() / CRUISE_SPEED_MPS;
+            travel_s + scan_s + upload_time_s(env, n, &at, snr_share_at_eve)
         })
         .fold(0.0, f64::max);
     if task_s > s.episode.slice_s * s.episode.slices_per_slot as f64 {
         return 0.0;
     }
-    let radii = members.iter().map(|&n| slot.radius_m(n));
-    crate::task::coverage(radii, slot.target_area()) / task_s
+    let radii = placed.map(|(n, _)| env.radius_m(n));
+    crate::task::coverage(radii, env.target_area()) / task_s
 }
 
-/// Seconds AUV `n` of `slot` (begun) needs to upload its sub-target's D′ = φπr² bits from the
-/// sub-target, at the power that puts its SNR at Eve at `snr_at_eve` (within [P_min, P_max]).
-fn upload_time_s(slot: &Env, n: usize, snr_at_eve: f64) -> f64 {
-    let s = slot.scenario();
-    let at = slot.subtarget_m(n);
-    let sigma2 = slot.noise_power_w();
-    let loss_to = |p: [f64; 3]| slot.path_loss_between(&at, &Vector3::from(p));
+/// [`estimated_efficiency`] of the teams of the first 1, 2, … of the candidates of
+/// [`candidates`], one team at a time, each placing one more sub-target: the candidates are in
+/// the environment's order of service (nearest to the area's centre first, ties by index), so
+/// the first k of them get the centres a team of those k gets, as long as the grid is the same.
+/// When a candidate's radius makes the grid finer, the placement starts again on the new grid.
+/// Worth N placements for all N teams where one team at a time would place N²/2.
+pub(crate) struct TeamPrefixes<'a> {
+    env: &'a Env,
+    candidates: &'a [usize],
+    placement: crate::task::Placement<'a>,
+    centres: Vec<Vector3<f64>>,
+}
+
+impl<'a> TeamPrefixes<'a> {
+    /// The teams of `candidates` in `env`, none placed yet.
+    pub(crate) fn new(env: &'a Env, candidates: &'a [usize]) -> Self {
+        Self {
+            env,
+            candidates,
+            placement: crate::task::Placement::new(env.target_area(), &[]),
+            centres: Vec::with_capacity(candidates.len()),
+        }
+    }
+
+    /// The estimate for the next team (one candidate more than the last), or `None` when every
+    /// candidate is in.
+    pub(crate) fn next_efficiency(&mut self) -> Option<f64> {
+        let env = self.env;
+        let k = self.centres.len() + 1;
+        if k > self.candidates.len() || env.in_slot() || env.episode_done() {
+            return None;
+        }
+        let first = &self.candidates[..k];
+        let radii: Vec<f64> = first.iter().map(|&n| env.radius_m(n)).collect();
+        let step_m = crate::task::grid_step_m(&radii);
+        if k == 1 || step_m != self.placement.step_m() {
+            self.placement = crate::task::Placement::new(env.target_area(), &radii);
+            self.centres.clear();
+            for &n in &first[..k - 1] {
+                let c = self.placement.place(env.radius_m(n), &env.position_m(n));
+                self.centres.push(c);
+            }
+        }
+        let n = first[k - 1];
+        let c = self.placement.place(env.radius_m(n), &env.position_m(n));
+        self.centres.push(c);
+        let mut placed: Vec<(usize, Vector3<f64>)> = first
+            .iter()
+            .copied()
+            .zip(self.centres.iter().copied())
+            .collect();
+        placed.sort_by_key(|p| p.0);
+        Some(estimate(env, placed.into_iter()))
+    }
+}
+
+/// Seconds AUV `n` needs to upload its sub-target's D′ = φπr² bits from the sub-target at `at`,
+/// at the power that puts its SNR at Eve at `snr_at_eve` (within [P_min, P_max]).
+fn upload_time_s(env: &Env, n: usize, at: &Vector3<f64>, snr_at_eve: f64) -> f64 {
+    let s = env.scenario();
+    let sigma2 = env.noise_power_w();
+    let loss_to = |p: [f64; 3]| env.path_loss_between(at, &Vector3::from(p));
     let power_w = (snr_at_eve * loss_to(s.geometry.eavesdropper_m) * sigma2)
         .clamp(s.fleet.p_min_w, s.fleet.p_max_w);
     let snr_at_central = snr(power_w, loss_to(s.geometry.central_m), sigma2);
-    let r = slot.radius_m(n);
+    let r = env.radius_m(n);
     let bits = s.task.data_density_bit_per_m2 * std::f64::consts::PI * r * r;
     bits / shannon_rate_bps(s.acoustics.bandwidth_hz, snr_at_central)
 }
@@ -236,6 +308,55 @@ fn share_covert_budget(env: &Env, out: &mut [AuvAction]) {
 mod tests {
     use super::*;
     use crate::Scenario;
+
+    // One placement for all the candidates' teams gives each team's estimate to the bit, with
+    // radii that differ (the grid gets finer as smaller ones join) and with equal ones; and the
+    // one-team estimate equals one on the slot begun for that team.
+    #[test]
+    fn team_prefixes_estimate_every_team_as_one_at_a_time_does() {
+        for (capability_min, seed) in [(5.0, 1), (1.0, 2), (1.0, 3)] {
+            let mut s = Scenario::default();
+            s.fleet.num_auvs = 20;
+            s.fleet.capability_min = capability_min;
+            s.covert.epsilon = 0.02;
+            let mut env = Env::new(s).unwrap();
+            env.reset(seed);
+            let found = candidates(&env);
+            let mut prefixes = TeamPrefixes::new(&env, &found.0);
+            for k in 1..=found.0.len() {
+                let team = team_of_first(&env, &found, k);
+                let one = estimated_efficiency(&env, &team);
+                assert_eq!(
+                    prefixes.next_efficiency(),
+                    Some(one),
+                    "k = {k}, seed {seed}"
+                );
+            }
+            assert_eq!(prefixes.next_efficiency(), None);
+            let team = team_of_first(&env, &found, 3);
+            let mut begun = env.clone();
+            begun.begin_slot(&team).unwrap();
+            for n in (0..20).filter(|&n| team[n]) {
+                let alone = crate::task::place_subtargets(
+                    env.target_area(),
+                    &(0..20)
+                        .filter(|&i| team[i])
+                        .map(|i| env.radius_m(i))
+                        .collect::<Vec<_>>(),
+                    &(0..20)
+                        .filter(|&i| team[i])
+                        .map(|i| env.position_m(i))
+                        .collect::<Vec<_>>(),
+                );
+                assert!(alone.contains(&begun.subtarget_m(n)));
+            }
+            assert_eq!(
+                estimated_efficiency(&begun, &team),
+                0.0,
+                "not at a slot's start"
+            );
+        }
+    }
 
     #[test]
     fn heuristic_stays_covert_and_completes() {

@@ -7,7 +7,9 @@
 //! leave it, where the heuristic and the myopic oracle send the slot's best team whatever it
 //! costs the slots after it.
 
-use super::heuristic::{candidates, estimated_efficiency, team_of_first, trip_energy_j};
+use super::heuristic::{
+    TeamPrefixes, candidates, estimated_efficiency, team_of_first, trip_energy_j,
+};
 use crate::Env;
 
 /// The slot's ration of the fleet's charge, J: what the AUVs' batteries hold (a battery in
@@ -30,6 +32,7 @@ pub fn rationed_selection(env: &Env) -> Vec<bool> {
 /// [`rationed_selection`] with the ration `ration_j`, J.
 fn rationed_within(env: &Env, ration_j: f64) -> Vec<bool> {
     let found = candidates(env);
+    let mut prefixes = TeamPrefixes::new(env, &found.0);
     let mut best = (f64::NEG_INFINITY, team_of_first(env, &found, 1));
     let mut spent_j = 0.0;
     for (i, &n) in found.0.iter().enumerate() {
@@ -38,7 +41,9 @@ fn rationed_within(env: &Env, ration_j: f64) -> Vec<bool> {
             break;
         }
         let team = team_of_first(env, &found, i + 1);
-        let eta = estimated_efficiency(env, &team);
+        let eta = prefixes
+            .next_efficiency()
+            .unwrap_or_else(|| estimated_efficiency(env, &team));
         if eta >= best.0 {
             best = (eta, team);
         }

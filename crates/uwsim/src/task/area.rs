@@ -66,37 +66,68 @@ pub fn place_subtargets(
     auv_positions_m: &[Vector3<f64>],
 ) -> Vec<Vector3<f64>> {
     let n = radii_m.len().min(auv_positions_m.len());
-    let step = grid_step_m(&radii_m[..n]);
-    let mut placed: Vec<(Vector3<f64>, f64)> = Vec::with_capacity(n);
+    let mut placement = Placement::new(area, &radii_m[..n]);
     let mut centres = vec![area.centre_m; n];
     for i in service_order(area, &auv_positions_m[..n]) {
-        let r = radii_m[i];
+        centres[i] = placement.place(radii_m[i], &auv_positions_m[i]);
+    }
+    centres
+}
+
+/// [`place_subtargets`] one AUV at a time: the sub-targets placed so far on the grid of a team
+/// whose smallest radius gives the step. Serving a team's AUVs in their order of service gives
+/// `place_subtargets`'s centres, and so does every first part of that order served on the same
+/// grid (an AUV's centre depends only on those served before it).
+#[derive(Debug, Clone)]
+pub struct Placement<'a> {
+    area: &'a TargetArea,
+    step_m: f64,
+    placed: Vec<(Vector3<f64>, f64)>,
+}
+
+impl<'a> Placement<'a> {
+    /// An empty placement on the grid of a team of radii `radii_m`.
+    pub fn new(area: &'a TargetArea, radii_m: &[f64]) -> Self {
+        Self {
+            area,
+            step_m: grid_step_m(radii_m),
+            placed: Vec::with_capacity(radii_m.len()),
+        }
+    }
+
+    /// The grid's step, m.
+    pub fn step_m(&self) -> f64 {
+        self.step_m
+    }
+
+    /// Places the next AUV served (radius `radius_m`, at `auv_m`) and returns its centre.
+    pub fn place(&mut self, radius_m: f64, auv_m: &Vector3<f64>) -> Vector3<f64> {
+        let r = radius_m;
         let mut best: Option<(Vector3<f64>, f64, f64)> = None;
         // The squared distance of the best point while it is clear (+∞ until one is).
         let mut clear_best_sq_m2 = f64::INFINITY;
-        for c in grid_points(area, r, step) {
-            let sq_m2 = (c - auv_positions_m[i]).norm_squared();
+        for c in grid_points(self.area, r, self.step_m) {
+            let sq_m2 = (c - auv_m).norm_squared();
             if sq_m2 >= clear_best_sq_m2 {
                 // A clear point at least as near is held (√ is monotone, so the distances
                 // compare as their squares do): this one cannot beat it, whatever its
                 // clearance, so neither that nor its distance is worked out.
                 continue;
             }
-            let cand = (c, clearance(&c, r, &placed), sq_m2.sqrt());
+            let cand = (c, clearance(&c, r, &self.placed), sq_m2.sqrt());
             if best.is_none_or(|b| better(&cand, &b)) {
                 best = Some(cand);
                 clear_best_sq_m2 = if cand.1 >= 0.0 { sq_m2 } else { f64::INFINITY };
             }
         }
-        let c = best.map_or(area.centre_m, |b| b.0);
-        centres[i] = c;
-        placed.push((c, r));
+        let c = best.map_or(self.area.centre_m, |b| b.0);
+        self.placed.push((c, r));
+        c
     }
-    centres
 }
 
 /// The placement grid's step, m: half the smallest radius (at least 0.25 m).
-fn grid_step_m(radii_m: &[f64]) -> f64 {
+pub fn grid_step_m(radii_m: &[f64]) -> f64 {
     radii_m
         .iter()
         .fold(f64::INFINITY, |a, &r| a.min(r))
