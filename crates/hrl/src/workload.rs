@@ -9,6 +9,7 @@ use uwsim::LOW_OBS_DIM;
 
 use crate::action::ACTION_DIM;
 use crate::backend::Backend;
+use crate::critic_input::CriticInput;
 use crate::error::Result;
 use crate::mappo::{ActOutput, Mappo, MappoShape};
 use crate::minibatch::Minibatch;
@@ -46,6 +47,7 @@ impl LearnerWorkload {
             action_dim: ACTION_DIM,
             actor_hidden: vec![64, 64],
             critic_hidden: vec![64, 64],
+            critic_input: CriticInput::Concat,
             log_std_init: vec![-0.5; ACTION_DIM],
         };
         let mut rng = ChaCha8Rng::seed_from_u64(1);

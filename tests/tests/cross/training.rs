@@ -2,6 +2,7 @@
 
 use hrl::checkpoint;
 use hrl::config::{Algo, TrainConfig};
+use hrl::critic_input::CriticInput;
 use hrl::learner::{new_learner, resume_learner};
 use hrl::selector::SelectorNet;
 use hrl::team_prior::TeamPrior;
@@ -124,6 +125,26 @@ fn the_per_auv_selector_resumes_bit_for_bit() {
     let joint = train_all(&s, &c);
     c.high_selector = SelectorNet::PerAuv;
     assert_ne!(bits(&train_all(&s, &c)), bits(&joint));
+    resumed_run_equals_uninterrupted(&s, &c);
+}
+
+// The pooled critic (large fleets') has its own input width; it resumes bit for bit, gives
+// the same bits on one thread as on two, and learns otherwise than the concatenated one.
+#[test]
+fn the_pooled_critic_resumes_bit_for_bit_on_any_thread_count() {
+    let (s, mut c) = tiny(Algo::Hmappo);
+    let concat = train_all(&s, &c);
+    c.critic = CriticInput::Pooled;
+    let on = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        bits(&pool.install(|| train_all(&s, &c)))
+    };
+    let one = on(1);
+    assert_eq!(one, on(2));
+    assert_ne!(one, bits(&concat));
     resumed_run_equals_uninterrupted(&s, &c);
 }
 

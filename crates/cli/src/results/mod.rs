@@ -4,6 +4,7 @@
 //! `hmappo results --check` fails when the committed pages differ from what it would write.
 
 mod budget;
+mod large_fleets;
 mod long_horizon;
 mod sections;
 mod studies;
@@ -32,6 +33,7 @@ pub fn results_page(results: &Path) -> Result<String> {
     page += &studies::sweep(results)?;
     page += &studies::scenarios(results)?;
     page += &long_horizon::long_horizon(results)?;
+    page += &large_fleets::large_fleets(results)?;
     page += &budget::budget(results)?;
     Ok(page)
 }

@@ -252,7 +252,7 @@ pub fn scenarios(results: &Path) -> Result<String> {
 
 /// On how many scenarios H-MAPPO reaches 0.95 of the oracle's η, the heuristic's η, a
 /// completion ratio of 0.9 and a covert share of 0.99.
-fn scenarios_summary(compared: &[ScenarioAt]) -> String {
+pub(super) fn scenarios_summary(compared: &[ScenarioAt]) -> String {
     let count = |test: &dyn Fn(&ScenarioAt) -> bool| compared.iter().filter(|s| test(s)).count();
     let learner = |s: &ScenarioAt| s.get("hmappo").copied();
     let oracle = count(&|s| learner(s).is_some_and(|h| h.oracle_share >= 0.95));

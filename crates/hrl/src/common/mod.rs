@@ -1,11 +1,13 @@
 //! The parts every learner is built of, below the networks' and the update's rooms: the raw-action
 //! map and the flight prior ([`action`]), the trajectory buffer ([`buffer`]) and GAE ([`gae`]),
 //! value normalization ([`valuenorm`]) with its exact f64 records ([`exact_f64`]), the central
-//! AUV's team prior ([`team_prior`]) and selector shapes ([`selector`]), the learning-rate schedule's one point
-//! of application ([`learning_rates`]) and the hot worker threads ([`hot_workers`]).
+//! AUV's team prior ([`team_prior`]) and selector shapes ([`selector`]), what the AUVs' critic
+//! reads ([`critic_input`]), the learning-rate schedule's one point of application
+//! ([`learning_rates`]) and the hot worker threads ([`hot_workers`]).
 
 pub mod action;
 pub mod buffer;
+pub mod critic_input;
 pub mod exact_f64;
 pub mod gae;
 pub mod hot_workers;

@@ -7,6 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::action::FlightPrior;
 use crate::backend::Backend;
+use crate::critic_input::CriticInput;
 use crate::selector::SelectorNet;
 use crate::team_prior::TeamPrior;
 use uwsim::validate::Checker;
@@ -96,6 +97,13 @@ pub struct TrainConfig {
     /// hash and resume.
     #[serde(skip_serializing_if = "SelectorNet::is_joint")]
     pub high_selector: SelectorNet,
+    /// H-MAPPO only: what the AUVs' centralized critic reads, every AUV's observation
+    /// concatenated with the agent's one-hot id (`"concat"`, the paper's and the default) or the
+    /// agent's own observation with the mean and max of its teammates' (`"pooled"`, a width
+    /// that does not grow with the fleet; see `crate::critic_input`). Left out of the
+    /// written settings when concat.
+    #[serde(skip_serializing_if = "CriticInput::is_concat")]
+    pub critic: CriticInput,
     /// Initial log σ of the AUVs' Gaussian policy on the three thrust components.
     pub log_std_init: f64,
     /// Initial log σ of the AUVs' Gaussian policy on the (raw, log-scale) transmit power.
@@ -154,6 +162,7 @@ impl Default for TrainConfig {
             high_prior: TeamPrior::Heuristic,
             high_prior_logit: 2.0,
             high_selector: SelectorNet::Joint,
+            critic: CriticInput::Concat,
             log_std_init: -2.5,
             power_log_std_init: -1.0,
             checkpoint_every: 100,
@@ -299,6 +308,12 @@ impl TrainConfig {
             c.fail(
                 "greedy_flight_envs",
                 "splits H-MAPPO's environments; MADDPG explores with its own noise (algo = \"hmappo\")",
+            );
+        }
+        if !self.critic.is_concat() && self.algo == Algo::Maddpg {
+            c.fail(
+                "critic",
+                "\"pooled\" is H-MAPPO's critic; MADDPG's critics read the joint observation and actions (algo = \"hmappo\")",
             );
         }
         if self.high_selector.is_team_size() && self.algo == Algo::Maddpg {

@@ -39,7 +39,7 @@ pub fn oracle_selection(env: &Env) -> Result<Vec<bool>> {
 /// them, from the whole fleet and from the heuristic's team: at each step it flies every team
 /// one AUV away (one added or one dropped) and moves to the best if it raises η, until none does.
 /// It returns the best team it flew (ties as [`oracle_selection`]'s), never worse than those
-/// starts, and flies about N²/2 + a few N teams instead of 2^N − 1. At most 32 AUVs.
+/// starts, and flies about N²/2 + a few N teams instead of 2^N − 1. At most 64 AUVs.
 pub fn greedy_oracle_selection(env: &Env) -> Result<Vec<bool>> {
     let n = env.num_auvs();
     if n > GREEDY_ORACLE_MAX_AUVS {
@@ -49,7 +49,7 @@ pub fn greedy_oracle_selection(env: &Env) -> Result<Vec<bool>> {
         });
     }
     let mut slot = SlotTrial::new(env);
-    let mut small: Vec<(f64, u32)> = Vec::new();
+    let mut small: Vec<(f64, u64)> = Vec::new();
     for i in 0..n {
         for j in i..n {
             let mask = 1 << i | 1 << j;
@@ -58,7 +58,7 @@ pub fn greedy_oracle_selection(env: &Env) -> Result<Vec<bool>> {
     }
     small.sort_by(|a, b| b.0.total_cmp(&a.0).then(b.1.cmp(&a.1)));
     let heuristic = heuristic_selection(env);
-    let mut starts: Vec<u32> = small.iter().take(GREEDY_STARTS).map(|s| s.1).collect();
+    let mut starts: Vec<u64> = small.iter().take(GREEDY_STARTS).map(|s| s.1).collect();
     starts.extend([full_mask(n), mask_of_team(&heuristic)]);
     for start in starts {
         slot.climb(start, n)?;
@@ -69,16 +69,16 @@ pub fn greedy_oracle_selection(env: &Env) -> Result<Vec<bool>> {
 /// How many of the best teams of one and two AUVs [`greedy_oracle_selection`] climbs from.
 pub const GREEDY_STARTS: usize = 3;
 
-/// The largest fleet the bounded oracle takes (teams are bit masks of a `u32`).
-pub const GREEDY_ORACLE_MAX_AUVS: usize = 32;
+/// The largest fleet the bounded oracle takes (teams are bit masks of a `u64`).
+pub const GREEDY_ORACLE_MAX_AUVS: usize = 64;
 
 /// One slot about to begin, with the η of every team flown through it so far.
 struct SlotTrial<'a> {
     env: &'a Env,
     acts: Vec<AuvAction>,
-    flown: HashMap<u32, f64>,
+    flown: HashMap<u64, f64>,
     /// The best (η, mask) flown: ties go to the larger mask.
-    best: (f64, u32),
+    best: (f64, u64),
 }
 
 impl<'a> SlotTrial<'a> {
@@ -93,7 +93,7 @@ impl<'a> SlotTrial<'a> {
 
     /// η of the slot flown with team `mask` and the heuristic's actions, on a copy of the
     /// environment (each team is flown once).
-    fn efficiency(&mut self, mask: u32) -> Result<f64> {
+    fn efficiency(&mut self, mask: u64) -> Result<f64> {
         if let Some(&eta) = self.flown.get(&mask) {
             return Ok(eta);
         }
@@ -113,7 +113,7 @@ impl<'a> SlotTrial<'a> {
     }
 
     /// Hill-climbs from `mask` over the teams one AUV away until none raises η.
-    fn climb(&mut self, mut mask: u32, n: usize) -> Result<()> {
+    fn climb(&mut self, mut mask: u64, n: usize) -> Result<()> {
         let mut eta = self.efficiency(mask)?;
         loop {
             let mut step = (eta, mask);
@@ -135,17 +135,17 @@ impl<'a> SlotTrial<'a> {
 }
 
 /// The team of all `n` AUVs as a bit mask.
-fn full_mask(n: usize) -> u32 {
-    u32::MAX >> (32 - n)
+fn full_mask(n: usize) -> u64 {
+    u64::MAX >> (64 - n)
 }
 
 /// The team whose members are the set bits of `mask`.
-fn team_of_mask(mask: u32, n: usize) -> Vec<bool> {
+fn team_of_mask(mask: u64, n: usize) -> Vec<bool> {
     (0..n).map(|i| mask >> i & 1 == 1).collect()
 }
 
 /// The bit mask of `team`.
-fn mask_of_team(team: &[bool]) -> u32 {
+fn mask_of_team(team: &[bool]) -> u64 {
     team.iter()
         .enumerate()
         .filter(|t| *t.1)

@@ -1,12 +1,14 @@
 //! MAPPO for the AUVs: one Gaussian actor shared by all agents (its input is the agent's own
 //! observation plus a one-hot agent id) and one centralized critic whose input is the
-//! concatenation of every agent's observation plus the same one-hot. Independent of the
-//! environment: it sees `envs × agents` rows of `obs_dim` features.
+//! concatenation of every agent's observation plus the same one-hot (or, with the pooled
+//! critic, the agent's own observation and a summary of its teammates': [`CriticInput`]).
+//! Independent of the environment: it sees `envs × agents` rows of `obs_dim` features.
 
 use burn::tensor::Device;
 use rand::Rng;
 
 use crate::buffer::{Row, TrajectoryBuffer, Widths};
+use crate::critic_input::{CriticInput, TeamPool};
 use crate::error::Result;
 use crate::nets::{CodedRows, push_one_hot};
 use crate::nets::{Critic, GaussianActor};
@@ -25,6 +27,8 @@ pub struct MappoShape {
     pub actor_hidden: Vec<usize>,
     /// Hidden widths of the critic.
     pub critic_hidden: Vec<usize>,
+    /// What the critic reads.
+    pub critic_input: CriticInput,
     /// Initial log σ of the actor, one per action dimension (`action_dim` of them).
     pub log_std_init: Vec<f64>,
 }
@@ -53,9 +57,14 @@ pub struct Mappo {
     /// Per row of the last call: its place among the rows whose inputs were built (`None`:
     /// not built, its outputs are zeros).
     input_of: Vec<Option<usize>>,
-    /// Per built row of the last call: its environment and agent, which is how the critic
-    /// sees its input (the environment's joint observation, then the agent's one-hot code).
+    /// Per built row of the last call: its environment and agent, which is how the
+    /// concatenating critic sees its input (the environment's joint observation, then the
+    /// agent's one-hot code).
     critic_codes: Vec<(usize, usize)>,
+    /// The pooled critic's rows of the last call, one per built row (empty for the
+    /// concatenating critic).
+    pooled_in: Vec<f32>,
+    pool: TeamPool,
 }
 
 /// A batch of fewer rows than this is padded up to it with rows whose outputs are not needed:
@@ -74,7 +83,7 @@ impl Mappo {
         level: &'static str,
     ) -> Result<Self> {
         let actor_dim = shape.obs_dim + shape.agents;
-        let critic_dim = shape.agents * shape.obs_dim + shape.agents;
+        let critic_dim = shape.critic_input.width(shape.agents, shape.obs_dim);
         debug_assert_eq!(shape.log_std_init.len(), shape.action_dim);
         let actor = GaussianActor::new(
             actor_dim,
@@ -91,6 +100,8 @@ impl Mappo {
             joint_obs: Vec::new(),
             input_of: Vec::new(),
             critic_codes: Vec::new(),
+            pooled_in: Vec::new(),
+            pool: TeamPool::default(),
         })
     }
 
@@ -106,7 +117,9 @@ impl Mappo {
 
     /// Width of a critic input row.
     pub fn critic_dim(&self) -> usize {
-        self.shape.agents * (self.shape.obs_dim + 1)
+        self.shape
+            .critic_input
+            .width(self.shape.agents, self.shape.obs_dim)
     }
 
     /// A trajectory buffer keyed by `env × agents + agent`.
@@ -137,6 +150,9 @@ impl Mappo {
         let mut built = 0;
         self.input_of.clear();
         self.critic_codes.clear();
+        self.pooled_in.clear();
+        let pooled = self.shape.critic_input == CriticInput::Pooled;
+        let mut pooled_env = None;
         for (row, &want) in wanted.iter().enumerate() {
             let build = want || padding > 0;
             padding -= usize::from(build && !want);
@@ -148,8 +164,16 @@ impl Mappo {
             let (k, a) = (row / n, row % n);
             self.critic_codes.push((k, a));
             let global = &obs[k * n * d..(k + 1) * n * d];
-            self.actor_in.extend_from_slice(&global[a * d..(a + 1) * d]);
+            let own = &global[a * d..(a + 1) * d];
+            self.actor_in.extend_from_slice(own);
             push_one_hot(&mut self.actor_in, a, n);
+            if pooled {
+                if pooled_env != Some(k) {
+                    self.pool.of(global, d);
+                    pooled_env = Some(k);
+                }
+                self.pool.push_row(a, own, &mut self.pooled_in);
+            }
         }
     }
 
@@ -204,10 +228,14 @@ impl Mappo {
         Ok(())
     }
 
-    /// The critic's values of the rows the last call built. Each environment's joint
-    /// observation goes through the critic's first layer once, not once per agent
+    /// The critic's values of the rows the last call built. For the concatenating critic each
+    /// environment's joint observation goes through the first layer once, not once per agent
     /// (`DenseNet::forward_coded`: the same bits as the rows in full).
     fn critic_values(&self) -> Result<Vec<f64>> {
+        if self.shape.critic_input == CriticInput::Pooled {
+            let rows = self.pooled_in.len() / self.critic_dim();
+            return self.ac.values(&self.pooled_in, rows);
+        }
         let rows = CodedRows {
             prefixes: &self.joint_obs,
             code_width: self.shape.agents,
@@ -238,16 +266,95 @@ impl Mappo {
         let joint = self.shape.agents * self.shape.obs_dim;
         let input = self.input_of[row].expect("a recorded row's inputs were built");
         let (env, agent) = self.critic_codes[input];
+        let (critic_obs, critic_one_hot) = match self.shape.critic_input {
+            CriticInput::Concat => (
+                &self.joint_obs[env * joint..(env + 1) * joint],
+                Some((agent, self.shape.agents)),
+            ),
+            CriticInput::Pooled => {
+                let w = self.critic_dim();
+                (&self.pooled_in[input * w..(input + 1) * w], None)
+            }
+        };
         buffer.record(
             key,
             Row {
                 actor_obs: &self.actor_in[input * ad..(input + 1) * ad],
-                critic_obs: &self.joint_obs[env * joint..(env + 1) * joint],
-                critic_one_hot: Some((agent, self.shape.agents)),
+                critic_obs,
+                critic_one_hot,
                 action: &out.actions[row * acd..(row + 1) * acd],
                 log_prob: out.log_probs[row],
                 value: out.values[row],
             },
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_chacha::ChaCha8Rng;
+
+    fn pooled(agents: usize) -> Mappo {
+        let shape = MappoShape {
+            agents,
+            obs_dim: 3,
+            action_dim: 1,
+            actor_hidden: vec![8],
+            critic_hidden: vec![8],
+            critic_input: CriticInput::Pooled,
+            log_std_init: vec![-1.0],
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let device = crate::backend::Backend::Flex.device();
+        Mappo::new(shape, &PpoConfig::default(), &mut rng, device, "test").unwrap()
+    }
+
+    // The pooled critic's rows are 3·d wide at any N, its values are the network's on those
+    // rows, a member's value does not move when its teammates trade places, and the buffer
+    // records the same rows.
+    #[test]
+    fn the_pooled_critic_reads_own_mean_and_max_rows() {
+        assert_eq!(pooled(50).critic_dim(), 9);
+        let mut m = pooled(4);
+        // Two environments; in the second, agent 1 is outside the team (all zeros).
+        let obs: Vec<f32> = [
+            [0.1, 0.2, 0.3],
+            [0.4, -0.5, 0.6],
+            [0.7, 0.8, -0.9],
+            [-0.2, 0.1, 0.5],
+            [0.3, 0.3, 0.3],
+            [0.0, 0.0, 0.0],
+            [0.9, -0.1, 0.2],
+            [0.5, 0.6, 0.7],
+        ]
+        .concat();
+        let values = m.values(&obs, 2).unwrap();
+        let mut rows = Vec::new();
+        let mut pool = TeamPool::default();
+        for k in 0..2 {
+            pool.of(&obs[k * 12..(k + 1) * 12], 3);
+            for a in 0..4 {
+                let own = &obs[k * 12 + a * 3..k * 12 + (a + 1) * 3];
+                pool.push_row(a, own, &mut rows);
+            }
+        }
+        assert_eq!(values, m.ac.values(&rows, 8).unwrap());
+        let mut swapped = obs.clone();
+        for j in 0..3 {
+            swapped.swap(3 + j, 6 + j);
+        }
+        let after = m.values(&swapped, 2).unwrap();
+        assert_eq!((after[0], after[3]), (values[0], values[3]));
+        let mut buf = m.buffer(2);
+        let out = ActOutput {
+            actions: vec![0.0; 8],
+            log_probs: vec![0.0; 8],
+            values: values.clone(),
+        };
+        m.values(&obs, 2).unwrap();
+        m.record(&mut buf, 6, 6, &out);
+        assert_eq!(buf.samples.critic_obs, rows[6 * 9..7 * 9]);
     }
 }

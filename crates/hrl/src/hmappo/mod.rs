@@ -72,6 +72,7 @@ impl Hmappo {
             action_dim: ACTION_DIM,
             actor_hidden: cfg.actor_hidden.clone(),
             critic_hidden: cfg.critic_hidden.clone(),
+            critic_input: cfg.critic,
             log_std_init: cfg.log_std_per_action(),
         };
         let low = Mappo::new(shape, &cfg.low, &mut rng, device, "low")?;

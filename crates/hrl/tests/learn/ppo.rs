@@ -3,6 +3,7 @@
 
 use hrl::backend::Backend;
 use hrl::buffer::{Row, TrajectoryBuffer, Widths};
+use hrl::critic_input::CriticInput;
 use hrl::dist;
 use hrl::mappo::{ActOutput, Mappo, MappoShape};
 use hrl::nets::{BernoulliActor, Critic, GaussianActor};
@@ -304,7 +305,7 @@ fn meet_eval(m: &mut Mappo) -> f64 {
     total / 32.0
 }
 
-fn train_meet(advantages: Advantages) -> (f64, f64) {
+fn train_meet(advantages: Advantages, critic_input: CriticInput) -> (f64, f64) {
     let device = Backend::Flex.device();
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     let cfg = test_cfg(256, 4);
@@ -314,6 +315,7 @@ fn train_meet(advantages: Advantages) -> (f64, f64) {
         action_dim: 1,
         actor_hidden: vec![32, 32],
         critic_hidden: vec![32, 32],
+        critic_input,
         log_std_init: vec![-0.7],
     };
     let mut m = Mappo::new(shape, &cfg, &mut rng, device, "test").unwrap();
@@ -355,8 +357,19 @@ fn train_meet(advantages: Advantages) -> (f64, f64) {
 
 #[test]
 fn learn_mappo_agents_meet() {
-    let (before, after) = train_meet(Advantages::True);
+    let (before, after) = train_meet(Advantages::True, CriticInput::Concat);
     // Untrained about −12.1; trained about −1.7.
+    assert!(
+        after > before + 3.0 && after > -3.5,
+        "before {before:.3}, after {after:.3}"
+    );
+}
+
+// The pooled critic (each agent's own observation, its partner's as the mean and max of the
+// others) values the same task; the learner reaches the same bar through it.
+#[test]
+fn learn_mappo_agents_meet_with_the_pooled_critic() {
+    let (before, after) = train_meet(Advantages::True, CriticInput::Pooled);
     assert!(
         after > before + 3.0 && after > -3.5,
         "before {before:.3}, after {after:.3}"
@@ -365,6 +378,6 @@ fn learn_mappo_agents_meet() {
 
 #[test]
 fn learn_mappo_fails_with_a_broken_advantage_sign() {
-    let (before, after) = train_meet(Advantages::Negated);
+    let (before, after) = train_meet(Advantages::Negated, CriticInput::Concat);
     assert!(after < before, "{before:.3} → {after:.3}");
 }
