@@ -83,7 +83,7 @@ pub const METHODS: [(&str, &str); 5] = [
 ];
 
 /// One panel per scenario of `rows` (by fleet size, as the long-horizon table orders them),
-/// with a line for each of [`METHODS`] the rows have.
+/// with a line for each of the methods of `METHODS` the rows have.
 pub fn panels(rows: &[ChargeRow]) -> Vec<ChargePanel> {
     let mut scenarios: Vec<&str> = Vec::new();
     for r in rows {
