@@ -11,7 +11,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::sweep::SweepSeries;
-use super::{FAMILY, both_with, legend, method_colour};
+use super::{FAMILY, Panel, legend, method_colour, row_of_panels};
 use crate::tables::charge::{ChargeRow, curve};
 use crate::tables::long_horizon::fleet_size;
 
@@ -106,20 +106,18 @@ pub fn panels(rows: &[ChargeRow]) -> Vec<ChargePanel> {
         .collect()
 }
 
-/// Writes `stem.{png,svg}` with the panels in a row.
-pub fn charge(stem: &Path, panels: &[ChargePanel]) -> Result<()> {
-    fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[ChargePanel]) -> Result<()>
+impl Panel for ChargePanel {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()>
     where
         DB::ErrorType: 'static,
     {
-        let areas = root.split_evenly((1, panels.len().max(1)));
-        for (area, p) in areas.iter().zip(panels) {
-            panel(area, p)?;
-        }
-        Ok(())
+        panel(area, self)
     }
-    let width = 560 * panels.len().max(1) as u32;
-    both_with(stem, (width, 500), |r| draw(r, panels), |r| draw(r, panels))
+}
+
+/// Writes `stem.{png,svg}` with the panels in a row.
+pub fn charge(stem: &Path, panels: &[ChargePanel]) -> Result<()> {
+    row_of_panels(stem, panels, (560, 500))
 }
 
 #[cfg(test)]

@@ -8,7 +8,7 @@ use anyhow::{Result, anyhow};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::{FAMILY, axis_number, both_with, legend, method_colour, range};
+use super::{FAMILY, Panel, axis_number, legend, method_colour, range, row_of_panels};
 use crate::eval_curve::EvalPoint;
 
 /// One run's curve: its learner's name (`hmappo`, `maddpg`; the colour) and its points.
@@ -90,20 +90,18 @@ where
     Ok(())
 }
 
-/// Writes `stem.{png,svg}` with one panel per entry of `panels`, side by side.
-pub fn eval_curves(stem: &Path, panels: &[CurvePanel]) -> Result<()> {
-    fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[CurvePanel]) -> Result<()>
+impl Panel for CurvePanel {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()>
     where
         DB::ErrorType: 'static,
     {
-        let areas = root.split_evenly((1, panels.len().max(1)));
-        for (area, p) in areas.iter().zip(panels) {
-            panel(area, p)?;
-        }
-        Ok(())
+        panel(area, self)
     }
-    let width = 700 * panels.len().max(1) as u32;
-    both_with(stem, (width, 520), |r| draw(r, panels), |r| draw(r, panels))
+}
+
+/// Writes `stem.{png,svg}` with one panel per entry of `panels`, side by side.
+pub fn eval_curves(stem: &Path, panels: &[CurvePanel]) -> Result<()> {
+    row_of_panels(stem, panels, (700, 520))
 }
 
 #[cfg(test)]

@@ -102,6 +102,36 @@ where
         .map_err(|e| anyhow!("drawing a legend: {e:?}"))
 }
 
+/// A panel of a figure whose panels stand side by side ([`row_of_panels`]).
+pub trait Panel {
+    /// Draws the panel on `area`.
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<()>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Writes `stem.{png,svg}` with one panel per entry of `panels`, side by side, each `size.0`
+/// pixels wide and `size.1` high.
+pub fn row_of_panels<P: Panel>(stem: &Path, panels: &[P], size: (u32, u32)) -> Result<()> {
+    fn draw<DB: DrawingBackend, P: Panel>(root: &DrawingArea<DB, Shift>, panels: &[P]) -> Result<()>
+    where
+        DB::ErrorType: 'static,
+    {
+        let areas = root.split_evenly((1, panels.len().max(1)));
+        for (area, p) in areas.iter().zip(panels) {
+            p.draw(area)?;
+        }
+        Ok(())
+    }
+    let width = size.0 * panels.len().max(1) as u32;
+    both_with(
+        stem,
+        (width, size.1),
+        |r| draw(r, panels),
+        |r| draw(r, panels),
+    )
+}
+
 /// Writes `stem.png` and `stem.svg` of `size` pixels, drawn by one closure per backend
 /// (closures cannot be generic).
 pub fn both_with(
