@@ -13,7 +13,7 @@ use plotters::prelude::*;
 use super::sweep::SweepSeries;
 use super::{FAMILY, Panel, legend, method_colour, row_of_panels};
 use crate::tables::charge::{ChargeRow, curve};
-use crate::tables::long_horizon::fleet_size;
+use crate::tables::long_horizon::by_fleet_size;
 
 /// One panel: a scenario's title and its methods' curves (x: the slot, 0 the episode's start).
 #[derive(Debug, Clone)]
@@ -85,14 +85,7 @@ pub const METHODS: [(&str, &str); 5] = [
 /// One panel per scenario of `rows` (by fleet size, as the long-horizon table orders them),
 /// with a line for each of the methods of `METHODS` the rows have.
 pub fn panels(rows: &[ChargeRow]) -> Vec<ChargePanel> {
-    let mut scenarios: Vec<&str> = Vec::new();
-    for r in rows {
-        if !scenarios.contains(&r.scenario.as_str()) {
-            scenarios.push(&r.scenario);
-        }
-    }
-    scenarios.sort_by_key(|n| (fleet_size(n), n.to_string()));
-    scenarios
+    by_fleet_size(rows.iter().map(|r| r.scenario.as_str()))
         .into_iter()
         .map(|sc| ChargePanel {
             title: sc.to_string(),

@@ -10,6 +10,7 @@ use hrl::stats::mean_ci95_t;
 use super::studies::{SCENARIOS, scenarios_summary};
 use crate::tables::comparison;
 use crate::tables::documents::{SweepRow, read_sweep};
+use crate::tables::long_horizon::by_fleet_size;
 use crate::tables::table::{Table, sci};
 
 /// `hmappo sweep` over the large-fleet scenarios.
@@ -66,13 +67,7 @@ fn learner_by_seed(rows: &[SweepRow], scenario: &str) -> Vec<(u64, f64)> {
 /// Per scenario of `pooled`: both critics' mean η, their ratio and the per-seed ratios, and on
 /// how many scenarios the pooled one is within 2 % of the concatenated one.
 fn pooled_against_concat(pooled: &[SweepRow], concat: &[SweepRow]) -> Result<String> {
-    let mut names: Vec<&str> = Vec::new();
-    for r in pooled {
-        if !names.contains(&r.scenario.as_str()) {
-            names.push(&r.scenario);
-        }
-    }
-    names.sort();
+    let names = by_fleet_size(pooled.iter().map(|r| r.scenario.as_str()));
     let mut t = Table::new(&[
         "scenario",
         "concat η (1/s)",

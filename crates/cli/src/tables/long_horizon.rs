@@ -71,21 +71,29 @@ pub fn read(path: &Path) -> Result<Vec<LongAt>> {
     Ok(compare(&read_sweep(path)?))
 }
 
-/// The scenarios of `rows` (one ε each), by fleet size: the number after the name's leading
-/// `n` (`n4-…` before `n10-…`), then by name.
+/// The scenarios of `rows` (one ε each), by fleet size ([`by_fleet_size`]).
 pub fn compare(rows: &[SweepRow]) -> Vec<LongAt> {
-    let mut names: Vec<&str> = Vec::new();
-    for r in rows {
-        if !names.contains(&r.scenario.as_str()) {
-            names.push(&r.scenario);
+    by_fleet_size(rows.iter().map(|r| r.scenario.as_str()))
+        .into_iter()
+        .map(|n| scenario(rows, n))
+        .collect()
+}
+
+/// The distinct scenario names of `names`, by fleet size: the number after the name's leading
+/// `n` (`n4-…` before `n10-…`, a name without one last), then by name.
+pub fn by_fleet_size<'a>(names: impl IntoIterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut out: Vec<&str> = Vec::new();
+    for n in names {
+        if !out.contains(&n) {
+            out.push(n);
         }
     }
-    names.sort_by_key(|n| (fleet_size(n), n.to_string()));
-    names.into_iter().map(|n| scenario(rows, n)).collect()
+    out.sort_by_key(|n| (fleet_size(n), n.to_string()));
+    out
 }
 
 /// The number after a scenario name's leading `n` (`usize::MAX` without one).
-pub fn fleet_size(name: &str) -> usize {
+fn fleet_size(name: &str) -> usize {
     let digits: String = name
         .strip_prefix('n')
         .unwrap_or("")
