@@ -64,6 +64,7 @@ pub struct Mappo {
     /// The pooled critic's rows of the last call, one per built row (empty for the
     /// concatenating critic).
     pooled_in: Vec<f32>,
+    /// The team summary the pooled rows of one environment are made from (reused).
     pool: TeamPool,
 }
 
