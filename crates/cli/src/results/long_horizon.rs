@@ -6,10 +6,15 @@ use std::path::Path;
 
 use anyhow::Result;
 
+use crate::tables::documents::read_sweep;
 use crate::tables::long_horizon::{self, LongAt};
 
 /// `hmappo sweep` over the long-horizon scenarios.
 pub const LONG: &str = "sweep-long.csv";
+/// The same with the team-size selector from the rationing rule (EXPERIMENTS entry 30).
+const TEAM_SIZE: &str = "sweep-long-team-size.csv";
+/// Its learner's name in the section.
+const TEAM_SIZE_METHOD: &str = "hmappo-team-size";
 /// Its `charge.csv`.
 pub const CHARGE: &str = "sweep-long-charge.csv";
 /// The figure's stem in `docs/figures/`.
@@ -28,11 +33,22 @@ hmappo sweep --config configs/scenarios/long/n10-2j-16tasks-eps0.02.toml \\
              --out runs/sweep-long
 hmappo sweep --collect runs/sweep-long
 # runs/sweep-long/sweep.csv is docs/results/sweep-long.csv, its charge.csv docs/results/sweep-long-charge.csv
+hmappo sweep --config configs/scenarios/long/n4-2j-20tasks-eps0.03.toml configs/scenarios/long/n5-3j-15tasks.toml \
+             configs/scenarios/long/n8-2j-12tasks.toml configs/scenarios/long/n10-2j-16tasks-eps0.02.toml \
+             --seeds 1,2,3 --eval-episodes 100 --baselines rationed \
+             --set 'train.high_selector=\"team_size\"' --set 'train.high_prior=\"rationed\"' --out runs/sweep-long-team-size
+# runs/sweep-long-team-size/sweep.csv is docs/results/sweep-long-team-size.csv
 ";
 
 /// The section.
 pub fn long_horizon(results: &Path) -> Result<String> {
-    let compared = long_horizon::read(&results.join(LONG))?;
+    let mut compared = long_horizon::read(&results.join(LONG))?;
+    long_horizon::add_learner(
+        &mut compared,
+        &read_sweep(&results.join(TEAM_SIZE))?,
+        TEAM_SIZE_METHOD,
+        "H-MAPPO, team size from the rationing rule",
+    );
     let mut s = String::from("## Long horizon\n\n```sh\n");
     s += COMMANDS;
     s += "```\n\n\
@@ -47,7 +63,13 @@ pub fn long_horizon(results: &Path) -> Result<String> {
           the lookahead planners play each candidate team to the episode's end with the \
           rationing rule, on futures drawn afresh (`lookahead`) or on the episode's own \
           (`oracle-lookahead`, a bound that sees the future). Charge left: what the fleet's \
-          batteries hold at the episode's end, a share of their start.\n\n";
+          batteries hold at the episode's end, a share of their start. \"H-MAPPO, team size from \
+          the rationing rule\" is the best learner of the planning work (EXPERIMENTS entries \
+          29–31): the central AUV chooses how many of the nearest AUVs to send, its logits \
+          offset towards the rationing rule's choice (`train.high_selector = \"team_size\"`, \
+          `train.high_prior = \"rationed\"`), the rest as above; it is not the default, \
+          because from the rationing rule it falls below the heuristic on four of the seven \
+          scenarios of the paper family.\n\n";
     s += &long_horizon::markdown(&compared);
     s += &summary(&compared);
     s += &format!(
@@ -88,11 +110,17 @@ fn summary(compared: &[LongAt]) -> String {
             share(rule_charge),
         ));
     }
+    let variant: Vec<String> = compared
+        .iter()
+        .filter_map(|s| s.rule_share(TEAM_SIZE_METHOD).map(|x| format!("{x:.3}")))
+        .collect();
     format!(
         "\nH-MAPPO, per scenario:\n\n{}\n\nOf the {} scenarios, H-MAPPO reaches 1.05× the \
          strongest rule's η on {rule}, 1.3× the myopic oracle's on {oracle} and a covert share \
-         of 0.99 on {covert}.\n",
+         of 0.99 on {covert}. With the team size from the rationing rule it is at {}× the \
+         strongest rule.\n",
         lines.join("\n"),
-        compared.len()
+        compared.len(),
+        variant.join(", ")
     )
 }

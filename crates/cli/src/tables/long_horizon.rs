@@ -178,6 +178,25 @@ fn scenario(all: &[SweepRow], name: &str) -> LongAt {
     }
 }
 
+/// Adds the learner of another sweep of the same scenarios (`rows`, its `hmappo` rows) to each
+/// scenario of `compared`, after the first entry, as `method` labelled `label`; its shares are
+/// of the strongest rule and the myopic oracle of `compared`.
+pub fn add_learner(compared: &mut [LongAt], rows: &[SweepRow], method: &str, label: &str) {
+    for s in compared.iter_mut() {
+        let at_scenario: Vec<&SweepRow> =
+            rows.iter().filter(|r| r.scenario == s.scenario).collect();
+        let oracle = s.oracle().map_or(f64::NAN, |o| o.at.efficiency.mean);
+        if let Some(at) = method_at(&at_scenario, "hmappo", oracle) {
+            let entry = Entry {
+                method: method.to_string(),
+                label: label.to_string(),
+                at,
+            };
+            s.entries.insert(1.min(s.entries.len()), entry);
+        }
+    }
+}
+
 /// The comparison as one markdown table, a row per scenario and method.
 pub fn markdown(scenarios: &[LongAt]) -> String {
     let mut t = Table::new(&[
@@ -293,5 +312,11 @@ mod tests {
         assert!(md.contains("| n4-a | H-MAPPO | ") && md.contains(" | 1.040 | 2.000 | "));
         assert!(md.contains("| n10-b | myopic oracle (greedy search) | "));
         assert!(md.contains("| n4-a | rationing rule | 1100.000 | "), "{md}");
+        let mut c = c;
+        let other = [row("n4-a", "hmappo", 1.0, 1.375), row("n4-a", "rationed", 1.0, 9.0)];
+        add_learner(&mut c, &other, "hmappo-other", "H-MAPPO, other");
+        assert_eq!(c[0].entries[1].label, "H-MAPPO, other");
+        assert_eq!(c[0].rule_share("hmappo-other"), Some(1.1), "of this sweep's rule");
+        assert!(c[1].get("hmappo-other").is_none(), "a scenario the other sweep lacks");
     }
 }
