@@ -313,10 +313,20 @@ mod tests {
         assert!(md.contains("| n10-b | myopic oracle (greedy search) | "));
         assert!(md.contains("| n4-a | rationing rule | 1100.000 | "), "{md}");
         let mut c = c;
-        let other = [row("n4-a", "hmappo", 1.0, 1.375), row("n4-a", "rationed", 1.0, 9.0)];
+        let other = [
+            row("n4-a", "hmappo", 1.0, 1.375),
+            row("n4-a", "rationed", 1.0, 9.0),
+        ];
         add_learner(&mut c, &other, "hmappo-other", "H-MAPPO, other");
         assert_eq!(c[0].entries[1].label, "H-MAPPO, other");
-        assert_eq!(c[0].rule_share("hmappo-other"), Some(1.1), "of this sweep's rule");
-        assert!(c[1].get("hmappo-other").is_none(), "a scenario the other sweep lacks");
+        assert_eq!(
+            c[0].rule_share("hmappo-other"),
+            Some(1.1),
+            "of this sweep's rule"
+        );
+        assert!(
+            c[1].get("hmappo-other").is_none(),
+            "a scenario the other sweep lacks"
+        );
     }
 }
