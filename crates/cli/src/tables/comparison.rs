@@ -102,7 +102,7 @@ pub fn compare(rows: &[SweepRow]) -> Vec<ScenarioAt> {
 }
 
 /// The values of `metric` of `method`'s rows, one per seed.
-pub(super) fn values(rows: &[&SweepRow], method: &str, metric: &str) -> Vec<f64> {
+fn values(rows: &[&SweepRow], method: &str, metric: &str) -> Vec<f64> {
     rows.iter()
         .filter(|r| r.method == method)
         .filter_map(|r| r.values.get(metric).copied())
@@ -110,7 +110,7 @@ pub(super) fn values(rows: &[&SweepRow], method: &str, metric: &str) -> Vec<f64>
 }
 
 /// The mean over seeds of `metric` of `method` (NaN without rows).
-fn method_mean(rows: &[&SweepRow], method: &str, metric: &str) -> f64 {
+pub(super) fn method_mean(rows: &[&SweepRow], method: &str, metric: &str) -> f64 {
     let xs = values(rows, method, metric);
     if xs.is_empty() {
         f64::NAN

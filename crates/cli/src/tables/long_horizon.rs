@@ -8,7 +8,7 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use super::comparison::{MethodAt, cell, method_at, values};
+use super::comparison::{MethodAt, cell, method_at, method_mean};
 use super::documents::{SweepRow, read_sweep};
 use super::table::{Table, fixed_pm};
 
@@ -117,11 +117,6 @@ fn fixed_teams(rows: &[&SweepRow]) -> Vec<String> {
     teams.into_iter().map(|t| t.1).collect()
 }
 
-fn mean_eta(rows: &[&SweepRow], method: &str) -> f64 {
-    let xs = values(rows, method, "efficiency");
-    xs.iter().sum::<f64>() / xs.len() as f64
-}
-
 /// One scenario's entries: the learners, the rules, the best fixed team, the myopic oracle,
 /// the planners and random delegation.
 fn scenario(all: &[SweepRow], name: &str) -> LongAt {
@@ -131,17 +126,17 @@ fn scenario(all: &[SweepRow], name: &str) -> LongAt {
     } else {
         "oracle-greedy"
     };
-    let oracle = mean_eta(&rows, oracle_name);
+    let oracle = method_mean(&rows, oracle_name, "efficiency");
     let teams = fixed_teams(&rows);
-    let best_team = teams
-        .iter()
-        .max_by(|a, b| mean_eta(&rows, a).total_cmp(&mean_eta(&rows, b)));
+    let best_team = teams.iter().max_by(|a, b| {
+        method_mean(&rows, a, "efficiency").total_cmp(&method_mean(&rows, b, "efficiency"))
+    });
     let best_rule = RULES
         .iter()
         .map(|r| r.to_string())
         .chain(teams.iter().cloned())
         .map(|m| {
-            let eta = mean_eta(&rows, &m);
+            let eta = method_mean(&rows, &m, "efficiency");
             (m, eta)
         })
         .filter(|(_, eta)| eta.is_finite())
