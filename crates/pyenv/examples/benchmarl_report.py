@@ -66,6 +66,24 @@ def hmappo_low_level() -> str:
     )
 
 
+def summary(runs: list[dict]) -> str:
+    """One sentence per task: each algorithm's share of the heuristic's η over its seeds and its
+    longest training time."""
+    sentences = []
+    for task in dict.fromkeys(r["task"] for r in runs):
+        parts = []
+        for algorithm in dict.fromkeys(r["algorithm"] for r in runs if r["task"] == task):
+            mine = [r for r in runs if r["task"] == task and r["algorithm"] == algorithm]
+            shares = [r["share_of_heuristic"] for r in mine]
+            span = f"{shares[0]:.3f}" if len(shares) == 1 else f"{min(shares):.3f} to {max(shares):.3f}"
+            seeds = "1 seed" if len(mine) == 1 else f"{len(mine)} seeds"
+            minutes = max(r["train_minutes"] for r in mine)
+            parts.append(f"{algorithm.upper()} {span} ({seeds}, at most {minutes:.1f} min)")
+        prior = runs[[r["task"] for r in runs].index(task)]["task_config"]["prior"]
+        sentences.append(f"`{task}` (prior: {prior}): " + ", ".join(parts) + ".")
+    return "The trained policies' share of the heuristic's η, by task: " + " ".join(sentences)
+
+
 def table(runs: list[dict]) -> str:
     rows = [
         "| algorithm | task (prior) | seed | frames | training | heuristic η | η | share of the heuristic |",
@@ -96,6 +114,8 @@ def table(runs: list[dict]) -> str:
         "```",
         "",
         *rows,
+        "",
+        _fill(summary(runs)),
         "",
         _fill(hmappo_low_level()),
     ]

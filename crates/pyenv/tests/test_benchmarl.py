@@ -179,3 +179,14 @@ def test_the_command_line_trains_and_evaluates(tmp_path):
     assert logged, "no evaluation eta was logged"
     rows = [float(line.split(",")[1]) for line in logged[0].read_text().split()]
     assert rows and all(eta > 0 for eta in rows)
+
+
+def test_the_command_line_logs_to_csv_when_wandb_is_missing(monkeypatch):
+    from hmappo_env.benchmarl import cli
+
+    real = cli.importlib.util.find_spec
+    monkeypatch.setattr(cli.importlib.util, "find_spec", lambda name: None if name == "wandb" else real(name))
+    assert cli.default_overrides(["algorithm=mappo"]) == ["experiment.loggers=[csv]"]
+    assert cli.default_overrides(["experiment.loggers=[tensorboard]"]) == []
+    monkeypatch.setattr(cli.importlib.util, "find_spec", lambda name: object())
+    assert cli.default_overrides(["algorithm=mappo"]) == []

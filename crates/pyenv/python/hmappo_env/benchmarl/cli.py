@@ -5,6 +5,7 @@ two callbacks: :class:`~hmappo_env.benchmarl.eta.EtaLog` and
 
 from __future__ import annotations
 
+import importlib.util
 import sys
 from pathlib import Path
 from typing import List
@@ -19,6 +20,18 @@ from hmappo_env.benchmarl.task import CONF_DIR
 __all__ = ["main"]
 
 BENCHMARL_CONF = Path(benchmarl.__file__).parent / "conf"
+
+
+def default_overrides(argv: List[str]) -> List[str]:
+    """Overrides added before the user's ``argv``: BenchMARL's experiment yaml logs to csv and
+    wandb, and wandb is not among its requirements, so without wandb installed (and no
+    ``experiment.loggers`` given) the run logs to csv alone rather than failing at setup."""
+    if any(arg.startswith("experiment.loggers=") for arg in argv):
+        return []
+    if importlib.util.find_spec("wandb") is not None:
+        return []
+    print("hmappo_env.benchmarl: wandb is not installed; logging to csv (experiment.loggers=[csv])", file=sys.stderr)
+    return ["experiment.loggers=[csv]"]
 
 
 def main(argv: List[str]) -> int:
@@ -39,6 +52,6 @@ def main(argv: List[str]) -> int:
         experiment = load_experiment_from_hydra(cfg, task_name=choices.task, callbacks=[EtaLog(), StartAtPrior()])
         experiment.run()
 
-    sys.argv = [sys.argv[0], *argv, f"hydra.searchpath=[file://{CONF_DIR}]"]
+    sys.argv = [sys.argv[0], *default_overrides(argv), *argv, f"hydra.searchpath=[file://{CONF_DIR}]"]
     run()
     return 0

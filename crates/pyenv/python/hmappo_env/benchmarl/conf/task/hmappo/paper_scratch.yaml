@@ -8,7 +8,7 @@ config: null
 central: heuristic
 # heuristic: the policy's action is a residual on the heuristic's flight and power; none: from scratch.
 prior: none
-# The env reads residual_scale x the policy's action: an untrained policy flies near the heuristic.
+# The env reads residual_scale x the policy's action: from scratch, the raw action itself.
 residual_scale: 1.0
 # The AUVs' reward (its terms the scenario's reward fields, set in overrides) x reward_scale.
 reward_scale: 0.1
@@ -19,5 +19,6 @@ reward_scale: 0.1
 overrides:
   energy_price_per_kj: 0.45
   team_efficiency_bonus: 100.0
-  # configs/paper-scratch.toml's progress weight (w_p per metre; 0.2 in the paper's config)
-  progress_per_m: 0.4
+# The progress weight stays the paper config's (w_p, 0.2 per metre): BenchMARL's MAPPO learns the
+# flight to 0.86 of the heuristic's eta with it and to 0.56 at configs/paper-scratch.toml's 0.4
+# (seed 0, docs/EXPERIMENTS.md entry 37).
