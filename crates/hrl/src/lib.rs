@@ -29,7 +29,7 @@ pub mod stats;
 pub mod workload;
 
 pub use common::{
-    action, buffer, critic_input, exact_f64, gae, hot_workers, learning_rates, selector,
+    action, buffer, critic_input, exact_f64, gae, hot_workers, learning_rates, power_std, selector,
     team_prior, valuenorm,
 };
 pub use eval::{baseline, evaluate, lookahead};

@@ -49,6 +49,7 @@ impl LearnerWorkload {
             critic_hidden: vec![64, 64],
             critic_input: CriticInput::Concat,
             log_std_init: vec![-0.5; ACTION_DIM],
+            state_std: 0,
         };
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let cfg = PpoConfig::default();

@@ -4,6 +4,7 @@ use hrl::checkpoint;
 use hrl::config::{Algo, TrainConfig};
 use hrl::critic_input::CriticInput;
 use hrl::learner::{new_learner, resume_learner};
+use hrl::power_std::PowerStd;
 use hrl::selector::SelectorNet;
 use hrl::team_prior::TeamPrior;
 use uwsim::Scenario;
@@ -54,13 +55,27 @@ fn maddpg_same_seed_same_bits_other_seed_other_run() {
     same_seed_same_bits(Algo::Maddpg);
 }
 
-/// The run of [`run`] on a pool of `threads` threads.
-fn on_threads(algo: Algo, threads: usize) -> Vec<hrl::stats::EpisodeStats> {
+/// `work` on a pool of `threads` threads.
+fn on_pool<T: Send>(threads: usize, work: impl FnOnce() -> T + Send) -> T {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .unwrap();
-    pool.install(|| run(algo, 5))
+    pool.install(work)
+}
+
+/// The run of [`run`] on a pool of `threads` threads.
+fn on_threads(algo: Algo, threads: usize) -> Vec<hrl::stats::EpisodeStats> {
+    on_pool(threads, || run(algo, 5))
+}
+
+/// The bits of a whole tiny run of `c`, on one thread and on two (asserted equal), and after
+/// a resume (asserted equal to the uninterrupted run's).
+fn bits_on_any_thread_count(s: &Scenario, c: &TrainConfig) -> Vec<u64> {
+    let one = bits(&on_pool(1, || train_all(s, c)));
+    assert_eq!(one, bits(&on_pool(2, || train_all(s, c))));
+    resumed_run_equals_uninterrupted(s, c);
+    one
 }
 
 // The update's shards and the environments are combined in a fixed order, so 1, 2 and 4
@@ -128,24 +143,25 @@ fn the_per_auv_selector_resumes_bit_for_bit() {
     resumed_run_equals_uninterrupted(&s, &c);
 }
 
-// The pooled critic (large fleets') has its own input width; it resumes bit for bit, gives
-// the same bits on one thread as on two, and learns otherwise than the concatenated one.
+/// A tiny H-MAPPO run with `change` made to the default settings: the same bits on one thread
+/// as on two, resumed bit for bit, and other bits than the default's.
+fn a_variant_resumes_bit_for_bit_and_learns_otherwise(change: impl FnOnce(&mut TrainConfig)) {
+    let (s, mut c) = tiny(Algo::Hmappo);
+    let default = train_all(&s, &c);
+    change(&mut c);
+    assert_ne!(bits_on_any_thread_count(&s, &c), bits(&default));
+}
+
+// The pooled critic (large fleets') has its own input width.
 #[test]
 fn the_pooled_critic_resumes_bit_for_bit_on_any_thread_count() {
-    let (s, mut c) = tiny(Algo::Hmappo);
-    let concat = train_all(&s, &c);
-    c.critic = CriticInput::Pooled;
-    let on = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap();
-        bits(&pool.install(|| train_all(&s, &c)))
-    };
-    let one = on(1);
-    assert_eq!(one, on(2));
-    assert_ne!(one, bits(&concat));
-    resumed_run_equals_uninterrupted(&s, &c);
+    a_variant_resumes_bit_for_bit_and_learns_otherwise(|c| c.critic = CriticInput::Pooled);
+}
+
+// The state-dependent power noise adds an output to the AUVs' actor.
+#[test]
+fn the_state_dependent_power_std_resumes_bit_for_bit_on_any_thread_count() {
+    a_variant_resumes_bit_for_bit_and_learns_otherwise(|c| c.power_std = PowerStd::State);
 }
 
 // MADDPG with one actor and one critic per level for all AUVs (the scratch configuration's)

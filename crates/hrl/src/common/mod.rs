@@ -2,7 +2,7 @@
 //! map and the flight prior ([`action`]), the trajectory buffer ([`buffer`]) and GAE ([`gae`]),
 //! value normalization ([`valuenorm`]) with its exact f64 records ([`exact_f64`]), the central
 //! AUV's team prior ([`team_prior`]) and selector shapes ([`selector`]), what the AUVs' critic
-//! reads ([`critic_input`]), the learning-rate schedule's one point of application
+//! reads ([`critic_input`]), where the power's noise comes from ([`power_std`]), the learning-rate schedule's one point of application
 //! ([`learning_rates`]) and the hot worker threads ([`hot_workers`]).
 
 pub mod action;
@@ -12,6 +12,7 @@ pub mod exact_f64;
 pub mod gae;
 pub mod hot_workers;
 pub mod learning_rates;
+pub mod power_std;
 pub mod selector;
 pub mod team_prior;
 pub mod valuenorm;

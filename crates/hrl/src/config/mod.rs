@@ -8,6 +8,7 @@ use serde::{Deserialize, Serialize};
 use crate::action::FlightPrior;
 use crate::backend::Backend;
 use crate::critic_input::CriticInput;
+use crate::power_std::PowerStd;
 use crate::selector::SelectorNet;
 use crate::team_prior::TeamPrior;
 use uwsim::validate::Checker;
@@ -108,6 +109,11 @@ pub struct TrainConfig {
     pub log_std_init: f64,
     /// Initial log σ of the AUVs' Gaussian policy on the (raw, log-scale) transmit power.
     pub power_log_std_init: f64,
+    /// H-MAPPO only: the power's log σ a learned number (`"parameter"`, the default) or that
+    /// number plus an output of the actor's network, state by state (`"state"`; see
+    /// `crate::power_std`). Left out of the written settings when `"parameter"`.
+    #[serde(skip_serializing_if = "PowerStd::is_parameter")]
+    pub power_std: PowerStd,
     /// Write a checkpoint every this many episodes (and at the end).
     pub checkpoint_every: usize,
     /// Evaluate the greedy policy every this many episodes (and at the end) on the run's fixed
@@ -165,6 +171,7 @@ impl Default for TrainConfig {
             critic: CriticInput::Concat,
             log_std_init: -2.5,
             power_log_std_init: -1.0,
+            power_std: PowerStd::Parameter,
             checkpoint_every: 100,
             eval_every: 100,
             eval_episodes: 50,
@@ -314,6 +321,12 @@ impl TrainConfig {
             c.fail(
                 "critic",
                 "\"pooled\" is H-MAPPO's critic; MADDPG's critics read the joint observation and actions (algo = \"hmappo\")",
+            );
+        }
+        if !self.power_std.is_parameter() && self.algo == Algo::Maddpg {
+            c.fail(
+                "power_std",
+                "\"state\" shapes H-MAPPO's Gaussian policy; MADDPG's actors are deterministic (algo = \"hmappo\")",
             );
         }
         if self.high_selector.is_team_size() && self.algo == Algo::Maddpg {

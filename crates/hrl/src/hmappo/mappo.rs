@@ -31,6 +31,9 @@ pub struct MappoShape {
     pub critic_input: CriticInput,
     /// Initial log σ of the actor, one per action dimension (`action_dim` of them).
     pub log_std_init: Vec<f64>,
+    /// Dimensions, from the first, whose log σ the actor's network offsets row by row
+    /// (`crate::power_std`; 0: none).
+    pub state_std: usize,
 }
 
 /// What one batched policy call returns, one entry per row (env-major, then agent).
@@ -86,10 +89,11 @@ impl Mappo {
         let actor_dim = shape.obs_dim + shape.agents;
         let critic_dim = shape.critic_input.width(shape.agents, shape.obs_dim);
         debug_assert_eq!(shape.log_std_init.len(), shape.action_dim);
-        let actor = GaussianActor::new(
+        let actor = GaussianActor::with_state_std(
             actor_dim,
             &shape.actor_hidden,
             &shape.log_std_init,
+            shape.state_std,
             rng,
             &device,
         );
@@ -306,6 +310,7 @@ mod tests {
             critic_hidden: vec![8],
             critic_input: CriticInput::Pooled,
             log_std_init: vec![-1.0],
+            state_std: 0,
         };
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let device = crate::backend::Backend::Flex.device();

@@ -74,6 +74,7 @@ impl Hmappo {
             critic_hidden: cfg.critic_hidden.clone(),
             critic_input: cfg.critic,
             log_std_init: cfg.log_std_per_action(),
+            state_std: cfg.power_std.state_dims(),
         };
         let low = Mappo::new(shape, &cfg.low, &mut rng, device, "low")?;
         Ok(Self {

@@ -165,13 +165,17 @@ pub fn orthogonal(rows: usize, cols: usize, gain: f64, rng: &mut impl Rng) -> Ve
 }
 
 /// Policy network with a diagonal Gaussian head: mean from the MLP, a learned log-std per
-/// action dimension that does not depend on the state.
+/// action dimension and, for the first `state_std` dimensions (the power, `crate::power_std`),
+/// one more network output per dimension added to it row by row.
 #[derive(Module, Debug)]
 pub struct GaussianActor {
-    /// Maps observations to action means.
+    /// Maps observations to action means (then the log σ offsets, `state_std` of them).
     pub mlp: Mlp,
     /// log σ per action dimension.
     pub log_std: Param<Tensor<1>>,
+    /// Dimensions, from the first, whose log σ the network's last outputs offset (0: none).
+    #[module(skip)]
+    pub state_std: usize,
 }
 
 impl GaussianActor {
@@ -183,20 +187,59 @@ impl GaussianActor {
         rng: &mut impl Rng,
         device: &Device,
     ) -> Self {
+        Self::with_state_std(obs_dim, hidden, log_std_init, 0, rng, device)
+    }
+
+    /// A new actor whose first `state_std` dimensions' log σ the network offsets (the same
+    /// draws as [`new`](Self::new) when 0).
+    pub fn with_state_std(
+        obs_dim: usize,
+        hidden: &[usize],
+        log_std_init: &[f64],
+        state_std: usize,
+        rng: &mut impl Rng,
+        device: &Device,
+    ) -> Self {
         let action_dim = log_std_init.len();
+        assert!(state_std <= action_dim, "more log σ offsets than actions");
         let init: Vec<f32> = log_std_init.iter().map(|&x| x as f32).collect();
+        let outputs = action_dim + state_std;
         Self {
-            mlp: Mlp::new(obs_dim, hidden, action_dim, POLICY_HEAD_GAIN, rng, device),
+            mlp: Mlp::new(obs_dim, hidden, outputs, POLICY_HEAD_GAIN, rng, device),
             log_std: Param::from_tensor(Tensor::from_data(
                 TensorData::new(init, [action_dim]),
                 device,
             )),
+            state_std,
         }
     }
 
     /// Action means, `[batch, action_dim]`.
     pub fn mean(&self, obs: Tensor<2>) -> Tensor<2> {
-        self.mlp.forward(obs)
+        self.mean_and_log_std(obs).0
+    }
+
+    /// Action means and each row's log σ, both `[batch, action_dim]`.
+    pub fn mean_and_log_std(&self, obs: Tensor<2>) -> (Tensor<2>, Tensor<2>) {
+        let out = self.mlp.forward(obs);
+        let [rows, outputs] = out.dims();
+        let dim = outputs - self.state_std;
+        let log_std = self.log_std.val().reshape([1, dim]).repeat_dim(0, rows);
+        if self.state_std == 0 {
+            return (out, log_std);
+        }
+        let mean = out.clone().slice([0..rows, 0..dim]);
+        let offset = out.slice([0..rows, dim..outputs]);
+        let tail = dim - self.state_std;
+        let offset = if tail == 0 {
+            offset
+        } else {
+            Tensor::cat(
+                vec![offset, Tensor::zeros([rows, tail], &log_std.device())],
+                1,
+            )
+        };
+        (mean, log_std + offset)
     }
 }
 

@@ -208,15 +208,23 @@ impl ActorCritic<GaussianActor> {
     ) -> Result<()> {
         let built = input_of.iter().flatten().count();
         let (mean, log_std) = self.mean_action(obs, built)?;
-        let dim = log_std.len();
-        let noise = dist::GaussianNoise::new(&log_std);
+        let dim = self.head.log_std.len();
+        // One noise for every row when σ does not depend on the state.
+        let shared =
+            (self.head.state_std == 0).then(|| dist::GaussianNoise::new(&self.head.log_std));
         actions.clear();
         actions.resize(input_of.len() * dim, 0.0);
         log_probs.clear();
         for (r, input) in input_of.iter().enumerate() {
             let out = &mut actions[r * dim..(r + 1) * dim];
             log_probs.push(match input {
-                Some(i) => noise.sample(&mean[i * dim..(i + 1) * dim], rng, out),
+                Some(i) => {
+                    let row = i * dim..(i + 1) * dim;
+                    match &shared {
+                        Some(noise) => noise.sample(&mean[row], rng, out),
+                        None => dist::sample_gaussian(&mean[row.clone()], &log_std[row], rng, out),
+                    }
+                }
                 None => {
                     dist::skip_gaussian(dim, rng);
                     0.0
@@ -240,9 +248,10 @@ impl ActorCritic<GaussianActor> {
         self.sample_rows(obs, &every, rng, actions, log_probs)
     }
 
-    /// The policy's mean action per row and its log-std (for deterministic evaluation).
+    /// The policy's mean action per row and each row's log-std, both `rows × action_dim` (the
+    /// mean for deterministic evaluation).
     pub fn mean_action(&self, obs: &[f32], rows: usize) -> Result<(Vec<f32>, Vec<f32>)> {
-        Ok((self.actor_output(obs, rows), self.head.log_std.clone()))
+        Ok(self.head.split(&self.actor_output(obs, rows), rows))
     }
 }
 

@@ -126,29 +126,35 @@ fn check<P: DensePolicy + PolicyNet>(
 }
 
 #[test]
-fn the_gaussian_learners_gradients_are_burns() {
-    let device = Backend::Flex.device();
-    let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let actor = GaussianActor::new(7, &[16, 12], &[-0.3, 0.2, 0.0], &mut rng, &device);
-    let critic = Critic::new(9, &[16, 8], &mut rng, &device);
-    let mut ac =
-        ActorCritic::new(actor.clone(), critic.clone(), &config(), device, "test").unwrap();
-    let rows = 40;
-    let actions = random(rows * 3, 1.0, &mut rng);
-    let log_prob = |ac: &ActorCritic<GaussianActor>, obs: &[f32], acts: &[f32]| {
-        let (mean, ls) = ac.mean_action(obs, rows).unwrap();
-        (0..rows)
-            .map(|r| {
-                crate::dist::gaussian_log_prob(
-                    &mean[r * 3..r * 3 + 3],
-                    &ls,
-                    &acts[r * 3..r * 3 + 3],
-                )
-            })
-            .collect()
-    };
-    let mb = minibatch(&ac, rows, log_prob, actions, &mut rng);
-    check(&mut ac, &actor, &critic, &mb);
+fn the_gaussian_learners_gradients_are_burns_with_and_without_the_state_dependent_power_std() {
+    for state_std in [0, 1] {
+        let device = Backend::Flex.device();
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let actor = GaussianActor::with_state_std(
+            7,
+            &[16, 12],
+            &[-0.3, 0.2, 0.0],
+            state_std,
+            &mut rng,
+            &device,
+        );
+        let critic = Critic::new(9, &[16, 8], &mut rng, &device);
+        let mut ac =
+            ActorCritic::new(actor.clone(), critic.clone(), &config(), device, "test").unwrap();
+        let rows = 40;
+        let actions = random(rows * 3, 1.0, &mut rng);
+        let log_prob = |ac: &ActorCritic<GaussianActor>, obs: &[f32], acts: &[f32]| {
+            let (mean, ls) = ac.mean_action(obs, rows).unwrap();
+            (0..rows)
+                .map(|r| {
+                    let row = r * 3..r * 3 + 3;
+                    crate::dist::gaussian_log_prob(&mean[row.clone()], &ls[row.clone()], &acts[row])
+                })
+                .collect()
+        };
+        let mb = minibatch(&ac, rows, log_prob, actions, &mut rng);
+        check(&mut ac, &actor, &critic, &mb);
+    }
 }
 
 #[test]

@@ -72,32 +72,50 @@ pub fn surrogate(
 }
 
 /// The Gaussian head of the AUVs' actor on the pass's rows: the network's output is the mean
-/// (`rows × A`), `log_std` the learned log σ (A). Returns the actor terms of the rows (the
-/// entropy, which does not depend on them, is [`entropy_bonus`]'s); writes ∂loss/∂mean into
-/// `d_output` and ∂loss/∂log σ into `d_params` (overwritten).
+/// (`rows × A`), then, with `state_std` > 0, an offset of the first `state_std` dimensions' log σ
+/// (each row `A + state_std` outputs); `log_std` the learned log σ (A). Returns the actor terms
+/// of the rows (the entropy's part that does not depend on them is [`entropy_bonus`]'s);
+/// writes ∂loss/∂output into `d_output` and ∂loss/∂log σ into `d_params` (overwritten).
 ///
 /// log p = Σᵢ −½zᵢ² − ln σᵢ − ½ ln 2π with zᵢ = (aᵢ − μᵢ)/σᵢ, so ∂log p/∂μᵢ = zᵢ/σᵢ and
-/// ∂log p/∂ln σᵢ = zᵢ² − 1; the regularizer
+/// ∂log p/∂ln σᵢ = zᵢ² − 1 (for the parameter and for a row's offset alike); the entropy's
+/// row part, mean(Σᵢ offsetᵢ), has ∂/∂offsetᵢ = 1/active; the regularizer
 /// w·mean(Σᵢ μᵢ²) has ∂/∂μᵢ = 2wμᵢ/active (w = `power_mean_reg` on the first dimension when
 /// set, else `mean_reg`).
-pub fn gaussian(log_std: &[f32], pass: HeadPass<'_>) -> ActorTerms {
+pub fn gaussian(log_std: &[f32], state_std: usize, pass: HeadPass<'_>) -> ActorTerms {
     let HeadPass {
         mb,
         cfg,
         active,
-        output: mean,
+        output,
         scratch,
-        d_output: d_mean,
+        d_output,
         d_params: d_log_std,
     } = pass;
     let dim = log_std.len();
-    let inv_std: Vec<f32> = log_std.iter().map(|l| (-l).exp()).collect();
+    let width = dim + state_std;
+    let fixed_inv_std: Vec<f32> = log_std.iter().map(|l| (-l).exp()).collect();
+    // Row r's log σᵢ and 1/σᵢ.
+    let row_log_std = |r: usize, i: usize| {
+        if i < state_std {
+            log_std[i] + output[r * width + dim + i]
+        } else {
+            log_std[i]
+        }
+    };
+    let row_inv_std = |r: usize, i: usize| {
+        if i < state_std {
+            (-row_log_std(r, i)).exp()
+        } else {
+            fixed_inv_std[i]
+        }
+    };
     let log_prob: Vec<f32> = (0..mb.rows)
         .map(|r| {
             (0..dim)
                 .map(|i| {
-                    let z = (mb.actions[r * dim + i] - mean[r * dim + i]) * inv_std[i];
-                    -0.5 * z * z - log_std[i] - HALF_LN_2PI
+                    let z = (mb.actions[r * dim + i] - output[r * width + i]) * row_inv_std(r, i);
+                    -0.5 * z * z - row_log_std(r, i) - HALF_LN_2PI
                 })
                 .sum()
         })
@@ -105,24 +123,33 @@ pub fn gaussian(log_std: &[f32], pass: HeadPass<'_>) -> ActorTerms {
     let mut t = surrogate(&log_prob, mb, cfg.clip, active, scratch);
     let weights = regularizer_weights(cfg, dim);
     d_log_std.fill(0.0);
-    let mut reg = 0.0;
+    let (mut reg, mut row_entropy) = (0.0, 0.0);
     for (r, &g) in scratch.iter().enumerate() {
         let m = mb.mask[r];
         for i in 0..dim {
-            let k = r * dim + i;
-            let z = (mb.actions[k] - mean[k]) * inv_std[i];
+            let k = r * width + i;
+            let inv_std = row_inv_std(r, i);
+            let z = (mb.actions[r * dim + i] - output[k]) * inv_std;
             let w = weights[i];
-            reg += (w * mean[k] * mean[k] * m) as f64;
-            d_mean[k] = g * z * inv_std[i] + 2.0 * w * mean[k] * m / active as f32;
-            d_log_std[i] += g * (z * z - 1.0);
+            reg += (w * output[k] * output[k] * m) as f64;
+            d_output[k] = g * z * inv_std + 2.0 * w * output[k] * m / active as f32;
+            let d_ln_std = g * (z * z - 1.0);
+            d_log_std[i] += d_ln_std;
+            if i < state_std {
+                let offset = r * width + dim + i;
+                row_entropy += (output[offset] * m) as f64;
+                d_output[offset] = d_ln_std - cfg.entropy_coef as f32 * m / active as f32;
+            }
         }
     }
     t.regularizer = reg / active;
+    t.entropy = row_entropy / active;
     t
 }
 
-/// The Gaussian's entropy Σᵢ ln σᵢ + A(½ ln 2π + ½), the same for every row; adds its part of
-/// the loss's gradient, −c_H per ln σᵢ, to `d_log_std`.
+/// The Gaussian's entropy Σᵢ ln σᵢ + A(½ ln 2π + ½) of the learned log σ, the same for every
+/// row (the rows' offsets add theirs in [`gaussian`]); adds its part of the loss's gradient, −c_H
+/// per ln σᵢ, to `d_log_std`.
 pub fn entropy_bonus(log_std: &[f32], cfg: &PpoConfig, d_log_std: &mut [f32]) -> f64 {
     for d in d_log_std.iter_mut() {
         *d -= cfg.entropy_coef as f32;
@@ -348,11 +375,34 @@ pub trait Head: Clone + std::fmt::Debug + Send + Sync {
     fn shared_terms(&self, cfg: &PpoConfig, terms: &mut ActorTerms, d_params: &mut [f32]);
 }
 
-/// The AUVs' Gaussian head: a learned, state-independent log σ per action dimension.
+/// The AUVs' Gaussian head: a learned log σ per action dimension, offset row by row by the
+/// network's last `state_std` outputs on the first `state_std` dimensions.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaussianHead {
     /// log σ per action dimension.
     pub log_std: Vec<f32>,
+    /// Dimensions, from the first, whose log σ the network offsets (0: none).
+    pub state_std: usize,
+}
+
+impl GaussianHead {
+    /// The means (`rows × A`) and each row's log σ (`rows × A`) in a network output of `rows`
+    /// rows of `A + state_std` values.
+    pub fn split(&self, output: &[f32], rows: usize) -> (Vec<f32>, Vec<f32>) {
+        let dim = self.log_std.len();
+        let width = dim + self.state_std;
+        let mut mean = Vec::with_capacity(rows * dim);
+        let mut log_std = Vec::with_capacity(rows * dim);
+        for row in output.chunks_exact(width).take(rows) {
+            mean.extend_from_slice(&row[..dim]);
+            let start = log_std.len();
+            log_std.extend_from_slice(&self.log_std);
+            for (l, offset) in log_std[start..].iter_mut().zip(&row[dim..]) {
+                *l += offset;
+            }
+        }
+        (mean, log_std)
+    }
 }
 
 impl Head for GaussianHead {
@@ -363,10 +413,10 @@ impl Head for GaussianHead {
         &mut self.log_std
     }
     fn terms(&self, pass: HeadPass<'_>) -> ActorTerms {
-        gaussian(&self.log_std, pass)
+        gaussian(&self.log_std, self.state_std, pass)
     }
     fn shared_terms(&self, cfg: &PpoConfig, terms: &mut ActorTerms, d_params: &mut [f32]) {
-        terms.entropy = entropy_bonus(&self.log_std, cfg, d_params);
+        terms.entropy += entropy_bonus(&self.log_std, cfg, d_params);
     }
 }
 

@@ -143,6 +143,7 @@ fn the_gaussian_heads_losses_and_gradients_are_burns() {
         (Vec::new(), vec![0.0; mean.len()], vec![0.0; dim]);
     let t = heads::gaussian(
         &log_std,
+        0,
         HeadPass {
             mb: &mb.all(),
             cfg: &cfg,

@@ -26,7 +26,11 @@ impl DensePolicy for GaussianActor {
     type Head = GaussianHead;
     fn to_dense(&self) -> Result<(DenseNet, GaussianHead)> {
         let log_std = read_f32(self.log_std.val(), "actor log-std")?;
-        Ok((self.mlp.to_dense()?, GaussianHead { log_std }))
+        let head = GaussianHead {
+            log_std,
+            state_std: self.state_std,
+        };
+        Ok((self.mlp.to_dense()?, head))
     }
     fn with_dense(&self, net: &DenseNet, head: &GaussianHead) -> Self {
         let device = self.log_std.val().device();
@@ -37,6 +41,7 @@ impl DensePolicy for GaussianActor {
                 burn::tensor::TensorData::new(head.log_std.clone(), [dim]),
                 &device,
             )),
+            state_std: head.state_std,
         }
     }
 }

@@ -32,8 +32,18 @@ pub fn tensor_gaussian_dim_log_probs(
     log_std: Tensor<1>,
     actions: Tensor<2>,
 ) -> Tensor<2> {
-    let dim = mean.dims()[1];
-    let log_std = log_std.reshape([1, dim]);
+    let [rows, dim] = mean.dims();
+    let log_std = log_std.reshape([1, dim]).repeat_dim(0, rows);
+    tensor_gaussian_row_log_probs(mean, log_std, actions)
+}
+
+/// [`tensor_gaussian_dim_log_probs`] with a log σ per row (`[B, A]`, the state-dependent
+/// power's): `[B, A]`.
+pub fn tensor_gaussian_row_log_probs(
+    mean: Tensor<2>,
+    log_std: Tensor<2>,
+    actions: Tensor<2>,
+) -> Tensor<2> {
     let z = (actions - mean) * log_std.clone().neg().exp();
     z.square().mul_scalar(-0.5) - log_std - HALF_LN_2PI
 }
@@ -125,16 +135,19 @@ pub trait PolicyNet: Module + Clone {
 
 impl PolicyNet for GaussianActor {
     fn score(&self, b: ScoreBatch) -> Scores {
-        let log_std = self.log_std.val();
-        let mean = self.mean(b.obs);
-        let rows = mean.dims()[0];
+        let (mean, log_std) = self.mean_and_log_std(b.obs);
+        let [rows, dim] = mean.dims();
         let first = mean.clone().slice([0..rows, 0..1]);
         let first_square = masked_square(first, b.mask.clone(), b.active);
-        let mean_square = masked_square(mean.clone(), b.mask, b.active);
-        let parts = tensor_gaussian_dim_log_probs(mean, log_std.clone(), b.actions);
+        let mean_square = masked_square(mean.clone(), b.mask.clone(), b.active);
+        let parts = tensor_gaussian_row_log_probs(mean, log_std.clone(), b.actions);
+        // Σᵢ ln σᵢ of each row, averaged over the real rows (every row's when σ is a parameter).
+        let log_std_sum = (log_std.sum_dim(1).reshape([rows]) * b.mask)
+            .sum()
+            .div_scalar(b.active);
         Scores {
             log_prob: joint(parts),
-            entropy: tensor_gaussian_entropy(log_std),
+            entropy: log_std_sum.add_scalar(dim as f64 * (HALF_LN_2PI + 0.5)),
             mean_square: Some(mean_square),
             first_square: Some(first_square),
         }

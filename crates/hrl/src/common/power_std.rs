@@ -1,0 +1,38 @@
+//! Where the AUVs' power noise comes from (`train.power_std`). The Gaussian policy's log σ is a
+//! learned number per action dimension that does not depend on the state (`"parameter"`, the
+//! default): the power explores as widely next to Eve as far from her. With `"state"`, the
+//! actor's network has one more output, added to the power's learned log σ row by row, so that
+//! the policy can explore the power widely where it does not matter and narrowly where a louder
+//! draw breaches for the whole team (the covert power depends on the team's geometry). The
+//! extra output starts near 0 (the policy head's small initial weights): an untrained policy
+//! explores as the parameter's.
+
+use serde::{Deserialize, Serialize};
+
+/// Where the power's log σ comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PowerStd {
+    /// One learned log σ, the same in every state (the thrust's is always this).
+    #[default]
+    Parameter,
+    /// The learned log σ plus a network output per row.
+    State,
+}
+
+impl PowerStd {
+    /// Whether this is the default (left out of the written settings then, so that runs from
+    /// before the setting keep their settings hash and resume).
+    pub fn is_parameter(&self) -> bool {
+        *self == Self::Parameter
+    }
+
+    /// The action dimensions, from the first (the power), whose log σ the network offsets: the
+    /// actor's extra outputs.
+    pub fn state_dims(self) -> usize {
+        match self {
+            Self::Parameter => 0,
+            Self::State => 1,
+        }
+    }
+}
