@@ -102,6 +102,7 @@ fn a_wrong_key_or_value_exits_2_naming_the_key() {
         ("bogus.field=1", "bogus.field"),
         ("train.low_prior", "train.low_prior"),
         ("train.power_std=\"loud\"", "train.power_std"),
+        ("train.low_tanh=true", "train.low_tanh"),
     ] {
         let out = dir.path().join("run");
         let res = hmappo(&[

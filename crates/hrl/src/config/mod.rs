@@ -114,6 +114,12 @@ pub struct TrainConfig {
     /// `crate::power_std`). Left out of the written settings when `"parameter"`.
     #[serde(skip_serializing_if = "PowerStd::is_parameter")]
     pub power_std: PowerStd,
+    /// H-MAPPO without a flight prior only: the environment reads tanh of each raw action
+    /// component (the policy a tanh-squashed Gaussian, as TorchRL's and BenchMARL's) rather than
+    /// the component clipped to [−1, 1]. PPO's ratio is that of the stored raw sample, whose
+    /// squashing Jacobian cancels. Left out of the written settings when false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub low_tanh: bool,
     /// Write a checkpoint every this many episodes (and at the end).
     pub checkpoint_every: usize,
     /// Evaluate the greedy policy every this many episodes (and at the end) on the run's fixed
@@ -172,6 +178,7 @@ impl Default for TrainConfig {
             log_std_init: -2.5,
             power_log_std_init: -1.0,
             power_std: PowerStd::Parameter,
+            low_tanh: false,
             checkpoint_every: 100,
             eval_every: 100,
             eval_episodes: 50,
@@ -327,6 +334,12 @@ impl TrainConfig {
             c.fail(
                 "power_std",
                 "\"state\" shapes H-MAPPO's Gaussian policy; MADDPG's actors are deterministic (algo = \"hmappo\")",
+            );
+        }
+        if self.low_tanh && (self.algo == Algo::Maddpg || self.low_prior != FlightPrior::None) {
+            c.fail(
+                "low_tanh",
+                "squashes H-MAPPO's whole raw action: it needs algo = \"hmappo\" and low_prior = \"none\" (a residual on the heuristic's action is added, not squashed)",
             );
         }
         if self.high_selector.is_team_size() && self.algo == Algo::Maddpg {

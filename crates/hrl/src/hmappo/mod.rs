@@ -80,7 +80,7 @@ impl Hmappo {
         Ok(Self {
             high,
             low,
-            actuator: Actuator::new(ActionMap::new(scenario), cfg.low_prior),
+            actuator: Actuator::new(ActionMap::new(scenario), cfg.low_prior).squashed(cfg.low_tanh),
             team_prior: cfg.high_prior,
             selector,
             num_auvs: n,

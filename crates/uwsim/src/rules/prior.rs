@@ -29,12 +29,27 @@ pub struct Actuator {
     pub map: ActionMap,
     /// The prior the raw action is a residual on.
     pub prior: FlightPrior,
+    /// Without a prior: the map reads tanh of each raw component (a tanh-squashed Gaussian
+    /// policy) rather than the component clipped to [−1, 1].
+    pub tanh: bool,
 }
 
 impl Actuator {
     /// The actuator of `map` with `prior`.
     pub fn new(map: ActionMap, prior: FlightPrior) -> Self {
-        Self { map, prior }
+        Self {
+            map,
+            prior,
+            tanh: false,
+        }
+    }
+
+    /// This actuator squashing each raw component by tanh when `tanh` (no prior only: a
+    /// residual on the heuristic's raw action is added, not squashed).
+    pub fn squashed(mut self, tanh: bool) -> Self {
+        debug_assert!(!tanh || self.prior == FlightPrior::None);
+        self.tanh = tanh;
+        self
     }
 
     /// Every AUV's physical action in `env` from its raw action (`raw`, `N × 4`). With the
@@ -47,6 +62,10 @@ impl Actuator {
         }
         for (act, r) in out.iter_mut().zip(raw.chunks_exact(ACTION_DIM)) {
             *act = match self.prior {
+                FlightPrior::None if self.tanh => {
+                    let squashed: [f32; ACTION_DIM] = std::array::from_fn(|i| r[i].tanh());
+                    self.map.apply(&squashed)
+                }
                 FlightPrior::None => self.map.apply(r),
                 FlightPrior::Heuristic => {
                     let mut total = self.map.raw(act);
@@ -86,5 +105,11 @@ mod tests {
         for (g, r) in got.iter().zip(raw.chunks_exact(ACTION_DIM)) {
             assert_eq!(*g, map.apply(r));
         }
+        // Squashed, the map reads tanh of each component: a raw 3 is nearly the bound, not it.
+        let loud = [3.0f32, -0.2, 0.0, 0.5];
+        let tanh = Actuator::new(map, FlightPrior::None).squashed(true);
+        tanh.actions(&env, &loud.repeat(5), &mut got);
+        assert_eq!(got[0], map.apply(&loud.map(f32::tanh)));
+        assert!(got[0].power_w < map.apply(&loud).power_w);
     }
 }
