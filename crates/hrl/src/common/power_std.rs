@@ -5,7 +5,8 @@
 //! the policy can explore the power widely where it does not matter and narrowly where a louder
 //! draw breaches for the whole team (the covert power depends on the team's geometry). The
 //! extra output starts near 0 (the policy head's small initial weights): an untrained policy
-//! explores as the parameter's.
+//! explores as the parameter's. `"all"` does the same for every column, the thrust's too (as
+//! TorchRL's and BenchMARL's policies; measured worse here, `docs/EXPERIMENTS.md` entry 38).
 
 use serde::{Deserialize, Serialize};
 
@@ -18,6 +19,8 @@ pub enum PowerStd {
     Parameter,
     /// The learned log σ plus a network output per row.
     State,
+    /// Every column's log σ (the thrust's too) the learned one plus a network output per row.
+    All,
 }
 
 impl PowerStd {
@@ -33,6 +36,7 @@ impl PowerStd {
         match self {
             Self::Parameter => 0,
             Self::State => 1,
+            Self::All => crate::action::ACTION_DIM,
         }
     }
 }

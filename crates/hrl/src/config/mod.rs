@@ -110,8 +110,8 @@ pub struct TrainConfig {
     /// Initial log σ of the AUVs' Gaussian policy on the (raw, log-scale) transmit power.
     pub power_log_std_init: f64,
     /// H-MAPPO only: the power's log σ a learned number (`"parameter"`, the default) or that
-    /// number plus an output of the actor's network, state by state (`"state"`; see
-    /// `crate::power_std`). Left out of the written settings when `"parameter"`.
+    /// number plus an output of the actor's network, state by state (`"state"`; `"all"`: every
+    /// column's; see `crate::power_std`). Left out of the written settings when `"parameter"`.
     #[serde(skip_serializing_if = "PowerStd::is_parameter")]
     pub power_std: PowerStd,
     /// H-MAPPO without a flight prior only: the environment reads tanh of each raw action

@@ -127,7 +127,7 @@ fn check<P: DensePolicy + PolicyNet>(
 
 #[test]
 fn the_gaussian_learners_gradients_are_burns_with_and_without_the_state_dependent_power_std() {
-    for state_std in [0, 1] {
+    for state_std in [0, 1, 3] {
         let device = Backend::Flex.device();
         let mut rng = ChaCha8Rng::seed_from_u64(11);
         let actor = GaussianActor::with_state_std(
