@@ -356,25 +356,26 @@ fn train_meet(advantages: Advantages, critic_input: CriticInput) -> (f64, f64) {
     (before, meet_eval(&mut m))
 }
 
-#[test]
-fn learn_mappo_agents_meet() {
-    let (before, after) = train_meet(Advantages::True, CriticInput::Concat);
-    // Untrained about −12.1; trained about −1.7.
+/// The "agents meet" bar: the trained policy's mean evaluation return is above −3.5 and at
+/// least 3 above the untrained one's.
+fn assert_the_agents_meet((before, after): (f64, f64)) {
     assert!(
         after > before + 3.0 && after > -3.5,
         "before {before:.3}, after {after:.3}"
     );
 }
 
+#[test]
+fn learn_mappo_agents_meet() {
+    // Untrained about −12.1; trained about −1.7.
+    assert_the_agents_meet(train_meet(Advantages::True, CriticInput::Concat));
+}
+
 // The pooled critic (each agent's own observation, its partner's as the mean and max of the
 // others) values the same task; the learner reaches the same bar through it.
 #[test]
 fn learn_mappo_agents_meet_with_the_pooled_critic() {
-    let (before, after) = train_meet(Advantages::True, CriticInput::Pooled);
-    assert!(
-        after > before + 3.0 && after > -3.5,
-        "before {before:.3}, after {after:.3}"
-    );
+    assert_the_agents_meet(train_meet(Advantages::True, CriticInput::Pooled));
 }
 
 #[test]
