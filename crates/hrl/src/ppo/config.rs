@@ -40,6 +40,22 @@ pub struct PpoConfig {
     pub minibatch: usize,
     /// Adam ε (1e-5).
     pub adam_eps: f64,
+    /// Whether each update scales its advantages to zero mean and unit variance (true, as the
+    /// official MAPPO code); false feeds the GAE advantages in the reward's own units, as
+    /// BenchMARL's MAPPO. Left out of the written settings at its default.
+    #[serde(skip_serializing_if = "is_true")]
+    pub normalize_advantages: bool,
+    /// Whether the critic predicts returns scaled by a running mean and variance
+    /// ([`ValueNorm`](crate::valuenorm::ValueNorm), true, as the official MAPPO code); false:
+    /// the critic predicts the returns themselves, as BenchMARL's MAPPO. Left out of the written
+    /// settings at its default.
+    #[serde(skip_serializing_if = "is_true")]
+    pub normalize_values: bool,
+}
+
+/// Whether a flag is on (a setting left out of the written settings at its default).
+fn is_true(b: &bool) -> bool {
+    *b
 }
 
 impl Default for PpoConfig {
@@ -57,6 +73,8 @@ impl Default for PpoConfig {
             epochs: 5,
             minibatch: 512,
             adam_eps: 1e-5,
+            normalize_advantages: true,
+            normalize_values: true,
         }
     }
 }

@@ -135,7 +135,8 @@ impl<P: DensePolicy> ActorCritic<P> {
     }
 
     /// A full PPO update on `samples` (advantages and returns filled): folds the returns into
-    /// the value normalizer, normalizes the advantages, then runs `cfg.epochs` passes of
+    /// the value normalizer and normalizes the advantages (each unless `cfg` turns it off; a
+    /// normalizer never fed stays the identity), then runs `cfg.epochs` passes of
     /// shuffled minibatches of `cfg.minibatch` rows.
     /// Returns the mean statistics.
     pub fn train(
@@ -149,10 +150,14 @@ impl<P: DensePolicy> ActorCritic<P> {
         if n == 0 {
             return Ok(UpdateStats::default());
         }
-        self.value_norm.update(&samples.returns);
+        if cfg.normalize_values {
+            self.value_norm.update(&samples.returns);
+        }
         let mut adv = samples.advantage.clone();
-        let all = vec![true; adv.len()];
-        normalize_advantages(&mut adv, &all);
+        if cfg.normalize_advantages {
+            let all = vec![true; adv.len()];
+            normalize_advantages(&mut adv, &all);
+        }
         let returns: Vec<f32> = samples
             .returns
             .iter()
@@ -373,6 +378,97 @@ mod tests {
             .update_minibatch(&one_row(&plain, 0.0, 0.0), &with(None), 0)
             .unwrap();
         assert_eq!(params(&same.actor), params(&plain.actor));
+    }
+
+    /// Eight rows whose log-probabilities are the current policy's, with advantages
+    /// `scale × (−1.75, −1.25, …, 1.75)` and returns of 3 ± 1.
+    fn eight_rows(ac: &ActorCritic<GaussianActor>, scale: f64) -> Samples {
+        let mut s = Samples {
+            actor_dim: 3,
+            critic_dim: 3,
+            action_dim: 2,
+            ..Samples::default()
+        };
+        for i in 0..8 {
+            let x = i as f32 / 8.0;
+            let obs = [x, 0.5 - x, 0.2];
+            let action = [0.3 - x, x];
+            let (mean, log_std) = ac.mean_action(&obs, 1).unwrap();
+            s.actor_obs.extend(obs);
+            s.critic_obs.extend(obs);
+            s.actions.extend(action);
+            s.log_prob
+                .push(dist::gaussian_log_prob(&mean, &log_std, &action) as f32);
+            s.value.push(0.0);
+            s.advantage.push(scale * (i as f64 - 3.5) / 2.0);
+            s.returns.push(3.0 + if i % 2 == 0 { 1.0 } else { -1.0 });
+        }
+        s
+    }
+
+    /// The actor's parameters after one full update on `eight_rows(scale)`.
+    fn actor_after_update(cfg: &PpoConfig, scale: f64) -> Vec<f32> {
+        let mut ac = learner();
+        let samples = eight_rows(&ac, scale);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+        ac.train(&samples, cfg, &mut rng, 0).unwrap();
+        params(&ac.actor)
+    }
+
+    /// The largest absolute difference between two parameter vectors.
+    fn largest_gap(a: &[f32], b: &[f32]) -> f32 {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f32::max)
+    }
+
+    // Normalized advantages make the actor's update blind to their scale; with
+    // `normalize_advantages` off, ten times the advantages move the actor elsewhere.
+    #[test]
+    fn advantage_normalization_can_be_turned_off() {
+        let on = PpoConfig {
+            minibatch: 4,
+            epochs: 2,
+            ..actor_only()
+        };
+        let gap = largest_gap(
+            &actor_after_update(&on, 1.0),
+            &actor_after_update(&on, 10.0),
+        );
+        assert!(gap < 1e-6, "normalized: {gap}");
+        let off = PpoConfig {
+            normalize_advantages: false,
+            ..on
+        };
+        let gap = largest_gap(
+            &actor_after_update(&off, 1.0),
+            &actor_after_update(&off, 10.0),
+        );
+        assert!(gap > 1e-4, "unnormalized: {gap}");
+    }
+
+    // With `normalize_values` off the value normalizer is never fed: the critic's outputs are
+    // the values themselves; on, an update moves its statistics towards the returns.
+    #[test]
+    fn value_normalization_can_be_turned_off() {
+        let obs = [0.1, 0.2, 0.3];
+        for (normalize_values, moved) in [(true, true), (false, false)] {
+            let cfg = PpoConfig {
+                normalize_values,
+                ..PpoConfig::default()
+            };
+            let mut ac = learner();
+            let samples = eight_rows(&ac, 1.0);
+            let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(9);
+            ac.train(&samples, &cfg, &mut rng, 0).unwrap();
+            assert_eq!(ac.value_norm.stats() != (0.0, 1.0), moved);
+            let mut acts = crate::nets::dense::Activations::default();
+            ac.critic.forward(&obs, 1, &mut acts);
+            let raw = acts.output()[0] as f64;
+            let value = ac.values(&obs, 1).unwrap()[0];
+            assert_eq!(value == raw, !moved, "{value} against the raw {raw}");
+        }
     }
 
     // The norm over all tensors is brought down to the limit, every tensor scaled alike.
