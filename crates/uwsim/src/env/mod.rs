@@ -64,6 +64,8 @@ pub struct Env {
     low_obs: Vec<f32>,
     high_obs: Vec<f32>,
     rewards: Vec<f64>,
+    /// Each AUV's SNR at Eve in the last slice (0 for those not transmitting).
+    eve_snr: Vec<f64>,
     step_result: StepResult,
     outcome: Option<SlotOutcome>,
 }
@@ -110,6 +112,7 @@ impl Env {
             low_obs: vec![0.0; n * LOW_OBS_DIM],
             high_obs: vec![0.0; high_obs_dim(n)],
             rewards: vec![0.0; n],
+            eve_snr: vec![0.0; n],
             step_result: StepResult::default(),
             outcome: None,
             scenario,
@@ -278,17 +281,20 @@ impl Env {
         let (mut arrivals, mut deliveries) = (0, 0);
         for (n, auv) in self.auvs.iter_mut().enumerate() {
             self.active[n] = false;
+            self.eve_snr[n] = 0.0;
             if !self.selected[n] {
                 continue;
             }
             let out = auv.step(&actions[n], &ctx);
             team_snr += out.eve_snr;
+            self.eve_snr[n] = out.eve_snr;
             arrivals += usize::from(out.events.first_arrival);
             deliveries += usize::from(out.active && auv.phase == TaskPhase::Delivered);
             self.active[n] = out.active;
             // The shared covertness term is added once the team's SNR is known, below.
             self.rewards[n] = reward::individual(&out.events, &s.reward);
         }
+        let auvs_snr = team_snr;
         if s.acoustics.include_central_in_eve_snr && self.slice == 1 {
             let loss = d.path_loss(&d.central_m, &d.eve_m, s.acoustics.spreading_k);
             team_snr += snr(s.acoustics.central_power_w, loss, d.noise_power_w);
@@ -296,9 +302,12 @@ impl Env {
         let kl = kl_divergence(team_snr);
         let covert = kl <= d.kl_limit;
         let covert_term = reward::covertness(covert, team_snr / d.max_snr, &s.reward);
+        let at_task = self.active.iter().filter(|&&a| a).count();
         for (n, auv) in self.auvs.iter_mut().enumerate() {
             if self.active[n] {
-                self.rewards[n] += covert_term;
+                let factor =
+                    reward::covert_factor(covert, self.eve_snr[n], auvs_snr, at_task, &s.reward);
+                self.rewards[n] += factor * covert_term;
             }
             auv.record.reward_sum += self.rewards[n];
         }

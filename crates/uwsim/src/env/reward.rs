@@ -51,6 +51,24 @@ pub fn covertness(team_covert: bool, snr_over_bound: f64, w: &RewardConfig) -> f
     }
 }
 
+/// The factor of the covertness term an AUV of the team receives: 1 (the term shared), or in a
+/// breached slice with `breach_by_snr`, the `active` AUVs of the team times the AUV's share of
+/// their summed SNR at Eve (`own_snr / team_snr`), so that the team's total is the shared one's.
+/// A breach with no AUV transmitting (the central AUV's dispatch alone) stays shared.
+pub fn covert_factor(
+    covert: bool,
+    own_snr: f64,
+    team_snr: f64,
+    active: usize,
+    w: &RewardConfig,
+) -> f64 {
+    if covert || !w.breach_by_snr || team_snr <= 0.0 {
+        1.0
+    } else {
+        active as f64 * own_snr / team_snr
+    }
+}
+
 /// The AUV's own terms: progress, arrival, upload progress, energy deficit and price, time.
 pub fn individual(events: &SliceEvents, w: &RewardConfig) -> f64 {
     let arrival = if events.first_arrival {
@@ -89,6 +107,20 @@ pub fn high_level(coverage: f64, task_time_s: f64, mean_low_reward: f64, w: &Rew
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    // Shared, every AUV takes the whole term; split, each its active-count-weighted SNR share.
+    #[test]
+    fn the_covert_factor_splits_only_a_breach_and_only_when_asked() {
+        let shared = RewardConfig::default();
+        let split = RewardConfig {
+            breach_by_snr: true,
+            ..RewardConfig::default()
+        };
+        assert_eq!(covert_factor(false, 0.3, 1.0, 4, &shared), 1.0);
+        assert_eq!(covert_factor(true, 0.3, 1.0, 4, &split), 1.0);
+        assert!((covert_factor(false, 0.3, 1.5, 4, &split) - 0.8).abs() < 1e-12);
+        assert_eq!(covert_factor(false, 0.0, 0.0, 4, &split), 1.0);
+    }
 
     #[test]
     fn low_level_terms_add_up() {

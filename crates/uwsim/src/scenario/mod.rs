@@ -354,6 +354,13 @@ pub struct Reward {
     /// its task (an addition, 0 by default: the slice-level view of T_task, which otherwise
     /// reaches the AUVs only through w_η at the slot's end and the discount).
     pub time_price_per_s: f64,
+    /// Who pays for a breached slice (an addition): false (the paper's shared covertness term),
+    /// every AUV of the team that is still at its task pays the whole penalty; true, the team's
+    /// total (the penalty times those AUVs) is split in proportion to each one's SNR at Eve, so
+    /// the loud transmitter pays for the breach and a silent teammate does not. Left out of the
+    /// written settings when false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub breach_by_snr: bool,
 }
 
 impl Default for Reward {
@@ -374,6 +381,7 @@ impl Default for Reward {
             efficiency_weight: 10.0,
             team_efficiency_bonus: 0.0,
             time_price_per_s: 0.0,
+            breach_by_snr: false,
         }
     }
 }

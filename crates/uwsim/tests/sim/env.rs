@@ -226,6 +226,50 @@ fn loud_team_near_eve_breaks_covertness() {
     assert!(info.covert && info.team_snr < 0.156);
 }
 
+/// The rewards of the first slice of a slot in which AUV 0 transmits at P_max and the others at
+/// P_min, with Eve 10 m from AUV 0's start (a breach), and whether the slice was covert.
+fn breach_rewards(breach_by_snr: bool) -> (Vec<f64>, bool) {
+    let mut s = Scenario::default();
+    s.current.num_vortices = 0;
+    let mut probe = Env::new(s.clone()).unwrap();
+    probe.reset(3);
+    let start = probe.position_m(0);
+    s.geometry.eavesdropper_m = [start.x, start.y, start.z + 10.0];
+    s.reward.breach_by_snr = breach_by_snr;
+    let mut e = Env::new(s).unwrap();
+    e.reset(3);
+    e.begin_slot(&[true; 5]).unwrap();
+    let actions: Vec<AuvAction> = (0..5)
+        .map(|n| AuvAction {
+            power_w: if n == 0 { 2.0 } else { 0.01 },
+            thrust_mps: [0.0; 3],
+        })
+        .collect();
+    let covert = e.step(&actions).unwrap().info.covert;
+    (e.rewards().to_vec(), covert)
+}
+
+// Split by SNR, a breach costs the team what the shared term costs it, and the loud AUV pays
+// most of it: more than under the shared term, its quiet teammates less.
+#[test]
+fn a_breach_split_by_snr_charges_the_loud_transmitter() {
+    let (shared, covert) = breach_rewards(false);
+    let (split, _) = breach_rewards(true);
+    assert!(!covert, "Eve beside a 2 W transmitter: a breach");
+    let total = |r: &[f64]| r.iter().sum::<f64>();
+    assert!(
+        (total(&shared) - total(&split)).abs() < 1e-9,
+        "{shared:?} {split:?}"
+    );
+    assert!(split[0] < shared[0], "{split:?} against {shared:?}");
+    for n in 1..5 {
+        assert!(
+            split[n] > shared[n],
+            "AUV {n}: {split:?} against {shared:?}"
+        );
+    }
+}
+
 #[test]
 fn episode_runs_all_slots_then_stops() {
     let mut e = env();
