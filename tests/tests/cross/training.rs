@@ -164,6 +164,12 @@ fn the_state_dependent_power_std_resumes_bit_for_bit_on_any_thread_count() {
     a_variant_resumes_bit_for_bit_and_learns_otherwise(|c| c.power_std = PowerStd::State);
 }
 
+// The central AUV's warm-up (the heuristic's teams for the first round, its own after).
+#[test]
+fn the_central_auvs_warm_up_resumes_bit_for_bit_on_any_thread_count() {
+    a_variant_resumes_bit_for_bit_and_learns_otherwise(|c| c.high_warmup_episodes = 2);
+}
+
 // MADDPG with one actor and one critic per level for all AUVs (the scratch configuration's)
 // resumes bit for bit too, and learns otherwise than with networks of its own for each AUV.
 #[test]

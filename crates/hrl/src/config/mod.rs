@@ -149,6 +149,13 @@ pub struct TrainConfig {
     /// drains faster. 0: every environment samples (left out of the written settings then).
     #[serde(skip_serializing_if = "is_zero")]
     pub greedy_flight_envs: usize,
+    /// H-MAPPO only: the episodes at the start of a run in which the central AUV sends the
+    /// heuristic's team (`uwsim::heuristic::heuristic_selection`) and does not learn, while the AUVs learn
+    /// to fly those teams; from then on its own selector sends and learns, on a flight that
+    /// works (a curriculum across the two timescales). 0: none (left out of the written
+    /// settings then).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub high_warmup_episodes: usize,
     /// PPO of the central AUV; its minibatch is Table II's batch size (c), 16 slots.
     pub high: PpoConfig,
     /// MAPPO of the AUVs; its minibatch is Table II's batch size (AUV), 512 slices.
@@ -185,6 +192,7 @@ impl Default for TrainConfig {
             lr_end_fraction: 0.0,
             end_at_delivery: false,
             greedy_flight_envs: 0,
+            high_warmup_episodes: 0,
             high: PpoConfig {
                 minibatch: 16,
                 epochs: 5,
@@ -318,6 +326,18 @@ impl TrainConfig {
             0,
             self.num_envs,
         );
+        if self.high_warmup_episodes >= self.episodes && self.high_warmup_episodes > 0 {
+            c.fail(
+                "high_warmup_episodes",
+                "must be below train.episodes, or the central AUV never learns",
+            );
+        }
+        if self.high_warmup_episodes > 0 && self.algo == Algo::Maddpg {
+            c.fail(
+                "high_warmup_episodes",
+                "is H-MAPPO's central AUV's warm-up; MADDPG has no central AUV (algo = \"hmappo\")",
+            );
+        }
         if self.greedy_flight_envs > 0 && self.algo == Algo::Maddpg {
             c.fail(
                 "greedy_flight_envs",
@@ -468,6 +488,18 @@ mod tests {
         };
         let e = c.validate().unwrap_err().to_string();
         assert!(e.contains("greedy_flight_envs"), "{e}");
+        for (algo, warmup, why) in [
+            (Algo::Hmappo, 2000, "below train.episodes"),
+            (Algo::Maddpg, 100, "no central AUV"),
+        ] {
+            let c = TrainConfig {
+                algo,
+                high_warmup_episodes: warmup,
+                ..TrainConfig::default()
+            };
+            let e = c.validate().unwrap_err().to_string();
+            assert!(e.contains("high_warmup_episodes") && e.contains(why), "{e}");
+        }
         let c = TrainConfig {
             high_selector: SelectorNet::PerAuv,
             ..TrainConfig::default()

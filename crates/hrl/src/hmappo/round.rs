@@ -79,8 +79,16 @@ impl RoundSteps for Hmappo {
 
 impl Hmappo {
     /// The central AUV picks a team in every environment, records its choice into `high`, and
-    /// the slots begin.
+    /// the slots begin. In the warm-up (`train.high_warmup_episodes`) every environment gets the
+    /// heuristic's team instead and `high` stays empty, so the central AUV does not learn.
     fn select_teams(&self, ctx: &mut RoundCtx, high: &mut TrajectoryBuffer) -> Result<()> {
+        if ctx.first < ctx.cfg.high_warmup_episodes {
+            for env in ctx.envs.iter_mut() {
+                let team = uwsim::heuristic::heuristic_selection(env);
+                env.begin_slot(&team)?;
+            }
+            return Ok(());
+        }
         let k_envs = ctx.envs.len();
         let obs: Vec<f32> = ctx
             .envs
