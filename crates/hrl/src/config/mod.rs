@@ -150,10 +150,10 @@ pub struct TrainConfig {
     #[serde(skip_serializing_if = "is_zero")]
     pub greedy_flight_envs: usize,
     /// H-MAPPO only: the episodes at the start of a run in which the central AUV sends the
-    /// heuristic's team (`uwsim::heuristic::heuristic_selection`) and does not learn, while the AUVs learn
-    /// to fly those teams; from then on its own selector sends and learns, on a flight that
-    /// works (a curriculum across the two timescales). 0: none (left out of the written
-    /// settings then).
+    /// heuristic's team (`uwsim::heuristic::heuristic_selection`) and does not learn, while the
+    /// AUVs learn to fly those teams; from then on its own selector sends and learns, on a
+    /// flight that works (a curriculum across the two timescales). 0: none (left out of the
+    /// written settings then).
     #[serde(skip_serializing_if = "is_zero")]
     pub high_warmup_episodes: usize,
     /// PPO of the central AUV; its minibatch is Table II's batch size (c), 16 slots.
@@ -326,7 +326,7 @@ impl TrainConfig {
             0,
             self.num_envs,
         );
-        if self.high_warmup_episodes >= self.episodes && self.high_warmup_episodes > 0 {
+        if self.high_warmup_episodes > 0 && self.high_warmup_episodes >= self.episodes {
             c.fail(
                 "high_warmup_episodes",
                 "must be below train.episodes, or the central AUV never learns",

@@ -53,19 +53,19 @@ pub fn covertness(team_covert: bool, snr_over_bound: f64, w: &RewardConfig) -> f
 
 /// The factor of the covertness term an AUV of the team receives: 1 (the term shared), or in a
 /// breached slice with `breach_by_snr`, the `active` AUVs of the team times the AUV's share of
-/// their summed SNR at Eve (`own_snr / team_snr`), so that the team's total is the shared one's.
-/// A breach with no AUV transmitting (the central AUV's dispatch alone) stays shared.
+/// the AUVs' summed SNR at Eve (`own_snr / auvs_snr`), so that the team's total is the shared
+/// one's. A breach with no AUV transmitting (the central AUV's dispatch alone) stays shared.
 pub fn covert_factor(
     covert: bool,
     own_snr: f64,
-    team_snr: f64,
+    auvs_snr: f64,
     active: usize,
     w: &RewardConfig,
 ) -> f64 {
-    if covert || !w.breach_by_snr || team_snr <= 0.0 {
+    if covert || !w.breach_by_snr || auvs_snr <= 0.0 {
         1.0
     } else {
-        active as f64 * own_snr / team_snr
+        active as f64 * own_snr / auvs_snr
     }
 }
 
