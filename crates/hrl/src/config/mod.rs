@@ -332,6 +332,12 @@ impl TrainConfig {
                 "must be below train.episodes, or the central AUV never learns",
             );
         }
+        self.check_hmappo_only(c);
+    }
+
+    /// Refuses, naming each field, the settings only H-MAPPO reads when the learner is MADDPG
+    /// (and the squash with a flight prior).
+    fn check_hmappo_only(&self, c: &mut Checker) {
         if self.high_warmup_episodes > 0 && self.algo == Algo::Maddpg {
             c.fail(
                 "high_warmup_episodes",

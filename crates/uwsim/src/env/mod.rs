@@ -302,15 +302,7 @@ impl Env {
         let kl = kl_divergence(team_snr);
         let covert = kl <= d.kl_limit;
         let covert_term = reward::covertness(covert, team_snr / d.max_snr, &s.reward);
-        let at_task = self.active.iter().filter(|&&a| a).count();
-        for (n, auv) in self.auvs.iter_mut().enumerate() {
-            if self.active[n] {
-                let factor =
-                    reward::covert_factor(covert, self.eve_snr[n], auvs_snr, at_task, &s.reward);
-                self.rewards[n] += factor * covert_term;
-            }
-            auv.record.reward_sum += self.rewards[n];
-        }
+        self.add_covert_terms(covert, covert_term, auvs_snr);
         self.slot_covert_slices += usize::from(covert);
         self.slot_kl_sum += kl;
         if team_snr > 0.0 {
@@ -321,7 +313,7 @@ impl Env {
             .iter()
             .zip(&self.selected)
             .all(|(a, &sel)| !sel || a.phase == TaskPhase::Delivered);
-        let time_up = self.slice >= s.episode.slices_per_slot;
+        let time_up = self.slice >= self.scenario.episode.slices_per_slot;
         self.step_result = StepResult {
             terminated: all_delivered,
             truncated: time_up && !all_delivered,
@@ -339,6 +331,21 @@ impl Env {
             self.finish_slot();
         }
         Ok(&self.step_result)
+    }
+
+    /// Adds the slice's covertness term to the reward of each AUV still at its task (shared, or
+    /// a breach split by SNR: `reward::covert_factor`; `auvs_snr` the AUVs' summed SNR at Eve),
+    /// then each AUV's reward to its episode's sum.
+    fn add_covert_terms(&mut self, covert: bool, covert_term: f64, auvs_snr: f64) {
+        let w = &self.scenario.reward;
+        let at_task = self.active.iter().filter(|&&a| a).count();
+        for (n, auv) in self.auvs.iter_mut().enumerate() {
+            if self.active[n] {
+                let factor = reward::covert_factor(covert, self.eve_snr[n], auvs_snr, at_task, w);
+                self.rewards[n] += factor * covert_term;
+            }
+            auv.record.reward_sum += self.rewards[n];
+        }
     }
 
     fn link_bandwidth_hz(&self, team: usize) -> f64 {
