@@ -249,6 +249,7 @@ def objective(args, params):
 
 def run(args):
     params = load_space(args.space)
+    first = first_params(params, args.first)
     if args.storage.startswith("sqlite:///"):
         Path(args.storage.removeprefix("sqlite:///")).parent.mkdir(parents=True, exist_ok=True)
     for scenario in args.scenario:
@@ -278,6 +279,9 @@ def run(args):
             study.set_user_attr(key, value)
         elif study.user_attrs[key] != value:
             raise InputError(f"{flag} {value}: study {args.study} was run with {study.user_attrs[key]}")
+    if first:
+        # A known setting as the next trial (the rest of the space drawn as usual), once per study.
+        study.enqueue_trial(first, skip_if_exists=True)
     done = [t for t in study.trials if t.state in (optuna.trial.TrialState.COMPLETE,
                                                    optuna.trial.TrialState.PRUNED)]
     left = args.trials - len(done)
@@ -290,6 +294,28 @@ def run(args):
     enough = optuna.study.MaxTrialsCallback(args.trials, states=finished)
     study.optimize(objective(args, params), n_trials=left, catch=(RuntimeError,), callbacks=[enough])
     print(report(study, args.top))
+
+
+def first_params(params, pairs):
+    """--first KEY=VALUE pairs as {key: value}, each key in the space and each value in its range."""
+    first = {}
+    for pair in pairs:
+        key, sep, text = pair.partition("=")
+        if not sep or key not in params:
+            raise InputError(f"--first {pair}: KEY must be one of the space's parameters ({', '.join(params)})")
+        spec = params[key]
+        try:
+            value = tomllib.loads(f"v = {text}")["v"]
+        except tomllib.TOMLDecodeError:
+            value = text
+        if spec["type"] == "categorical":
+            ok = value in spec["choices"]
+        else:
+            ok = isinstance(value, (int, float)) and spec["low"] <= value <= spec["high"]
+        if not ok:
+            raise InputError(f"--first {pair}: outside the space's range for {key}")
+        first[key] = value
+    return first
 
 
 # ---------------------------------------------------------------------------------------------
@@ -369,6 +395,9 @@ def parser():
                    help="a recipe applied to every scenario, as hmappo's --overlay (e.g. configs/paper-scratch.toml); repeatable")
     r.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="a setting fixed for every trial (e.g. train.episodes=4000); repeatable")
+    r.add_argument("--first", action="append", default=[], metavar="KEY=VALUE",
+                   help="a value of the space's KEY for a trial run before the sampler's own, e.g. a "
+                        "known good setting; repeatable, enqueued once per study")
     r.add_argument("--eval-episodes", type=positive, default=100, help="evaluation episodes per run [100]")
     r.add_argument("--eval-seed", type=int, default=777, help="seed of the evaluation episodes [777]")
     r.add_argument("--baseline", default="heuristic",
