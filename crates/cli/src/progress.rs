@@ -37,14 +37,18 @@ impl Progress {
         }
     }
 
-    /// Reports a finished round.
-    pub fn update(&mut self, stats: &[EpisodeStats]) {
+    /// Reports a finished round; `covert_multiplier` is the breach terms' multiplier after it,
+    /// when covertness is a constraint (`train.covert_dual_lr`).
+    pub fn update(&mut self, stats: &[EpisodeStats], covert_multiplier: Option<f64>) {
         self.done += stats.len() as u64;
         let n = stats.len().max(1) as f64;
         let high = stats.iter().map(|s| s.high_reward).sum::<f64>() / n;
         let low = stats.iter().map(|s| s.low_reward).sum::<f64>() / n;
         let efficiency = stats.iter().map(|s| s.efficiency).sum::<f64>() / n;
-        let msg = format!("high {high:.3} low {low:.4} η {efficiency:.2e}/s");
+        let mut msg = format!("high {high:.3} low {low:.4} η {efficiency:.2e}/s");
+        if let Some(lambda) = covert_multiplier {
+            msg += &format!(" breach ×{lambda:.2}");
+        }
         match &self.bar {
             Some(b) => {
                 b.set_position(self.done);

@@ -20,6 +20,8 @@ pub trait Learner {
     fn train_round(&mut self) -> Result<Vec<EpisodeStats>>;
     /// The run's scenario, settings, environments and progress.
     fn run(&self) -> &Lockstep;
+    /// The same, to restore a checkpoint's progress.
+    fn run_mut(&mut self) -> &mut Lockstep;
     /// Writes a checkpoint of everything needed to continue exactly to `dir`, atomically.
     fn save_checkpoint(&self, dir: &Path) -> Result<()>;
     /// Plays the current policy, greedy (no exploration), on `episodes` evaluation episodes
@@ -43,7 +45,10 @@ pub trait Learner {
     /// The metadata a checkpoint written now carries.
     fn meta(&self) -> Meta {
         let r = self.run();
-        checkpoint::meta_for(&r.scenario, &r.cfg, r.episodes_done)
+        Meta {
+            covert_multiplier: (r.cfg.covert_dual_lr > 0.0).then_some(r.covert_multiplier),
+            ..checkpoint::meta_for(&r.scenario, &r.cfg, r.episodes_done)
+        }
     }
 }
 
@@ -53,6 +58,9 @@ impl Learner for Trainer {
     }
     fn run(&self) -> &Lockstep {
         &self.run
+    }
+    fn run_mut(&mut self) -> &mut Lockstep {
+        &mut self.run
     }
     fn save_checkpoint(&self, dir: &Path) -> Result<()> {
         checkpoint::hmappo::save(dir, &self.agent, &self.meta())
@@ -73,6 +81,9 @@ impl Learner for MaddpgTrainer {
     }
     fn run(&self) -> &Lockstep {
         &self.run
+    }
+    fn run_mut(&mut self) -> &mut Lockstep {
+        &mut self.run
     }
     fn save_checkpoint(&self, dir: &Path) -> Result<()> {
         let buffers = (&self.slot_replay, &self.slice_replay);
@@ -104,7 +115,7 @@ pub fn resume_learner(
     cfg: &TrainConfig,
 ) -> Result<(Box<dyn Learner>, Opened)> {
     let (s, c) = (scenario.clone(), cfg.clone());
-    Ok(match cfg.algo {
+    let (mut learner, opened): (Box<dyn Learner>, Opened) = match cfg.algo {
         Algo::Hmappo => {
             let (agent, opened) = checkpoint::hmappo::load(dir, scenario, cfg)?;
             let done = opened.meta.episodes_done;
@@ -117,5 +128,9 @@ pub fn resume_learner(
             let t = MaddpgTrainer::resume(s, c, agent, buffers, done)?;
             (Box::new(t), opened)
         }
-    })
+    };
+    if let Some(lambda) = opened.meta.covert_multiplier {
+        learner.run_mut().covert_multiplier = lambda;
+    }
+    Ok((learner, opened))
 }

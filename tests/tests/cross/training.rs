@@ -170,6 +170,34 @@ fn the_central_auvs_warm_up_resumes_bit_for_bit_on_any_thread_count() {
     a_variant_resumes_bit_for_bit_and_learns_otherwise(|c| c.high_warmup_episodes = 2);
 }
 
+// Covertness as a constraint: the multiplier on the breach terms moves after each round of a
+// flight that breaches (no flight prior, a tight bound), the checkpoint keeps it (a resumed run
+// ends as the uninterrupted one), and the later rounds learn otherwise than at fixed penalties.
+#[test]
+fn the_covertness_multiplier_moves_and_resumes_bit_for_bit_on_any_thread_count() {
+    let (mut s, mut c) = tiny(Algo::Hmappo);
+    s.covert.epsilon = 0.005;
+    c.low_prior = hrl::action::FlightPrior::None;
+    let fixed = train_all(&s, &c);
+    assert!(
+        fixed[2..].iter().any(|e| e.covertness < 1.0),
+        "the later rounds must breach for the test to tell"
+    );
+    c.covert_dual_lr = 50.0;
+    let mut t = new_learner(&s, &c).unwrap();
+    let first = t.train_round().unwrap();
+    let share = first.iter().map(|e| e.covertness).sum::<f64>() / first.len() as f64;
+    let lambda = 1.0 + 50.0 * (c.covert_target - share);
+    assert_eq!(t.meta().covert_multiplier, Some(lambda.max(0.0)));
+    let moved = bits_on_any_thread_count(&s, &c);
+    assert_eq!(
+        moved[..14],
+        bits(&fixed)[..14],
+        "the first round is at the scenario's penalties"
+    );
+    assert_ne!(moved, bits(&fixed));
+}
+
 // MADDPG with one actor and one critic per level for all AUVs (the scratch configuration's)
 // resumes bit for bit too, and learns otherwise than with networks of its own for each AUV.
 #[test]

@@ -104,4 +104,26 @@ mod tests {
             "af1349b9f5f9a1a6a0404dea36dcc9499bcb25c9adc112b7cc9a93cae41f3262"
         );
     }
+
+    // The metadata's digest is taken again from what a load parses, so every float in it must
+    // read back exactly: this multiplier, written by a training run, did not with serde_json's
+    // default float parser (the checkpoint was then refused as corrupt).
+    #[test]
+    fn a_written_metadata_reads_back_to_the_same_digest() {
+        let scenario = uwsim::Scenario::default();
+        let cfg = crate::config::TrainConfig::default();
+        let mut meta = crate::checkpoint::meta_for(&scenario, &cfg, 64);
+        meta.covert_multiplier = Some(9.438_172_969_806_747);
+        meta.meta_checksum = Some(meta_digest(&meta));
+        let text = serde_json::to_string(&meta).unwrap();
+        let back: Meta = serde_json::from_str(&text).unwrap();
+        assert_eq!(
+            back.covert_multiplier.map(f64::to_bits),
+            meta.covert_multiplier.map(f64::to_bits)
+        );
+        assert_eq!(
+            back.meta_checksum.as_deref(),
+            Some(meta_digest(&back).as_str())
+        );
+    }
 }

@@ -67,6 +67,10 @@ pub struct Meta {
     pub actor_hidden: Vec<usize>,
     /// Critic hidden widths.
     pub critic_hidden: Vec<usize>,
+    /// The covertness multiplier λ when it was written (`train.covert_dual_lr` > 0; absent
+    /// otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub covert_multiplier: Option<f64>,
     /// BLAKE3 hash of every other file of the checkpoint, by file name (hex); absent in
     /// checkpoints written before checksums existed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -121,6 +125,7 @@ pub fn meta_for(scenario: &Scenario, cfg: &TrainConfig, episodes_done: usize) ->
         action_dim: ACTION_DIM,
         actor_hidden: cfg.actor_hidden.clone(),
         critic_hidden: cfg.learner_critic_hidden().to_vec(),
+        covert_multiplier: None,
         checksums: None,
         meta_checksum: None,
     }

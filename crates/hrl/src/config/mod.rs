@@ -156,6 +156,18 @@ pub struct TrainConfig {
     /// written settings then).
     #[serde(skip_serializing_if = "is_zero")]
     pub high_warmup_episodes: usize,
+    /// Covertness as a constraint (ours): the step of the multiplier λ on the AUVs' breach terms
+    /// (`scenario.reward.breach_penalty` and `excess_penalty` are scaled by λ, which starts at
+    /// 1). After each round λ ← max(0, λ + covert_dual_lr · (covert_target − the round's covert
+    /// share of slices)): dual ascent on the Lagrangian of the paper's constraint D ≤ 2ε², as
+    /// PPO-Lagrangian does, so that each scenario finds the penalty its flight needs. 0: off,
+    /// the penalties as the scenario sets them (left out of the written settings then).
+    #[serde(skip_serializing_if = "is_zero_f64")]
+    pub covert_dual_lr: f64,
+    /// The covert share of slices the multiplier aims at (read with `covert_dual_lr` > 0; left
+    /// out of the written settings at its default, 0.995).
+    #[serde(skip_serializing_if = "is_default_covert_target")]
+    pub covert_target: f64,
     /// PPO of the central AUV; its minibatch is Table II's batch size (c), 16 slots.
     pub high: PpoConfig,
     /// MAPPO of the AUVs; its minibatch is Table II's batch size (AUV), 512 slices.
@@ -193,6 +205,8 @@ impl Default for TrainConfig {
             end_at_delivery: false,
             greedy_flight_envs: 0,
             high_warmup_episodes: 0,
+            covert_dual_lr: 0.0,
+            covert_target: DEFAULT_COVERT_TARGET,
             high: PpoConfig {
                 minibatch: 16,
                 epochs: 5,
@@ -215,6 +229,19 @@ impl Default for TrainConfig {
 /// Whether a count is zero (a setting left out of the written settings at its default).
 fn is_zero(n: &usize) -> bool {
     *n == 0
+}
+
+/// Whether a weight is zero (a setting left out of the written settings at its default).
+fn is_zero_f64(x: &f64) -> bool {
+    *x == 0.0
+}
+
+/// The covert share the multiplier aims at unless `train.covert_target` says otherwise.
+pub const DEFAULT_COVERT_TARGET: f64 = 0.995;
+
+/// Whether `train.covert_target` is at its default.
+fn is_default_covert_target(x: &f64) -> bool {
+    *x == DEFAULT_COVERT_TARGET
 }
 
 /// Checks one PPO table (`prefix` is `high` or `low`).
@@ -303,6 +330,8 @@ impl TrainConfig {
         c.count_at_least("checkpoint_every", self.checkpoint_every, 1);
         c.count_within("eval_episodes", self.eval_episodes, 1, 100_000);
         c.within("lr_end_fraction", self.lr_end_fraction, 0.0, 1.0);
+        c.within("covert_dual_lr", self.covert_dual_lr, 0.0, 1e4);
+        c.within("covert_target", self.covert_target, 0.0, 1.0);
         check_ppo(c, "high", &self.high);
         check_ppo(c, "low", &self.low);
         if let Some(w) = self.low.power_mean_reg {

@@ -94,6 +94,8 @@ pub struct Lockstep {
     pub envs: Vec<Env>,
     /// Episodes finished so far.
     pub episodes_done: usize,
+    /// The multiplier λ on the AUVs' breach terms (`train.covert_dual_lr`; 1 while it is off).
+    pub covert_multiplier: f64,
 }
 
 impl Lockstep {
@@ -108,6 +110,7 @@ impl Lockstep {
             cfg,
             envs,
             episodes_done: 0,
+            covert_multiplier: 1.0,
         })
     }
 
@@ -147,17 +150,37 @@ impl Lockstep {
             steps.end(round, &mut ctx)
         })?;
         self.episodes_done += k;
-        Ok(episode_rows(&acc, first, &updates.low, &updates.high))
+        let rows = episode_rows(&acc, first, &updates.low, &updates.high);
+        self.covert_multiplier = self.next_covert_multiplier(&rows);
+        Ok(rows)
     }
 
-    /// Starts the next round: resets the environments it uses to their episodes' seeds.
+    /// λ after a round whose episodes are `rows`: one step of dual ascent towards
+    /// `train.covert_target` (see `TrainConfig::covert_dual_lr`), never below 0; unchanged
+    /// while the multiplier is off.
+    fn next_covert_multiplier(&self, rows: &[EpisodeStats]) -> f64 {
+        let lr = self.cfg.covert_dual_lr;
+        if lr == 0.0 || rows.is_empty() {
+            return self.covert_multiplier;
+        }
+        let share = rows.iter().map(|r| r.covertness).sum::<f64>() / rows.len() as f64;
+        (self.covert_multiplier + lr * (self.cfg.covert_target - share)).max(0.0)
+    }
+
+    /// Starts the next round: resets the environments it uses to their episodes' seeds and,
+    /// with the covertness multiplier on, sets their breach terms to λ times the scenario's.
     fn begin_round(&mut self) -> Round {
         let (cfg, done) = (&self.cfg, self.episodes_done);
         let k = cfg.num_envs.min(cfg.episodes - done);
         let round = (done / cfg.num_envs) as u64;
+        let w = &self.scenario.reward;
+        let lambda = self.covert_multiplier;
         for (i, env) in self.envs.iter_mut().take(k).enumerate() {
             let episode = (done + i) as u64;
             env.reset(derive(cfg.seed, Stream::TrainEpisode, episode));
+            if cfg.covert_dual_lr > 0.0 {
+                env.set_breach_penalties(lambda * w.breach_penalty, lambda * w.excess_penalty);
+            }
         }
         Round {
             envs: k,

@@ -137,6 +137,16 @@ impl Env {
         self.rng = ChaCha8Rng::seed_from_u64(seed);
     }
 
+    /// Sets the breach terms of the AUVs' reward (`scenario.reward.breach_penalty` and
+    /// `excess_penalty`) from the next slice on: a learner that treats covertness as a
+    /// constraint scales them with its multiplier (`train.covert_dual_lr`). Both must be finite
+    /// and ≥ 0.
+    pub fn set_breach_penalties(&mut self, breach_penalty: f64, excess_penalty: f64) {
+        debug_assert!(breach_penalty >= 0.0 && excess_penalty >= 0.0);
+        self.scenario.reward.breach_penalty = breach_penalty;
+        self.scenario.reward.excess_penalty = excess_penalty;
+    }
+
     /// Starts an episode from `seed`: random starts in the box, initial energies, capabilities,
     /// the current field and the first slot's target area. Returns the high-level observation.
     pub fn reset(&mut self, seed: u64) -> &[f32] {
