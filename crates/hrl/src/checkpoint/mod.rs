@@ -93,7 +93,7 @@ pub struct Opened {
 }
 
 /// FNV-1a, 64 bits: a stable hash of bytes (unlike `std`'s, it never changes between builds).
-fn fnv1a(bytes: &[u8]) -> u64 {
+pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
     bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
         (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
     })

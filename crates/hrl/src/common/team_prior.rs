@@ -5,8 +5,14 @@
 //! heuristic's team and learns where to differ from it (see `docs/ALGORITHMS.md`). The rationing
 //! prior does the same with the rationing heuristic's team (`uwsim::rationing::rationed_selection`:
 //! the heuristic's rule within the slot's share of the fleet's charge), for episodes whose
-//! batteries bind.
+//! batteries bind. The lookahead prior offsets towards the sampled-future planner's team
+//! (`crate::eval::lookahead`: each team of the k nearest played to the episode's end with the
+//! rationing rule on copies of the environment whose futures are drawn afresh), on
+//! [`LOOKAHEAD_PRIOR_FUTURES`] futures seeded from what the central AUV observes.
 
+use crate::checkpoint::fnv1a;
+use crate::eval::lookahead::lookahead_selection;
+use crate::run::seed::{Stream, derive};
 use serde::{Deserialize, Serialize};
 use uwsim::heuristic::heuristic_selection;
 use uwsim::rationing::rationed_selection;
@@ -23,7 +29,14 @@ pub enum TeamPrior {
     Heuristic,
     /// The rationing heuristic's team, as inputs and as a logit offset.
     Rationed,
+    /// The sampled-future lookahead planner's team, as inputs and as a logit offset.
+    Lookahead,
 }
+
+/// Futures the lookahead prior plays per candidate team (the `lookahead` evaluation planner
+/// plays [`crate::eval::lookahead::SAMPLED_FUTURES`]): its cost is a training run's, paid every
+/// slot of every training episode.
+pub const LOOKAHEAD_PRIOR_FUTURES: usize = 2;
 
 impl TeamPrior {
     /// Width of the selector's input for `n` AUVs: the high-level observation, plus N prior
@@ -31,7 +44,7 @@ impl TeamPrior {
     pub fn actor_obs_dim(self, n: usize) -> usize {
         match self {
             Self::None => high_obs_dim(n),
-            Self::Heuristic | Self::Rationed => high_obs_dim(n) + n,
+            Self::Heuristic | Self::Rationed | Self::Lookahead => high_obs_dim(n) + n,
         }
     }
 
@@ -50,6 +63,7 @@ impl TeamPrior {
             Self::None => None,
             Self::Heuristic => Some(heuristic_selection(env)),
             Self::Rationed => Some(rationed_selection(env)),
+            Self::Lookahead => Some(lookahead_team(env)),
         }
     }
 
@@ -57,9 +71,27 @@ impl TeamPrior {
     pub fn logit_offset(self, logit: f64) -> f64 {
         match self {
             Self::None => 0.0,
-            Self::Heuristic | Self::Rationed => logit,
+            Self::Heuristic | Self::Rationed | Self::Lookahead => logit,
         }
     }
+}
+
+/// The sampled-future planner's team in `env`, its [`LOOKAHEAD_PRIOR_FUTURES`] futures seeded
+/// by a hash of the high-level observation: the same state gives the same team (runs repeat bit
+/// for bit), and no seed comes from the environment's own stream, whose draws are the episode's
+/// future.
+fn lookahead_team(env: &Env) -> Vec<bool> {
+    let bytes: Vec<u8> = env
+        .high_observation()
+        .iter()
+        .flat_map(|x| x.to_le_bytes())
+        .collect();
+    let state = fnv1a(&bytes);
+    let futures: Vec<u64> = (0..LOOKAHEAD_PRIOR_FUTURES as u64)
+        .map(|k| derive(state, Stream::LookaheadPrior, k))
+        .collect();
+    lookahead_selection(env, &futures)
+        .expect("the planner's copies fly teams of the k nearest, which an environment accepts")
 }
 
 #[cfg(test)]
@@ -74,9 +106,9 @@ mod tests {
     use uwsim::heuristic::heuristic_actions;
     use uwsim::{AuvAction, Scenario};
 
-    /// The `prior`'s team at the start of every slot of one episode that sends it.
-    fn prior_slots(env: &mut Env, prior: TeamPrior) -> Vec<(Env, Vec<bool>)> {
-        env.reset(4);
+    /// The `prior`'s team at the start of every slot of episode `seed`, which sends it.
+    fn prior_slots(env: &mut Env, prior: TeamPrior, seed: u64) -> Vec<(Env, Vec<bool>)> {
+        env.reset(seed);
         let mut acts = vec![AuvAction::default(); env.num_auvs()];
         let mut out = Vec::new();
         while !env.episode_done() {
@@ -95,7 +127,7 @@ mod tests {
     /// an episode of `scenario`, which must leave an AUV out somewhere for the check to tell.
     fn untrained_learners_send(prior: TeamPrior, scenario: Scenario) {
         let mut env = Env::new(scenario).unwrap();
-        let slots = prior_slots(&mut env, prior);
+        let slots = prior_slots(&mut env, prior, 4);
         assert!(
             slots.iter().any(|(_, t)| t.iter().any(|&b| !b)),
             "some slot must leave an AUV out for the test to tell"
@@ -141,7 +173,7 @@ mod tests {
         scenario.fleet.energy_unit_j = 3.0;
         scenario.episode.slots_per_episode = 15;
         let mut env = Env::new(scenario.clone()).unwrap();
-        let slots = prior_slots(&mut env, TeamPrior::Rationed);
+        let slots = prior_slots(&mut env, TeamPrior::Rationed, 4);
         assert!(
             slots
                 .iter()
@@ -149,6 +181,31 @@ mod tests {
             "the ration must bind in some slot for the test to tell"
         );
         untrained_learners_send(TeamPrior::Rationed, scenario);
+    }
+
+    // The same with the lookahead prior on those batteries, on an episode (seed 6) where the
+    // planner's team differs from the rationing rule's in some slot; the same state plans the
+    // same team.
+    #[test]
+    fn untrained_learners_with_the_lookahead_prior_send_the_planners_team() {
+        let mut scenario = Scenario::default();
+        scenario.fleet.energy_unit_j = 3.0;
+        scenario.episode.slots_per_episode = 15;
+        let mut env = Env::new(scenario.clone()).unwrap();
+        let slots = prior_slots(&mut env, TeamPrior::Lookahead, 6);
+        assert!(
+            slots
+                .iter()
+                .any(|(state, team)| *team != rationed_selection(state)),
+            "the planner must differ from the rule in some slot for the test to tell"
+        );
+        for (state, team) in &slots {
+            assert_eq!(
+                TeamPrior::Lookahead.team(&state.clone()).as_ref(),
+                Some(team)
+            );
+        }
+        untrained_learners_send(TeamPrior::Lookahead, scenario);
     }
 
     #[test]

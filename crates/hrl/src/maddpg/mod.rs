@@ -192,7 +192,7 @@ fn batched(
 fn slot_obs_dim(prior: TeamPrior) -> usize {
     match prior {
         TeamPrior::None => SLOT_OBS_DIM,
-        TeamPrior::Heuristic | TeamPrior::Rationed => SLOT_OBS_DIM + 1,
+        TeamPrior::Heuristic | TeamPrior::Rationed | TeamPrior::Lookahead => SLOT_OBS_DIM + 1,
     }
 }
 

@@ -18,6 +18,9 @@ pub enum Stream {
     /// The seed of the evaluations a run makes while it trains (index 0): their episodes are
     /// apart from the training episodes and the same at every evaluation of the run.
     TrainingEval = 6,
+    /// The futures the lookahead team prior plays (seed: a hash of the state it plans from;
+    /// index: the future).
+    LookaheadPrior = 7,
 }
 
 /// SplitMix64's finalizer: a bijective scramble of 64 bits.
