@@ -29,13 +29,13 @@ pub mod stats;
 pub mod workload;
 
 pub use common::{
-    action, buffer, critic_input, exact_f64, gae, hot_workers, learning_rates, power_std, selector,
-    team_prior, valuenorm,
+    action, buffer, critic_input, exact_f64, gae, hot_workers, learning_rates, power_std, seed,
+    selector, stable_hash, team_prior, valuenorm,
 };
 pub use eval::{baseline, evaluate, lookahead};
 pub use hmappo::mappo;
 pub use nets::{dense, dist, grad, tensor_io};
 pub use ppo::{minibatch, policy};
-pub use run::{lockstep, seed, slices};
+pub use run::{lockstep, slices};
 
 pub use error::{HrlError, Result};

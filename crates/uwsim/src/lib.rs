@@ -28,7 +28,7 @@ pub mod vehicle;
 pub mod workload;
 
 pub use config::validate;
-pub use rules::{delegation, heuristic, prior, rationing};
+pub use rules::{delegation, heuristic, lookahead, prior, rationing};
 
 pub use env::feasible::check_scenario;
 pub use env::observation::{HIGH_OBS_PER_AUV, HIGH_OBS_TASK, LOW_OBS_DIM, high_obs_dim};

@@ -15,6 +15,7 @@
 //! were not verified, except those of a checkpoint written before checksums existed, which load
 //! with a warning.
 
+use crate::stable_hash::fnv1a;
 use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -90,13 +91,6 @@ pub struct Opened {
     pub dir: PathBuf,
     /// One line each, for stderr.
     pub warnings: Vec<String>,
-}
-
-/// FNV-1a, 64 bits: a stable hash of bytes (unlike `std`'s, it never changes between builds).
-pub(crate) fn fnv1a(bytes: &[u8]) -> u64 {
-    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
-        (h ^ b as u64).wrapping_mul(0x0100_0000_01b3)
-    })
 }
 
 /// Hash of the scenario and every training setting that changes results (all but `episodes`,

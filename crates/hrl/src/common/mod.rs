@@ -2,8 +2,10 @@
 //! map and the flight prior ([`action`]), the trajectory buffer ([`buffer`]) and GAE ([`gae`]),
 //! value normalization ([`valuenorm`]) with its exact f64 records ([`exact_f64`]), the central
 //! AUV's team prior ([`team_prior`]) and selector shapes ([`selector`]), what the AUVs' critic
-//! reads ([`critic_input`]), where the power's noise comes from ([`power_std`]), the learning-rate schedule's one point of application
-//! ([`learning_rates`]) and the hot worker threads ([`hot_workers`]).
+//! reads ([`critic_input`]), where the power's noise comes from ([`power_std`]), the
+//! learning-rate schedule's one point of application ([`learning_rates`]), the hot worker threads
+//! ([`hot_workers`]), the seeds derived from a run's seed ([`seed`]) and a stable hash of bytes
+//! ([`stable_hash`]).
 
 pub mod action;
 pub mod buffer;
@@ -13,6 +15,8 @@ pub mod gae;
 pub mod hot_workers;
 pub mod learning_rates;
 pub mod power_std;
+pub mod seed;
 pub mod selector;
+pub mod stable_hash;
 pub mod team_prior;
 pub mod valuenorm;

@@ -6,15 +6,15 @@
 //! prior does the same with the rationing heuristic's team (`uwsim::rationing::rationed_selection`:
 //! the heuristic's rule within the slot's share of the fleet's charge), for episodes whose
 //! batteries bind. The lookahead prior offsets towards the sampled-future planner's team
-//! (`crate::eval::lookahead`: each team of the k nearest played to the episode's end with the
+//! (`uwsim::lookahead`: each team of the k nearest played to the episode's end with the
 //! rationing rule on copies of the environment whose futures are drawn afresh), on
 //! [`LOOKAHEAD_PRIOR_FUTURES`] futures seeded from what the central AUV observes.
 
-use crate::checkpoint::fnv1a;
-use crate::eval::lookahead::lookahead_selection;
-use crate::run::seed::{Stream, derive};
+use crate::seed::{Stream, derive};
+use crate::stable_hash::fnv1a;
 use serde::{Deserialize, Serialize};
 use uwsim::heuristic::heuristic_selection;
+use uwsim::lookahead::lookahead_selection;
 use uwsim::rationing::rationed_selection;
 use uwsim::{Env, high_obs_dim};
 
@@ -34,7 +34,7 @@ pub enum TeamPrior {
 }
 
 /// Futures the lookahead prior plays per candidate team (the `lookahead` evaluation planner
-/// plays [`crate::eval::lookahead::SAMPLED_FUTURES`]): its cost is a training run's, paid every
+/// plays eight): its cost is a training run's, paid every
 /// slot of every training episode.
 pub const LOOKAHEAD_PRIOR_FUTURES: usize = 2;
 

@@ -1,10 +1,10 @@
-//! The lookahead planners: what planning across tasks can gain over the rationing rule. At the
-//! start of each slot they try every team the rules choose from (the k nearest AUVs that can
-//! afford the trip, k = 1 … N): on a copy of the environment they fly the slot with that team,
-//! then play the rest of the episode with the rationing rule ([`baseline::rationed_selection`]),
-//! all flown by the heuristic's rule, and send the team whose copy ends with the largest sum of
-//! slot η over the slots left (the episode's η is their mean, and the slots already played are
-//! the same for every team).
+//! The lookahead planners as evaluation methods: what planning across tasks can gain over the
+//! rationing rule. At the start of each slot they try every team the rules choose from (the k
+//! nearest AUVs that can afford the trip, k = 1 … N): on a copy of the environment they fly the
+//! slot with that team, then play the rest of the episode with the rationing rule, all flown by
+//! the heuristic's rule, and send the team whose copy ends with the largest sum of slot η over
+//! the slots left (the episode's η is their mean, and the slots already played are the same for
+//! every team; [`uwsim::lookahead`] plays the copies).
 //!
 //! - `oracle-lookahead` plays one exact copy: it sees the episode's future target areas, which
 //!   no policy does, so it is a bound, not a method.
@@ -17,65 +17,14 @@
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-use uwsim::{AuvAction, Env};
+use uwsim::Env;
+pub use uwsim::lookahead::lookahead_selection;
 
 use super::evaluate::TeamRule;
-use crate::baseline;
 use crate::error::Result;
 
 /// How many futures [`LookaheadPlanner`] draws per team in its sampled form.
 pub const SAMPLED_FUTURES: usize = 8;
-
-/// The team for the slot `env` is about to begin (see the module's doc): of the teams
-/// [`baseline::team_of_size`] gives for k = 1 … N (each tried once), the one whose rest of the
-/// episode under the rationing rule sums the most slot η, on the exact copy (`futures` empty) or
-/// on average over copies whose futures are drawn from each seed of `futures` (the same seeds
-/// for every team); ties to the smaller team.
-pub fn lookahead_selection(env: &Env, futures: &[u64]) -> Result<Vec<bool>> {
-    let mut tried: Vec<Vec<bool>> = Vec::new();
-    let mut best = (f64::NEG_INFINITY, Vec::new());
-    for k in 1..=env.num_auvs() {
-        let team = baseline::team_of_size(env, k);
-        if tried.contains(&team) {
-            continue;
-        }
-        let eta_sum = if futures.is_empty() {
-            episode_rest_efficiency(env.clone(), &team)?
-        } else {
-            let mut total = 0.0;
-            for &seed in futures {
-                let mut sim = env.clone();
-                sim.reseed_future(seed);
-                total += episode_rest_efficiency(sim, &team)?;
-            }
-            total / futures.len() as f64
-        };
-        if eta_sum > best.0 {
-            best = (eta_sum, team.clone());
-        }
-        tried.push(team);
-    }
-    Ok(best.1)
-}
-
-/// The sum of slot η (1/s) from the slot `sim` (a copy) is about to begin to the episode's end:
-/// this slot with `team`, the later ones with the rationing rule's teams, every slice flown by
-/// [`baseline::heuristic_actions`].
-fn episode_rest_efficiency(mut sim: Env, team: &[bool]) -> Result<f64> {
-    let mut acts = vec![AuvAction::default(); sim.num_auvs()];
-    let mut eta_sum = 0.0;
-    let mut next = team.to_vec();
-    while !sim.episode_done() {
-        sim.begin_slot(&next)?;
-        while sim.in_slot() {
-            baseline::heuristic_actions(&sim, &mut acts);
-            sim.step(&acts)?;
-        }
-        eta_sum += sim.slot_outcome().map_or(0.0, |o| o.efficiency_per_s);
-        next = baseline::rationed_selection(&sim);
-    }
-    Ok(eta_sum)
-}
 
 /// A lookahead planner as an evaluation method, its teams flown by the heuristic's rule: the
 /// exact-copy bound ([`LookaheadPlanner::oracle`]) or the sampled-future planner
@@ -102,15 +51,16 @@ impl LookaheadPlanner {
 impl TeamRule for LookaheadPlanner {
     fn choose_team(&mut self, env: &Env, rng: &mut ChaCha8Rng) -> Result<Vec<bool>> {
         let futures: Vec<u64> = (0..self.futures).map(|_| rng.random()).collect();
-        lookahead_selection(env, &futures)
+        Ok(lookahead_selection(env, &futures)?)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::baseline;
     use crate::eval::evaluate::{Method, Rationed, evaluate};
-    use uwsim::Scenario;
+    use uwsim::{AuvAction, Scenario};
 
     /// A short episode whose batteries cover about half its tasks.
     fn tight() -> Scenario {

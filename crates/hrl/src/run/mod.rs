@@ -1,6 +1,6 @@
-//! A training run's machinery: the environments in lockstep, the slice loop both trainers share,
-//! the learner interface the command line drives, and the seeds derived from the run's seed.
+//! A training run's machinery: the environments in lockstep, the slice loop both trainers share
+//! and the learner interface the command line drives (the seeds derived from the run's seed are
+//! `common/seed.rs`).
 
 pub mod lockstep;
-pub mod seed;
 pub mod slices;
