@@ -7,6 +7,8 @@
 //! extra output starts near 0 (the policy head's small initial weights): an untrained policy
 //! explores as the parameter's. `"all"` does the same for every column, the thrust's too (as
 //! TorchRL's and BenchMARL's policies; measured worse here, `docs/EXPERIMENTS.md` entry 38).
+//! A row's offset log σ is kept within bounds (`crate::dist::ROW_LOG_STD_MAX`): where the power
+//! does nothing, nothing else holds it.
 
 use serde::{Deserialize, Serialize};
 

@@ -9,6 +9,29 @@ use rand_distr::StandardNormal;
 /// ½ ln(2π).
 const HALF_LN_2PI: f64 = 0.918_938_533_204_672_7;
 
+/// The lowest log σ a row may have where the network offsets it (`train.power_std`,
+/// `crate::power_std`), σ = 4.5e-5 of the raw action: below it an f32 difference of action and
+/// mean is too coarse for the log-density.
+pub const ROW_LOG_STD_MIN: f32 = -10.0;
+
+/// The highest (σ = 7.4 of the raw action, whose range is [−1, 1]: every draw is already at
+/// one of its ends). Where the power has no effect (moving, scanning) only the entropy bonus
+/// moves a row's log σ, and Adam's steps do not shrink with that gradient: unbounded, the
+/// offset climbs until σ overflows f32 (log σ 88 after 7800 episodes with ten AUVs,
+/// `docs/EXPERIMENTS.md` entry 42).
+pub const ROW_LOG_STD_MAX: f32 = 2.0;
+
+/// A row's log σ from the learned one and the network's offset, within
+/// [[`ROW_LOG_STD_MIN`], [`ROW_LOG_STD_MAX`]] (where it is clamped, neither moves it).
+pub fn row_log_std(learned: f32, offset: f32) -> f32 {
+    (learned + offset).clamp(ROW_LOG_STD_MIN, ROW_LOG_STD_MAX)
+}
+
+/// Whether a row's log σ lies inside the bounds, where its gradient flows.
+pub fn within_bounds(learned: f32, offset: f32) -> bool {
+    (ROW_LOG_STD_MIN..=ROW_LOG_STD_MAX).contains(&(learned + offset))
+}
+
 /// Draws a ~ N(mean, σ²) per dimension into `out`, returning its log-density (f64, summed).
 pub fn sample_gaussian(mean: &[f32], log_std: &[f32], rng: &mut impl Rng, out: &mut [f32]) -> f64 {
     GaussianNoise::new(log_std).sample(mean, rng, out)

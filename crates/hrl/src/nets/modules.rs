@@ -11,6 +11,7 @@ use rand::Rng;
 use rand_distr::StandardNormal;
 
 use super::dense::DenseNet;
+use super::dist;
 use super::tensor_io::read_f32;
 use crate::error::Result;
 
@@ -166,7 +167,8 @@ pub fn orthogonal(rows: usize, cols: usize, gain: f64, rng: &mut impl Rng) -> Ve
 
 /// Policy network with a diagonal Gaussian head: mean from the MLP, a learned log-std per
 /// action dimension and, for the first `state_std` dimensions (the power, `crate::power_std`),
-/// one more network output per dimension added to it row by row.
+/// one more network output per dimension added to it row by row (the sum clamped into
+/// [`dist::ROW_LOG_STD_MIN`], [`dist::ROW_LOG_STD_MAX`]).
 #[derive(Module, Debug)]
 pub struct GaussianActor {
     /// Maps observations to action means (then the log σ offsets, `state_std` of them).
@@ -230,16 +232,14 @@ impl GaussianActor {
         }
         let mean = out.clone().slice([0..rows, 0..dim]);
         let offset = out.slice([0..rows, dim..outputs]);
-        let tail = dim - self.state_std;
-        let offset = if tail == 0 {
-            offset
-        } else {
-            Tensor::cat(
-                vec![offset, Tensor::zeros([rows, tail], &log_std.device())],
-                1,
-            )
-        };
-        (mean, log_std + offset)
+        let state_std = self.state_std;
+        let offset_cols = (log_std.clone().slice([0..rows, 0..state_std]) + offset)
+            .clamp(dist::ROW_LOG_STD_MIN, dist::ROW_LOG_STD_MAX);
+        if state_std == dim {
+            return (mean, offset_cols);
+        }
+        let learned_cols = log_std.slice([0..rows, state_std..dim]);
+        (mean, Tensor::cat(vec![offset_cols, learned_cols], 1))
     }
 }
 

@@ -127,13 +127,23 @@ fn check<P: DensePolicy + PolicyNet>(
 
 #[test]
 fn the_gaussian_learners_gradients_are_burns_with_and_without_the_state_dependent_power_std() {
-    for state_std in [0, 1, 3] {
+    // The last two start each offset row's log σ at the ceiling, so that some rows are clamped
+    // (the floor takes the same path).
+    let cases = [
+        (0, -0.3),
+        (1, -0.3),
+        (3, -0.3),
+        (1, crate::dist::ROW_LOG_STD_MAX),
+        (3, crate::dist::ROW_LOG_STD_MAX),
+    ];
+    for (state_std, first_log_std) in cases {
         let device = Backend::Flex.device();
         let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let log_std_init = [first_log_std as f64, 0.2, 0.0];
         let actor = GaussianActor::with_state_std(
             7,
             &[16, 12],
-            &[-0.3, 0.2, 0.0],
+            &log_std_init,
             state_std,
             &mut rng,
             &device,
@@ -153,6 +163,18 @@ fn the_gaussian_learners_gradients_are_burns_with_and_without_the_state_dependen
                 .collect()
         };
         let mb = minibatch(&ac, rows, log_prob, actions, &mut rng);
+        if state_std > 0 && first_log_std != -0.3 {
+            let (_, ls) = ac.mean_action(&mb.actor_obs, rows).unwrap();
+            let clamped = ls
+                .iter()
+                .step_by(3)
+                .filter(|&&l| l == first_log_std)
+                .count();
+            assert!(
+                clamped > 0 && clamped < rows,
+                "{clamped} of {rows} rows clamped"
+            );
+        }
         check(&mut ac, &actor, &critic, &mb);
     }
 }

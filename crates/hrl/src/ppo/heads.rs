@@ -7,6 +7,7 @@
 
 use super::config::PpoConfig;
 use super::minibatch::Rows;
+use crate::dist;
 
 /// ½ ln(2π).
 const HALF_LN_2PI: f32 = 0.918_938_5;
@@ -81,7 +82,8 @@ pub fn surrogate(
 /// ∂log p/∂ln σᵢ = zᵢ² − 1 (for the parameter and for a row's offset alike); the entropy's
 /// row part, mean(Σᵢ offsetᵢ), has ∂/∂offsetᵢ = 1/active; the regularizer
 /// w·mean(Σᵢ μᵢ²) has ∂/∂μᵢ = 2wμᵢ/active (w = `power_mean_reg` on the first dimension when
-/// set, else `mean_reg`).
+/// set, else `mean_reg`). A row's offset log σ is clamped into the bounds of
+/// [`dist::row_log_std`]; where it is, nothing flows to the offset or the learned log σ.
 pub fn gaussian(log_std: &[f32], state_std: usize, pass: HeadPass<'_>) -> ActorTerms {
     let HeadPass {
         mb,
@@ -98,7 +100,7 @@ pub fn gaussian(log_std: &[f32], state_std: usize, pass: HeadPass<'_>) -> ActorT
     // Row r's log σᵢ and 1/σᵢ.
     let row_log_std = |r: usize, i: usize| {
         if i < state_std {
-            log_std[i] + output[r * width + dim + i]
+            dist::row_log_std(log_std[i], output[r * width + dim + i])
         } else {
             log_std[i]
         }
@@ -134,11 +136,22 @@ pub fn gaussian(log_std: &[f32], state_std: usize, pass: HeadPass<'_>) -> ActorT
             reg += (w * output[k] * output[k] * m) as f64;
             d_output[k] = g * z * inv_std + 2.0 * w * output[k] * m / active as f32;
             let d_ln_std = g * (z * z - 1.0);
-            d_log_std[i] += d_ln_std;
-            if i < state_std {
-                let offset = r * width + dim + i;
+            let entropy_step = cfg.entropy_coef as f32 * m / active as f32;
+            if i >= state_std {
+                d_log_std[i] += d_ln_std;
+                continue;
+            }
+            let offset = r * width + dim + i;
+            if dist::within_bounds(log_std[i], output[offset]) {
+                d_log_std[i] += d_ln_std;
                 row_entropy += (output[offset] * m) as f64;
-                d_output[offset] = d_ln_std - cfg.entropy_coef as f32 * m / active as f32;
+                d_output[offset] = d_ln_std - entropy_step;
+            } else {
+                // Clamped: neither the offset nor the learned log σ moves this row's σ, so the
+                // row takes back its share of the learned log σ's entropy gradient.
+                row_entropy += ((row_log_std(r, i) - log_std[i]) * m) as f64;
+                d_output[offset] = 0.0;
+                d_log_std[i] += entropy_step;
             }
         }
     }
@@ -398,7 +411,7 @@ impl GaussianHead {
             let start = log_std.len();
             log_std.extend_from_slice(&self.log_std);
             for (l, offset) in log_std[start..].iter_mut().zip(&row[dim..]) {
-                *l += offset;
+                *l = dist::row_log_std(*l, *offset);
             }
         }
         (mean, log_std)
