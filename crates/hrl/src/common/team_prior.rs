@@ -34,8 +34,7 @@ pub enum TeamPrior {
 }
 
 /// Futures the lookahead prior plays per candidate team (the `lookahead` evaluation planner
-/// plays eight): its cost is a training run's, paid every
-/// slot of every training episode.
+/// plays eight): its cost is a training run's, paid every slot of every training episode.
 pub const LOOKAHEAD_PRIOR_FUTURES: usize = 2;
 
 impl TeamPrior {
@@ -165,13 +164,19 @@ mod tests {
         untrained_learners_send(TeamPrior::Heuristic, Scenario::default());
     }
 
-    // The same with the rationing prior, on batteries that bind (a tenth of the paper's, 15
-    // slots), where the rationed team is not the heuristic's.
-    #[test]
-    fn untrained_learners_with_the_rationing_prior_send_the_rationed_team() {
+    /// The paper's scenario on batteries that bind: a tenth of its charge, 15 slots.
+    fn binding_batteries() -> Scenario {
         let mut scenario = Scenario::default();
         scenario.fleet.energy_unit_j = 3.0;
         scenario.episode.slots_per_episode = 15;
+        scenario
+    }
+
+    // The same with the rationing prior, on batteries that bind, where the rationed team is not
+    // the heuristic's.
+    #[test]
+    fn untrained_learners_with_the_rationing_prior_send_the_rationed_team() {
+        let scenario = binding_batteries();
         let mut env = Env::new(scenario.clone()).unwrap();
         let slots = prior_slots(&mut env, TeamPrior::Rationed, 4);
         assert!(
@@ -188,9 +193,7 @@ mod tests {
     // same team.
     #[test]
     fn untrained_learners_with_the_lookahead_prior_send_the_planners_team() {
-        let mut scenario = Scenario::default();
-        scenario.fleet.energy_unit_j = 3.0;
-        scenario.episode.slots_per_episode = 15;
+        let scenario = binding_batteries();
         let mut env = Env::new(scenario.clone()).unwrap();
         let slots = prior_slots(&mut env, TeamPrior::Lookahead, 6);
         assert!(
