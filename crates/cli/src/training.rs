@@ -74,7 +74,7 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
         let wall = started.elapsed().as_secs_f64();
         let rows: Vec<String> = stats.iter().map(|s| metrics::row(s, wall)).collect();
         writer.append(&rows)?;
-        progress.update(&stats, trainer.meta().covert_multiplier);
+        progress.update(&stats, trainer.run().active_covert_multiplier());
         let done = trainer.episodes_done();
         // The evaluation comes before the checkpoint: a run stopped between the two resumes
         // from an earlier checkpoint and drops the row, which it then writes again.

@@ -46,7 +46,7 @@ pub trait Learner {
     fn meta(&self) -> Meta {
         let r = self.run();
         Meta {
-            covert_multiplier: (r.cfg.covert_dual_lr > 0.0).then_some(r.covert_multiplier),
+            covert_multiplier: r.active_covert_multiplier(),
             ..checkpoint::meta_for(&r.scenario, &r.cfg, r.episodes_done)
         }
     }

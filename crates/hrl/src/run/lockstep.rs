@@ -155,6 +155,12 @@ impl Lockstep {
         Ok(rows)
     }
 
+    /// The multiplier λ on the breach terms while covertness is a constraint
+    /// (`train.covert_dual_lr` > 0); `None` while it is off.
+    pub fn active_covert_multiplier(&self) -> Option<f64> {
+        (self.cfg.covert_dual_lr > 0.0).then_some(self.covert_multiplier)
+    }
+
     /// λ after a round whose episodes are `rows`: one step of dual ascent towards
     /// `train.covert_target` (see `TrainConfig::covert_dual_lr`), never below 0; unchanged
     /// while the multiplier is off.
