@@ -136,11 +136,11 @@ pub fn gaussian(log_std: &[f32], state_std: usize, pass: HeadPass<'_>) -> ActorT
             reg += (w * output[k] * output[k] * m) as f64;
             d_output[k] = g * z * inv_std + 2.0 * w * output[k] * m / active as f32;
             let d_ln_std = g * (z * z - 1.0);
-            let entropy_step = cfg.entropy_coef as f32 * m / active as f32;
             if i >= state_std {
                 d_log_std[i] += d_ln_std;
                 continue;
             }
+            let entropy_step = cfg.entropy_coef as f32 * m / active as f32;
             let offset = r * width + dim + i;
             if dist::within_bounds(log_std[i], output[offset]) {
                 d_log_std[i] += d_ln_std;
