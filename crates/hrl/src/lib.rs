@@ -29,8 +29,8 @@ pub mod stats;
 pub mod workload;
 
 pub use common::{
-    action, buffer, critic_input, exact_f64, gae, hot_workers, learning_rates, power_std, seed,
-    selector, stable_hash, team_prior, valuenorm,
+    action, buffer, critic_input, exact_f64, gae, hot_workers, learning_rates, obs_norm, power_std,
+    seed, selector, stable_hash, team_prior, valuenorm,
 };
 pub use eval::{baseline, evaluate, lookahead};
 pub use hmappo::mappo;

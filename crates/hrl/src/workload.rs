@@ -50,6 +50,7 @@ impl LearnerWorkload {
             critic_input: CriticInput::Concat,
             log_std_init: vec![-0.5; ACTION_DIM],
             state_std: 0,
+            normalize_obs: false,
         };
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let cfg = PpoConfig::default();

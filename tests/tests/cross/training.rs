@@ -164,6 +164,12 @@ fn the_state_dependent_power_std_resumes_bit_for_bit_on_any_thread_count() {
     a_variant_resumes_bit_for_bit_and_learns_otherwise(|c| c.power_std = PowerStd::State);
 }
 
+// The AUVs' observation statistics move with every round and are kept in the checkpoint.
+#[test]
+fn the_observation_normalization_resumes_bit_for_bit_on_any_thread_count() {
+    a_variant_resumes_bit_for_bit_and_learns_otherwise(|c| c.low_obs_norm = true);
+}
+
 // The central AUV's warm-up (the heuristic's teams for the first round, its own after).
 #[test]
 fn the_central_auvs_warm_up_resumes_bit_for_bit_on_any_thread_count() {

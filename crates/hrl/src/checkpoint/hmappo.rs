@@ -1,4 +1,5 @@
-//! H-MAPPO's checkpoint files: `value_norms.json`, `adam_steps.json` and the networks
+//! H-MAPPO's checkpoint files: `value_norms.json`, `adam_steps.json`, with
+//! `train.low_obs_norm` the AUVs' observation statistics `obs_norm.json`, and the networks
 //! `high_actor`, `high_critic`, `low_actor`, `low_critic`, each with its Adam moments
 //! (`NAME.adam.bpk`: the first and second moments as two modules of the network's shape).
 
@@ -6,17 +7,21 @@ use std::path::Path;
 
 use burn::module::Module;
 use serde::{Deserialize, Serialize};
-use uwsim::Scenario;
+use uwsim::{LOW_OBS_DIM, Scenario};
 
 use super::{
     Meta, Opened, load_network, open_checked, read_json, save_module, save_with, write_json,
 };
 use crate::config::TrainConfig;
-use crate::error::Result;
+use crate::error::{HrlError, Result};
 use crate::hmappo::Hmappo;
+use crate::obs_norm::ObsNorm;
 use crate::policy::DensePolicy;
 use crate::ppo::ActorCritic;
 use crate::valuenorm::ValueNorm;
+
+/// The AUVs' observation statistics (`train.low_obs_norm`).
+const OBS_NORM_FILE: &str = "obs_norm.json";
 
 #[derive(Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -104,6 +109,9 @@ pub fn save(dir: &Path, agent: &Hmappo, meta: &Meta) -> Result<()> {
             low: agent.low.ac.value_norm.clone(),
         };
         write_json(tmp, "value_norms.json", &norms)?;
+        if let Some(obs_norm) = &agent.low.obs_norm {
+            write_json(tmp, OBS_NORM_FILE, obs_norm)?;
+        }
         let steps = AdamSteps {
             high: save_level(tmp, "high", &agent.high)?,
             low: save_level(tmp, "low", &agent.low.ac)?,
@@ -121,6 +129,18 @@ pub fn load(dir: &Path, scenario: &Scenario, cfg: &TrainConfig) -> Result<(Hmapp
     let norms: ValueNorms = read_json(&dir, "value_norms.json")?;
     agent.high.value_norm = norms.high;
     agent.low.ac.value_norm = norms.low;
+    if agent.low.obs_norm.is_some() {
+        let obs_norm: ObsNorm = read_json(&dir, OBS_NORM_FILE)?;
+        if !obs_norm.fits(LOW_OBS_DIM) {
+            return Err(HrlError::Checkpoint {
+                path: dir.join(OBS_NORM_FILE).display().to_string(),
+                reason: format!(
+                    "not the statistics of the AUVs' {LOW_OBS_DIM} features (a mean and a variance each, finite)"
+                ),
+            });
+        }
+        agent.low.obs_norm = Some(obs_norm);
+    }
     let steps: AdamSteps = read_json(&dir, "adam_steps.json")?;
     load_level(&dir, "high", &mut agent.high, steps.high)?;
     load_level(&dir, "low", &mut agent.low.ac, steps.low)?;

@@ -120,6 +120,12 @@ pub struct TrainConfig {
     /// squashing Jacobian cancels. Left out of the written settings when false.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub low_tanh: bool,
+    /// H-MAPPO only: the AUVs' actor and critic read each observation feature shifted by its
+    /// running mean and divided by its running standard deviation, clipped to ±10, as
+    /// Stable-Baselines3's `VecNormalize` (`crate::obs_norm`); the statistics are kept in the
+    /// checkpoint. Left out of the written settings when false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub low_obs_norm: bool,
     /// Write a checkpoint every this many episodes (and at the end).
     pub checkpoint_every: usize,
     /// Evaluate the greedy policy every this many episodes (and at the end) on the run's fixed
@@ -198,6 +204,7 @@ impl Default for TrainConfig {
             power_log_std_init: -1.0,
             power_std: PowerStd::Parameter,
             low_tanh: false,
+            low_obs_norm: false,
             checkpoint_every: 100,
             eval_every: 100,
             eval_episodes: 50,
@@ -397,6 +404,12 @@ impl TrainConfig {
                 "squashes H-MAPPO's whole raw action: it needs algo = \"hmappo\" and low_prior = \"none\" (a residual on the heuristic's action is added, not squashed)",
             );
         }
+        if self.low_obs_norm && self.algo == Algo::Maddpg {
+            c.fail(
+                "low_obs_norm",
+                "normalizes the observations H-MAPPO's AUVs read; MADDPG's networks read them as they are (algo = \"hmappo\")",
+            );
+        }
         if self.high_selector.is_team_size() && self.algo == Algo::Maddpg {
             c.fail(
                 "high_selector",
@@ -502,10 +515,14 @@ mod tests {
         let c = TrainConfig {
             algo: Algo::Maddpg,
             end_at_delivery: true,
+            low_obs_norm: true,
             ..TrainConfig::default()
         };
         let e = c.validate().unwrap_err().to_string();
-        assert!(e.contains("end_at_delivery"), "{e}");
+        assert!(
+            e.contains("end_at_delivery") && e.contains("low_obs_norm"),
+            "{e}"
+        );
         let c = TrainConfig {
             algo: Algo::Maddpg,
             high_selector: SelectorNet::TeamSize,

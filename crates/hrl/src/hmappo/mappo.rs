@@ -2,7 +2,8 @@
 //! observation plus a one-hot agent id) and one centralized critic whose input is the
 //! concatenation of every agent's observation plus the same one-hot (or, with the pooled
 //! critic, the agent's own observation and a summary of its teammates': [`CriticInput`]).
-//! Independent of the environment: it sees `envs × agents` rows of `obs_dim` features.
+//! Independent of the environment: it sees `envs × agents` rows of `obs_dim` features, as they
+//! come or normalized by running statistics ([`ObsNorm`], `MappoShape::normalize_obs`).
 
 use burn::tensor::Device;
 use rand::Rng;
@@ -12,6 +13,7 @@ use crate::critic_input::{CriticInput, TeamPool};
 use crate::error::Result;
 use crate::nets::{CodedRows, push_one_hot};
 use crate::nets::{Critic, GaussianActor};
+use crate::obs_norm::ObsNorm;
 use crate::ppo::{ActorCritic, PpoConfig};
 
 /// Network shapes of the low level.
@@ -34,6 +36,9 @@ pub struct MappoShape {
     /// Dimensions, from the first, whose log σ the actor's network offsets row by row
     /// (`crate::power_std`; 0: none).
     pub state_std: usize,
+    /// Whether both networks read the observations normalized by running statistics
+    /// ([`ObsNorm`]), folded in from every observation the training acts on.
+    pub normalize_obs: bool,
 }
 
 /// What one batched policy call returns, one entry per row (env-major, then agent).
@@ -69,6 +74,10 @@ pub struct Mappo {
     pooled_in: Vec<f32>,
     /// The team summary the pooled rows of one environment are made from (reused).
     pool: TeamPool,
+    /// The observations' running statistics when `shape.normalize_obs`.
+    pub obs_norm: Option<ObsNorm>,
+    /// The normalized observations of the last call (reused).
+    normalized: Vec<f32>,
 }
 
 /// A batch of fewer rows than this is padded up to it with rows whose outputs are not needed:
@@ -98,9 +107,12 @@ impl Mappo {
             &device,
         );
         let critic = Critic::new(critic_dim, &shape.critic_hidden, rng, &device);
+        let obs_norm = shape.normalize_obs.then(|| ObsNorm::new(shape.obs_dim));
         Ok(Self {
             ac: ActorCritic::new(actor, critic, cfg, device, level)?,
             shape,
+            obs_norm,
+            normalized: Vec::new(),
             actor_in: Vec::new(),
             joint_obs: Vec::new(),
             input_of: Vec::new(),
@@ -139,7 +151,30 @@ impl Mappo {
 
     /// Builds the actor and critic inputs of every row from `obs` (`envs × agents × obs_dim`).
     pub fn build_inputs(&mut self, obs: &[f32], envs: usize) {
-        self.build_inputs_of(obs, &vec![true; envs * self.shape.agents]);
+        let all = vec![true; envs * self.shape.agents];
+        self.with_normalized(obs, None, |this, obs| this.build_inputs_of(obs, &all));
+    }
+
+    /// Calls `f` with `obs` as the networks read it: as it is, or normalized by the running
+    /// statistics, into which the rows `counted` marks are folded first (training's acting
+    /// calls; evaluation and bootstrapping leave the statistics alone).
+    fn with_normalized<R>(
+        &mut self,
+        obs: &[f32],
+        counted: Option<&[bool]>,
+        f: impl FnOnce(&mut Self, &[f32]) -> R,
+    ) -> R {
+        let Some(norm) = self.obs_norm.as_mut() else {
+            return f(self, obs);
+        };
+        if let Some(counted) = counted {
+            norm.update(obs, counted);
+        }
+        let mut normalized = std::mem::take(&mut self.normalized);
+        norm.normalize_into(obs, &mut normalized);
+        let out = f(self, &normalized);
+        self.normalized = normalized;
+        out
     }
 
     /// Builds the actor and critic inputs of the rows of `obs` that `wanted` marks (one flag per
@@ -195,7 +230,7 @@ impl Mappo {
         rng: &mut (impl Rng + Send),
         out: &mut ActOutput,
     ) -> Result<()> {
-        self.build_inputs_of(obs, live);
+        self.with_normalized(obs, Some(live), |this, obs| this.build_inputs_of(obs, live));
         let ActOutput {
             actions,
             log_probs,
@@ -302,6 +337,10 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     fn pooled(agents: usize) -> Mappo {
+        built(agents, false)
+    }
+
+    fn built(agents: usize, normalize_obs: bool) -> Mappo {
         let shape = MappoShape {
             agents,
             obs_dim: 3,
@@ -311,6 +350,7 @@ mod tests {
             critic_input: CriticInput::Pooled,
             log_std_init: vec![-1.0],
             state_std: 0,
+            normalize_obs,
         };
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let device = crate::backend::Backend::Flex.device();
@@ -362,5 +402,33 @@ mod tests {
         m.values(&obs, 2).unwrap();
         m.record(&mut buf, 6, 6, &out);
         assert_eq!(buf.samples.critic_obs, rows[6 * 9..7 * 9]);
+    }
+
+    // With the observations normalized, acting folds the live rows into the statistics and the
+    // networks read the normalized rows (the buffer records those); evaluation and values read
+    // them too but leave the statistics alone.
+    #[test]
+    fn acting_moves_the_observation_statistics_and_evaluating_does_not() {
+        let mut m = built(2, true);
+        let obs = [5.0f32, 6.0, 7.0, 9.0, 6.5, 3.0];
+        let (mut rng, mut out) = (ChaCha8Rng::seed_from_u64(1), ActOutput::default());
+        m.act(&obs, &[true, true], &mut rng, &mut out).unwrap();
+        let stats = m.obs_norm.clone().unwrap();
+        assert_ne!(stats, ObsNorm::new(3));
+        let mut normalized = Vec::new();
+        stats.normalize_into(&obs, &mut normalized);
+        assert_eq!(m.actor_in[..3], normalized[..3]);
+        let mut buf = m.buffer(1);
+        m.record(&mut buf, 1, 1, &out);
+        // The pooled critic's row: the agent's own, then its one teammate's as mean and max.
+        let teammate = &normalized[..3];
+        assert_eq!(
+            buf.samples.critic_obs,
+            [&normalized[3..], teammate, teammate].concat()
+        );
+        m.act_mean(&obs, 1).unwrap();
+        m.values(&obs, 1).unwrap();
+        assert_eq!(m.obs_norm, Some(stats));
+        assert_eq!(m.actor_in[..3], normalized[..3]);
     }
 }

@@ -75,6 +75,7 @@ impl Hmappo {
             critic_input: cfg.critic,
             log_std_init: cfg.log_std_per_action(),
             state_std: cfg.power_std.state_dims(),
+            normalize_obs: cfg.low_obs_norm,
         };
         let low = Mappo::new(shape, &cfg.low, &mut rng, device, "low")?;
         Ok(Self {

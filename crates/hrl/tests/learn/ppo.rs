@@ -318,6 +318,7 @@ fn train_meet(advantages: Advantages, critic_input: CriticInput) -> (f64, f64) {
         critic_input,
         log_std_init: vec![-0.7],
         state_std: 0,
+        normalize_obs: false,
     };
     let mut m = Mappo::new(shape, &cfg, &mut rng, device, "test").unwrap();
     let before = meet_eval(&mut m);
