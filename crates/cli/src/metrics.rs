@@ -35,7 +35,8 @@ pub const COLUMNS: [&str; 21] = [
     "wall_s",
 ];
 
-/// One CSV line for `s` (low-level update statistics; `wall_s` since the run started).
+/// One CSV line for `s` (low-level update statistics; `wall_s` the run's training time so far,
+/// summed over the processes that trained it: see [`trained_s`]).
 pub fn row(s: &EpisodeStats, wall_s: f64) -> String {
     let u = &s.low_update;
     let measured = [
@@ -152,6 +153,23 @@ pub fn truncate_to(path: &Path, episodes_done: usize) -> Result<()> {
     std::fs::write(&tmp, kept.join("\n") + "\n")?;
     std::fs::rename(&tmp, path)?;
     Ok(())
+}
+
+/// The training time a run's `metrics.csv` ends at, s: its last row's `wall_s`, 0 for a file
+/// that is missing or has no rows. A resumed run counts on from it, so that a run stopped and
+/// resumed, in one process or several, reports the time its kept episodes took, once (the
+/// episodes after the last checkpoint, which a resume drops and trains again, are not counted
+/// twice).
+pub fn trained_s(path: &Path) -> Result<f64> {
+    if !path.exists() {
+        return Ok(0.0);
+    }
+    let rows = read(path)?;
+    Ok(rows
+        .last()
+        .and_then(|r| r.last().copied())
+        .filter(|t| t.is_finite())
+        .unwrap_or(0.0))
 }
 
 /// Reads `metrics.csv` back as rows of numbers, in the order of [`COLUMNS`] (an empty cell, a

@@ -54,6 +54,8 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
     let mut evals = EvalCurve::open(out, settings, resumed_at)?;
     let total = settings.train.episodes;
     let mut progress = Progress::new(total as u64, trainer.episodes_done() as u64);
+    // The training time of the episodes a resumed checkpoint kept: `wall_s` counts on from it.
+    let trained_before_s = metrics::trained_s(&out.join("metrics.csv"))?;
     let started = Instant::now();
     let every = settings.train.checkpoint_every;
     let first_episode = trainer.episodes_done();
@@ -71,7 +73,7 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
         }
         let before = trainer.episodes_done();
         let stats = trainer.train_round().context("training stopped")?;
-        let wall = started.elapsed().as_secs_f64();
+        let wall = trained_before_s + started.elapsed().as_secs_f64();
         let rows: Vec<String> = stats.iter().map(|s| metrics::row(s, wall)).collect();
         writer.append(&rows)?;
         progress.update(&stats, trainer.run().active_covert_multiplier());

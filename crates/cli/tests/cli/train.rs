@@ -118,6 +118,50 @@ fn smoke_train_then_eval() {
     assert_eq!(metrics_without_wall(&run), metrics_without_wall(&run2));
 }
 
+/// metrics.csv's last column (wall_s), one value per episode.
+fn wall_column(run: &Path) -> Vec<f64> {
+    let text = std::fs::read_to_string(run.join("metrics.csv")).unwrap();
+    text.lines()
+        .skip(1)
+        .map(|l| l.rsplit_once(',').unwrap().1.parse().unwrap())
+        .collect()
+}
+
+/// `dir/run`: the smoke config's first eight episodes, a run to resume.
+fn first_eight_episodes(dir: &Path) -> std::path::PathBuf {
+    let run = dir.join("run");
+    ok(&[
+        "train",
+        "--config",
+        SMOKE,
+        "--out",
+        run.to_str().unwrap(),
+        "--episodes",
+        "8",
+    ]);
+    run
+}
+
+#[test]
+fn a_resumed_run_counts_its_wall_time_on_from_the_kept_episodes() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = first_eight_episodes(dir.path());
+    let r = run.to_str().unwrap();
+    // As if the first process had trained for 1000 s: the resumed rows count on from there.
+    let metrics = run.join("metrics.csv");
+    let text = std::fs::read_to_string(&metrics).unwrap();
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    for l in lines.iter_mut().skip(1) {
+        *l = format!("{},1000.000", l.rsplit_once(',').unwrap().0);
+    }
+    std::fs::write(&metrics, lines.join("\n") + "\n").unwrap();
+    ok(&["train", "--config", SMOKE, "--out", r, "--resume"]);
+    let wall = wall_column(&run);
+    assert_eq!(wall.len(), 16);
+    assert!(wall[..8].iter().all(|&w| w == 1000.0), "{wall:?}");
+    assert!(wall[8..].iter().all(|&w| w >= 1000.0), "{wall:?}");
+}
+
 #[test]
 fn resume_equals_an_uninterrupted_run() {
     let dir = tempfile::tempdir().unwrap();
@@ -390,9 +434,8 @@ fn a_run_killed_with_sigkill_resumes_to_the_uninterrupted_result() {
 #[test]
 fn a_numerical_fault_stops_training_and_keeps_the_last_checkpoint() {
     let dir = tempfile::tempdir().unwrap();
-    let run = dir.path().join("run");
+    let run = first_eight_episodes(dir.path());
     let r = run.to_str().unwrap();
-    ok(&["train", "--config", SMOKE, "--out", r, "--episodes", "8"]);
     // Poison the low level's value normalizer: its mean becomes infinite, every value NaN.
     let norms = run.join("checkpoint/value_norms.json");
     let mut doc: serde_json::Value =

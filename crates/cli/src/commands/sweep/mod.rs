@@ -8,12 +8,12 @@ mod collect;
 mod point;
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use anyhow::Result;
 use hrl::config::Algo;
 
 use crate::args::{Overrides, SweepArgs};
+use crate::metrics;
 use crate::report::{config_name, default_out_for};
 use crate::run_lock::RunLock;
 use crate::runs::{Run, evaluate_all, load_run};
@@ -250,11 +250,11 @@ fn run_point(
         .into());
     }
     let resume = hrl::checkpoint::exists(&dir.join("checkpoint"));
-    let started = Instant::now();
     if train_in(&dir, &settings, resume)? == Outcome::Interrupted {
         return Ok(Outcome::Interrupted);
     }
-    let train_s = (!resume).then(|| started.elapsed().as_secs_f64());
+    // Summed over the processes that trained the point, when it was stopped and resumed.
+    let train_s = Some(metrics::trained_s(&dir.join("metrics.csv"))?);
     let (settings, agent) = load_run(&dir.join("checkpoint"), &Overrides::default())?;
     let runs = [Run {
         name: p.algo.name().to_string(),

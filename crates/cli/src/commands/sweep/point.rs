@@ -35,9 +35,10 @@ pub struct PointDoc {
     pub eval_seed: u64,
     /// Metrics per method: the learner and the baselines.
     pub methods: BTreeMap<String, BTreeMap<String, Estimate>>,
-    /// The training's wall time, s, its evaluations during training included; `None` when the
-    /// training was resumed (its time is split over processes) or for points written before
-    /// sweeps recorded it.
+    /// The training's wall time, s, its evaluations during training included but the last
+    /// (`metrics.csv`'s last `wall_s`, written before the last round's evaluation), summed over
+    /// the processes that trained the point when it was stopped and resumed; `None` for points
+    /// written before sweeps recorded it.
     #[serde(default)]
     pub train_s: Option<f64>,
     /// The convergence line of the run's evaluation curve ([`eval_curve::last_quarter_slope`]):
