@@ -112,9 +112,10 @@ fn summary(budgets: &crate::tables::budget::Budgets) -> String {
             mean(last)
         );
     }
-    s + "\nWhy the curves bend as they do is in `docs/EXPERIMENTS.md`: entry 32 for the scratch \
-         flight (its power, not its budget, holds it back), entry 33 for the central AUV with the \
-         prior, which drifts towards sending a single AUV when trained far beyond 2000 episodes.\n"
+    s + "\nWhy the curves bend as they do is in `docs/EXPERIMENTS.md`: entries 46 and 47 for the \
+         scratch learner (its budget, and its learning rates falling to zero over it), entry 33 \
+         for the central AUV with the prior, which drifts towards sending a single AUV when \
+         trained far beyond 2000 episodes.\n"
 }
 
 #[cfg(test)]

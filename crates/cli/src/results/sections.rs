@@ -41,8 +41,9 @@ pub const BLOCKS: [Block; 2] = [
         about: "Both levels learn from nothing, as in the paper: the AUVs their whole action, the \
                 central AUV its teams from random ones (`configs/paper-scratch.toml`: the paper \
                 configuration with the priors off and the settings that learning from scratch \
-                needs, among them a selector network shared by the AUVs; entries 16 and 24–27 \
-                of `docs/EXPERIMENTS.md` have what was tried and what each measured).",
+                needs, among them a selector network shared by the AUVs and covertness as a \
+                constraint; entries 16, 24–27, 40, 46 and 47 of `docs/EXPERIMENTS.md` have what \
+                was tried and what each measured).",
     },
     Block {
         title: "With the heuristic as prior",
@@ -57,6 +58,17 @@ pub const BLOCKS: [Block; 2] = [
 impl Block {
     fn eval_file(&self) -> String {
         format!("{}-seeds-eval.json", self.stem)
+    }
+
+    /// The training budget of the block's runs, episodes: where its first H-MAPPO seed's
+    /// evaluation curve ends (every run of a block trains its config's `train.episodes`).
+    fn budget(&self, results: &Path) -> Result<u64> {
+        let name = format!("{}-seed1-evals.csv", self.stem);
+        let points = eval_curve::read(&results.join(&name))?;
+        let last = points
+            .last()
+            .ok_or_else(|| anyhow!("{name}: no evaluation points"))?;
+        Ok(last.episode as u64)
     }
 
     fn commands(&self) -> String {
@@ -156,12 +168,14 @@ fn headline_table(doc: &EvalDoc) -> Result<String> {
 pub fn headline(results: &Path) -> Result<String> {
     let mut t = Table::new(&HEADLINE_COLUMNS);
     let mut last = None;
+    let mut budgets = Vec::new();
     for b in &BLOCKS {
         let doc = EvalDoc::read(&results.join(b.eval_file()))?;
         for method in ["hmappo", "maddpg", "random"] {
             let name = format!("{}, {}", label(&doc, method), b.short);
             t.row(headline_row(&doc, method, name)?);
         }
+        budgets.push(format!("{} episodes {}", b.budget(results)?, b.short));
         last = Some(doc);
     }
     let doc = last.ok_or_else(|| anyhow!("no result blocks"))?;
@@ -169,12 +183,13 @@ pub fn headline(results: &Path) -> Result<String> {
         t.row(headline_row(&doc, method, method.to_string())?);
     }
     Ok(format!(
-        "{}\n(ε = {}, 2000 episodes per run, every method on the same {} episodes; intervals over \
+        "{}\n(ε = {}; each run trained {}; every method on the same {} episodes; intervals over \
          seeds for the learners, over episodes for the baselines; Eve's D is the divergence her \
          detector faces where some AUV transmits, against the bound 2ε² = {}; `docs/RESULTS.md` \
          has the commands and the rest.)\n",
         t.markdown(),
         doc.epsilon,
+        budgets.join(", "),
         doc.episodes,
         sci(kl_limit(doc.epsilon), 1)
     ))
@@ -187,9 +202,13 @@ pub fn block(results: &Path, b: &Block) -> Result<String> {
     let mut s = format!("## {}\n\n{}\n\n", b.title, b.about);
     s += &b.commands();
     s += &format!(
-        "\nEvery run and baseline on the same {} episodes (evaluation seed {}, ε = {}); random \
-         delegation draws random teams and flies the AUV policy of H-MAPPO's first seed:\n\n",
-        doc.episodes, doc.seed, doc.epsilon
+        "\nEach run trained {} episodes. Every run and baseline on the same {} episodes \
+         (evaluation seed {}, ε = {}); random delegation draws random teams and flies the AUV \
+         policy of H-MAPPO's first seed:\n\n",
+        b.budget(results)?,
+        doc.episodes,
+        doc.seed,
+        doc.epsilon
     );
     s += &headline_table(&doc)?;
     s += "\nη of each seed:\n\n";
