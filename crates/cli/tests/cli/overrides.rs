@@ -53,13 +53,17 @@ fn an_overlay_applies_its_own_fields_then_the_sets() {
             scratch,
             "--set",
             "train.low.entropy_coef=0.002",
+            "--set",
+            "train.episodes=8",
         ],
     );
     assert_eq!(cfg["train"]["low_prior"].as_str(), Some("none"));
     assert_eq!(cfg["train"]["high_selector"].as_str(), Some("per_auv"));
     assert_eq!(cfg["train"]["low"]["entropy_coef"].as_float(), Some(0.002));
-    // The smoke budget stays: paper-scratch.toml's own file does not set it, and the paper
-    // config it extends is not applied.
+    // The overlay's own budget (8000), then the --set after it.
+    assert_eq!(cfg["train"]["episodes"].as_integer(), Some(8));
+    // The smoke config's environments stay: paper-scratch.toml's own file does not set them,
+    // and the paper config it extends is not applied.
     assert_eq!(cfg["train"]["num_envs"].as_integer(), Some(8));
     let out = dir.path().join("run"); // the run trained above: a bad overlay must leave it alone
     let bad = dir.path().join("bad.toml");
