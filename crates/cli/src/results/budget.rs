@@ -105,15 +105,21 @@ fn summary(budgets: &crate::tables::budget::Budgets) -> String {
                     (lo, f64::NEG_INFINITY),
                     |a, (b, m)| if m > a.1 { (b, m) } else { a },
                 );
+        let end = if best == hi {
+            format!("its best at the largest budget, {top:.3} after {hi}")
+        } else {
+            format!(
+                "{top:.3} at its best ({best} episodes), {:.3} after {hi}",
+                mean(last)
+            )
+        };
         s += &format!(
-            "- `{config}`, {learner}: {:.3} of the heuristic's η after {lo} episodes, {top:.3} at \
-             its best ({best} episodes), {:.3} after {hi}.\n",
-            mean(first),
-            mean(last)
+            "- `{config}`, {learner}: {:.3} of the heuristic's η after {lo} episodes, {end}.\n",
+            mean(first)
         );
     }
-    s + "\nWhy the curves bend as they do is in `docs/EXPERIMENTS.md`: entries 46 and 47 for the \
-         scratch learner (its budget, and its learning rates falling to zero over it), entry 33 \
+    s + "\nWhy the curves bend as they do is in `docs/EXPERIMENTS.md`: entries 46–48 for the \
+         scratch learner (its budget, its learning rates falling to zero over it, its selector), entry 33 \
          for the central AUV with the prior, which drifts towards sending a single AUV when \
          trained far beyond 2000 episodes.\n"
 }

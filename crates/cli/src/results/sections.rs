@@ -42,7 +42,7 @@ pub const BLOCKS: [Block; 2] = [
                 central AUV its teams from random ones (`configs/paper-scratch.toml`: the paper \
                 configuration with the priors off and the settings that learning from scratch \
                 needs, among them a selector network shared by the AUVs and covertness as a \
-                constraint; entries 16, 24–27, 40, 46 and 47 of `docs/EXPERIMENTS.md` have what \
+                constraint; entries 16, 24–27, 40 and 46–48 of `docs/EXPERIMENTS.md` have what \
                 was tried and what each measured).",
     },
     Block {

@@ -58,7 +58,10 @@ fn an_overlay_applies_its_own_fields_then_the_sets() {
         ],
     );
     assert_eq!(cfg["train"]["low_prior"].as_str(), Some("none"));
-    assert_eq!(cfg["train"]["high_selector"].as_str(), Some("per_auv"));
+    assert_eq!(
+        cfg["train"]["high_selector"].as_str(),
+        Some("per_auv_ranked")
+    );
     assert_eq!(cfg["train"]["low"]["entropy_coef"].as_float(), Some(0.002));
     // The overlay's own budget (8000), then the --set after it.
     assert_eq!(cfg["train"]["episodes"].as_integer(), Some(8));

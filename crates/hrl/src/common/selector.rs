@@ -9,6 +9,10 @@
 //!   "deep sets" encoding: the same function of every AUV, invariant to their order). Every
 //!   slot then trains the network N times, once per AUV, and a rule such as "send the AUVs near
 //!   the area that can afford the trip" is learned once for all of them.
+//! - **Per AUV, ranked** (ours): the per-AUV row followed by the AUV's rank in the fleet by
+//!   distance to the area, distance to Eve and energy ([`RANKED_FEATURES`]). The mean alone
+//!   cannot say whether an AUV is the third nearest, so "send the k nearest" was out of the
+//!   shared network's reach; with the ranks it is a threshold on one input.
 //!
 //! - **Team size** (ours, for long horizons): the joint network's N outputs are the logits of
 //!   one categorical choice, how many of the nearest AUVs that can afford the trip to send
@@ -31,6 +35,14 @@ use crate::team_prior::TeamPrior;
 /// mean of the N AUVs' blocks.
 pub const PER_AUV_INPUT: usize = 2 * HIGH_OBS_PER_AUV + HIGH_OBS_TASK;
 
+/// The AUV's features the ranked per-AUV row ranks the fleet by, as indices into its block of
+/// the high-level observation: distance to the area, distance to Eve, energy.
+pub const RANKED_FEATURES: [usize; 3] = [4, 5, 3];
+
+/// Features of one AUV's row in the ranked per-AUV selector: the per-AUV row, then one rank per
+/// [`RANKED_FEATURES`] entry.
+pub const PER_AUV_RANKED_INPUT: usize = PER_AUV_INPUT + RANKED_FEATURES.len();
+
 /// The selector network's shape.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -40,6 +52,8 @@ pub enum SelectorNet {
     Joint,
     /// One network shared by the AUVs, one logit per AUV from that AUV's row.
     PerAuv,
+    /// As `PerAuv`, each row followed by the AUV's ranks in the fleet.
+    PerAuvRanked,
     /// The joint network's logits as one choice of a team size among N.
     TeamSize,
 }
@@ -54,8 +68,13 @@ impl SelectorNet {
     pub fn rows_per_slot(self, n: usize) -> usize {
         match self {
             Self::Joint | Self::TeamSize => 1,
-            Self::PerAuv => n,
+            Self::PerAuv | Self::PerAuvRanked => n,
         }
+    }
+
+    /// Whether one network is shared by the AUVs, each logit from its AUV's row.
+    pub fn is_per_auv(&self) -> bool {
+        matches!(self, Self::PerAuv | Self::PerAuvRanked)
     }
 
     /// Whether the choice is one team size (a categorical) rather than N AUVs' (Bernoulli).
@@ -67,7 +86,7 @@ impl SelectorNet {
     /// selector (`choice` one-hot at k − 1) the k nearest that can afford the trip.
     pub fn team(self, env: &Env, choice: &[bool]) -> Vec<bool> {
         match self {
-            Self::Joint | Self::PerAuv => choice.to_vec(),
+            Self::Joint | Self::PerAuv | Self::PerAuvRanked => choice.to_vec(),
             Self::TeamSize => {
                 let k = choice.iter().position(|&c| c).map_or(1, |i| i + 1);
                 uwsim::heuristic::team_of_size(env, k)
@@ -81,6 +100,7 @@ impl SelectorNet {
             Self::Joint => prior.actor_obs_dim(n),
             Self::TeamSize => prior.actor_obs_dim(n) + SIZE_OPTION_FEATURES * n,
             Self::PerAuv => PER_AUV_INPUT,
+            Self::PerAuvRanked => PER_AUV_RANKED_INPUT,
         }
     }
 
@@ -88,7 +108,7 @@ impl SelectorNet {
     pub fn net_outputs(self, n: usize) -> usize {
         match self {
             Self::Joint | Self::TeamSize => n,
-            Self::PerAuv => 1,
+            Self::PerAuv | Self::PerAuvRanked => 1,
         }
     }
 
@@ -103,6 +123,7 @@ impl SelectorNet {
         match self {
             Self::Joint => prior.actor_obs(env, out),
             Self::PerAuv => write_per_auv(env.high_observation(), env.num_auvs(), out),
+            Self::PerAuvRanked => write_per_auv_ranked(env.high_observation(), env.num_auvs(), out),
             Self::TeamSize => write_team_size(prior, env, out),
         }
     }
@@ -156,6 +177,24 @@ fn write_per_auv(obs: &[f32], n: usize, out: &mut Vec<f32>) {
     }
 }
 
+/// Appends the `n` ranked per-AUV rows of `obs`: each AUV's per-AUV row (see
+/// [`write_per_auv`]), then for each of [`RANKED_FEATURES`] the share of the other AUVs whose
+/// value is smaller, #{j : x_j < x_i} / (N − 1) (0 for the nearest or the emptiest, 1 for the
+/// farthest or the fullest; ties share the lower rank; 0 when N = 1).
+fn write_per_auv_ranked(obs: &[f32], n: usize, out: &mut Vec<f32>) {
+    let mut rows = Vec::with_capacity(n * PER_AUV_INPUT);
+    write_per_auv(obs, n, &mut rows);
+    let value = |i: usize, f: usize| obs[i * HIGH_OBS_PER_AUV + f];
+    let others = (n.max(2) - 1) as f32;
+    for (i, row) in rows.chunks_exact(PER_AUV_INPUT).enumerate() {
+        out.extend_from_slice(row);
+        for &f in &RANKED_FEATURES {
+            let below = (0..n).filter(|&j| value(j, f) < value(i, f)).count();
+            out.push(below as f32 / others);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -195,6 +234,62 @@ mod tests {
         assert_eq!(out2[..PER_AUV_INPUT], out[PER_AUV_INPUT..2 * PER_AUV_INPUT]);
         assert_eq!(out2[PER_AUV_INPUT..2 * PER_AUV_INPUT], out[..PER_AUV_INPUT]);
         assert_eq!(out2[2 * PER_AUV_INPUT..], out[2 * PER_AUV_INPUT..]);
+    }
+
+    // A ranked row is the per-AUV row and the AUV's ranks; the nearest AUV ranks 0, the
+    // farthest 1, and permuting the AUVs permutes the rows.
+    #[test]
+    fn a_ranked_row_adds_the_auvs_rank_in_the_fleet() {
+        let mut env = Env::new(Scenario::default()).unwrap();
+        env.reset(5);
+        let n = env.num_auvs();
+        let (mut plain, mut ranked) = (Vec::new(), Vec::new());
+        SelectorNet::PerAuv.write(TeamPrior::None, &env, &mut plain);
+        SelectorNet::PerAuvRanked.write(TeamPrior::None, &env, &mut ranked);
+        assert_eq!(
+            ranked.len(),
+            SelectorNet::PerAuvRanked.slot_input_dim(TeamPrior::None, n)
+        );
+        let obs = env.high_observation();
+        let dist = |i: usize| obs[i * HIGH_OBS_PER_AUV + RANKED_FEATURES[0]];
+        let nearest = (0..n).min_by(|&a, &b| dist(a).total_cmp(&dist(b))).unwrap();
+        let farthest = (0..n).max_by(|&a, &b| dist(a).total_cmp(&dist(b))).unwrap();
+        let rows: Vec<&[f32]> = ranked.chunks(PER_AUV_RANKED_INPUT).collect();
+        for (i, row) in rows.iter().enumerate() {
+            assert_eq!(
+                &row[..PER_AUV_INPUT],
+                &plain[i * PER_AUV_INPUT..(i + 1) * PER_AUV_INPUT]
+            );
+            assert!(row[PER_AUV_INPUT..].iter().all(|r| (0.0..=1.0).contains(r)));
+        }
+        assert_eq!(rows[nearest][PER_AUV_INPUT], 0.0);
+        assert_eq!(rows[farthest][PER_AUV_INPUT], 1.0);
+        let mut swapped = obs.to_vec();
+        for j in 0..HIGH_OBS_PER_AUV {
+            swapped.swap(j, HIGH_OBS_PER_AUV + j);
+        }
+        let mut out = Vec::new();
+        write_per_auv_ranked(&swapped, n, &mut out);
+        assert_eq!(
+            out[..PER_AUV_RANKED_INPUT],
+            ranked[PER_AUV_RANKED_INPUT..2 * PER_AUV_RANKED_INPUT]
+        );
+        assert_eq!(
+            out[2 * PER_AUV_RANKED_INPUT..],
+            ranked[2 * PER_AUV_RANKED_INPUT..]
+        );
+    }
+
+    // The ranked features are, by the names the observation gives them, the distance to the
+    // area, the distance to Eve and the energy.
+    #[test]
+    fn the_ranked_features_are_the_distances_and_the_energy() {
+        use uwsim::env::observation::HIGH_FEATURES_PER_AUV;
+        let names: Vec<&str> = RANKED_FEATURES
+            .iter()
+            .map(|&f| HIGH_FEATURES_PER_AUV[f].0)
+            .collect();
+        assert_eq!(names, ["dist_to_area", "dist_to_eve", "energy"]);
     }
 
     #[test]

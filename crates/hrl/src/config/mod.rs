@@ -91,7 +91,8 @@ pub struct TrainConfig {
     pub high_prior_logit: f64,
     /// H-MAPPO only: the shape of the central AUV's selector network, one network over the
     /// whole observation (`"joint"`, the default) or one shared by the AUVs, each AUV's logit
-    /// from its own row (`"per_auv"`; see `crate::selector`), or the joint network choosing a
+    /// from its own row (`"per_auv"`, or `"per_auv_ranked"` with the AUV's ranks in the fleet;
+    /// see `crate::selector`), or the joint network choosing a
     /// team size (`"team_size"`, H-MAPPO only). MADDPG has no central AUV and ignores the
     /// first two: its participation actors read one AUV's view each already. Left out of the
     /// written settings when joint, so that runs from before the setting keep their settings
@@ -350,10 +351,10 @@ impl TrainConfig {
                 "the central AUV's choices have no transmit power; set it in [train.low]",
             );
         }
-        if self.high_selector == SelectorNet::PerAuv && self.high_prior != TeamPrior::None {
+        if self.high_selector.is_per_auv() && self.high_prior != TeamPrior::None {
             c.fail(
                 "high_selector",
-                "\"per_auv\" takes no team prior (set high_prior = \"none\")",
+                "\"per_auv\" and \"per_auv_ranked\" take no team prior (set high_prior = \"none\")",
             );
         }
         c.count_within(
