@@ -119,7 +119,9 @@ fn summary(budgets: &crate::tables::budget::Budgets) -> String {
         );
     }
     s + "\nWhy the curves bend as they do is in `docs/EXPERIMENTS.md`: entries 46–48 for the \
-         scratch learner (its budget, its learning rates falling to zero over it, its selector), entry 33 \
+         scratch learner (its budget, its learning rates falling to zero over it, its selector), entry 49 \
+         for 20 000 episodes across the scenario family (longer pays on the small fleets and costs on \
+         twelve AUVs), entry 33 \
          for the central AUV with the prior, which drifts towards sending a single AUV when \
          trained far beyond 2000 episodes.\n"
 }
