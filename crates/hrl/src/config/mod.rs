@@ -94,7 +94,7 @@ pub struct TrainConfig {
     /// from its own row (`"per_auv"`, or `"per_auv_ranked"` with the AUV's ranks in the fleet;
     /// see `crate::selector`), or the joint network choosing a
     /// team size (`"team_size"`, H-MAPPO only). MADDPG has no central AUV and ignores the
-    /// first two: its participation actors read one AUV's view each already. Left out of the
+    /// joint and per-AUV shapes: its participation actors read one AUV's view each already. Left out of the
     /// written settings when joint, so that runs from before the setting keep their settings
     /// hash and resume.
     #[serde(skip_serializing_if = "SelectorNet::is_joint")]
@@ -553,20 +553,22 @@ mod tests {
             let e = c.validate().unwrap_err().to_string();
             assert!(e.contains("high_warmup_episodes") && e.contains(why), "{e}");
         }
-        let c = TrainConfig {
-            high_selector: SelectorNet::PerAuv,
-            ..TrainConfig::default()
-        };
-        let e = c.validate().unwrap_err().to_string();
-        assert!(
-            e.contains("high_selector") && e.contains("high_prior"),
-            "{e}"
-        );
-        let c = TrainConfig {
-            high_selector: SelectorNet::PerAuv,
-            high_prior: TeamPrior::None,
-            ..TrainConfig::default()
-        };
-        c.validate().unwrap();
+        for selector in [SelectorNet::PerAuv, SelectorNet::PerAuvRanked] {
+            let c = TrainConfig {
+                high_selector: selector,
+                ..TrainConfig::default()
+            };
+            let e = c.validate().unwrap_err().to_string();
+            assert!(
+                e.contains("high_selector") && e.contains("high_prior"),
+                "{e}"
+            );
+            let c = TrainConfig {
+                high_selector: selector,
+                high_prior: TeamPrior::None,
+                ..TrainConfig::default()
+            };
+            c.validate().unwrap();
+        }
     }
 }
