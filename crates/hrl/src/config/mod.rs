@@ -475,72 +475,54 @@ mod tests {
         assert_eq!(constant.lr_scale(1999), 1.0);
     }
 
+    /// Asserts that `c` is refused with an error naming every one of `needles`.
+    fn assert_refused(c: &TrainConfig, needles: &[&str]) {
+        let e = c.validate().unwrap_err().to_string();
+        assert!(needles.iter().all(|n| e.contains(n)), "{needles:?}: {e}");
+    }
+
     #[test]
     fn bad_fields_are_named() {
         let mut c = TrainConfig::default();
         c.low.lr_actor = f64::NAN;
-        assert!(
-            c.validate()
-                .unwrap_err()
-                .to_string()
-                .contains("low.lr_actor")
-        );
+        assert_refused(&c, &["low.lr_actor"]);
         let c = TrainConfig {
             num_envs: 0,
             episodes: 0,
             ..TrainConfig::default()
         };
-        let e = c.validate().unwrap_err().to_string();
-        assert!(
-            e.contains("num_envs") && e.contains("episodes"),
-            "all at once: {e}"
-        );
+        assert_refused(&c, &["num_envs", "episodes"]);
         let c = TrainConfig {
             lr_end_fraction: 1.5,
             ..TrainConfig::default()
         };
-        let e = c.validate().unwrap_err().to_string();
-        assert!(e.contains("lr_end_fraction"), "{e}");
+        assert_refused(&c, &["lr_end_fraction"]);
         let mut c = TrainConfig::default();
         c.low.power_mean_reg = Some(-1.0);
         c.high.power_mean_reg = Some(1.0);
-        let e = c.validate().unwrap_err().to_string();
-        assert!(
-            e.contains("low.power_mean_reg") && e.contains("high.power_mean_reg"),
-            "{e}"
-        );
+        assert_refused(&c, &["low.power_mean_reg", "high.power_mean_reg"]);
         let mut c = TrainConfig::default();
         c.maddpg.critic_hidden = Some(vec![]);
-        let e = c.validate().unwrap_err().to_string();
-        assert!(e.contains("maddpg.critic_hidden"), "{e}");
+        assert_refused(&c, &["maddpg.critic_hidden"]);
         let c = TrainConfig {
             algo: Algo::Maddpg,
             end_at_delivery: true,
             low_obs_norm: true,
             ..TrainConfig::default()
         };
-        let e = c.validate().unwrap_err().to_string();
-        assert!(
-            e.contains("end_at_delivery") && e.contains("low_obs_norm"),
-            "{e}"
-        );
+        assert_refused(&c, &["end_at_delivery", "low_obs_norm"]);
         let c = TrainConfig {
             algo: Algo::Maddpg,
             high_selector: SelectorNet::TeamSize,
             greedy_flight_envs: 2,
             ..TrainConfig::default()
         };
-        let e = c.validate().unwrap_err().to_string();
-        assert!(
-            e.contains("high_selector") && e.contains("greedy_flight_envs"),
-            "{e}"
-        );
+        assert_refused(&c, &["high_selector", "greedy_flight_envs"]);
         let c = TrainConfig {
             greedy_flight_envs: 33,
             ..TrainConfig::default()
         };
-        let e = c.validate().unwrap_err().to_string();
-        assert!(e.contains("greedy_flight_envs"), "{e}");
+        assert_refused(&c, &["greedy_flight_envs"]);
         for (algo, warmup, why) in [
             (Algo::Hmappo, 2000, "below train.episodes"),
             (Algo::Maddpg, 100, "no central AUV"),
@@ -550,19 +532,14 @@ mod tests {
                 high_warmup_episodes: warmup,
                 ..TrainConfig::default()
             };
-            let e = c.validate().unwrap_err().to_string();
-            assert!(e.contains("high_warmup_episodes") && e.contains(why), "{e}");
+            assert_refused(&c, &["high_warmup_episodes", why]);
         }
         for selector in [SelectorNet::PerAuv, SelectorNet::PerAuvRanked] {
             let c = TrainConfig {
                 high_selector: selector,
                 ..TrainConfig::default()
             };
-            let e = c.validate().unwrap_err().to_string();
-            assert!(
-                e.contains("high_selector") && e.contains("high_prior"),
-                "{e}"
-            );
+            assert_refused(&c, &["high_selector", "high_prior"]);
             let c = TrainConfig {
                 high_selector: selector,
                 high_prior: TeamPrior::None,
