@@ -43,7 +43,9 @@ pub const BLOCKS: [Block; 2] = [
                 configuration with the priors off and the settings that learning from scratch \
                 needs, among them a selector network shared by the AUVs and covertness as a \
                 constraint; entries 16, 24–27, 40 and 46–48 of `docs/EXPERIMENTS.md` have what \
-                was tried and what each measured).",
+                was tried and what each measured). MADDPG has no central AUV and does not read \
+                the selector setting (`train.high_selector`): its runs are the same under any \
+                value of it (entry 48).",
     },
     Block {
         title: "With the heuristic as prior",
