@@ -94,8 +94,9 @@ impl EvalCurve {
         done / self.every > before / self.every || finished
     }
 
-    /// Plays `learner`'s greedy policy on the evaluation episodes and appends its row.
-    pub fn record(&mut self, learner: &dyn Learner) -> Result<()> {
+    /// Plays `learner`'s greedy policy on the evaluation episodes, appends its row and returns
+    /// its mean η, 1/s.
+    pub fn record(&mut self, learner: &dyn Learner) -> Result<f64> {
         let started = Instant::now();
         let stats = learner.evaluate_greedy(&self.scenario, self.episodes, self.seed)?;
         let seconds = started.elapsed().as_secs_f64();
@@ -114,7 +115,7 @@ impl EvalCurve {
             .with_context(|| format!("cannot open {}", self.path.display()))?;
         writeln!(file, "{line}")?;
         file.flush()?;
-        Ok(())
+        Ok(metrics["efficiency"].mean)
     }
 }
 

@@ -4,6 +4,7 @@
 //! through [`settings`].
 
 pub mod args;
+pub mod best_policy;
 pub mod commands;
 pub mod eval_curve;
 pub mod metrics;

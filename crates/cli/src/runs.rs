@@ -14,6 +14,7 @@ use hrl::lookahead::LookaheadPlanner;
 use uwsim::Scenario;
 
 use crate::args::Overrides;
+use crate::best_policy;
 use crate::report::{MethodMetrics, summarize};
 use crate::settings::{InputError, Settings};
 
@@ -49,14 +50,22 @@ pub fn load_run(dir: &Path, overrides: &Overrides) -> Result<(Settings, Agent)> 
     let (agent, opened) = checkpoint::load_agent(&ckpt, &settings.scenario, &settings.train)
         .map_err(|e| InputError(format!("--checkpoint {}: {e}", dir.display())))?;
     opened.warnings.iter().for_each(|w| eprintln!("{w}"));
+    if ckpt.ends_with(best_policy::DIR) {
+        eprintln!(
+            "{}: the run's best policy, of episode {} (its last is in checkpoint/)",
+            ckpt.display(),
+            opened.meta.episodes_done
+        );
+    }
     Ok((settings, agent))
 }
 
 /// The run folder and the checkpoint folder that `--checkpoint DIR` names: DIR may be a run
-/// folder (holding `config.toml` and `checkpoint/`) or that run's `checkpoint/`.
+/// folder (holding `config.toml` and `checkpoint/`), whose policy is its `best/` when it kept
+/// one ([`best_policy::policy_checkpoint`]), or one of that run's checkpoint folders.
 pub fn run_and_checkpoint(dir: &Path) -> (PathBuf, PathBuf) {
     if dir.join("checkpoint").is_dir() && dir.join("config.toml").is_file() {
-        (dir.to_path_buf(), dir.join("checkpoint"))
+        (dir.to_path_buf(), best_policy::policy_checkpoint(dir))
     } else {
         let run = dir.parent().unwrap_or(Path::new("."));
         (run.to_path_buf(), dir.to_path_buf())

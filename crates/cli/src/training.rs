@@ -11,6 +11,7 @@ use anyhow::{Context, Result, bail};
 use hrl::checkpoint;
 use hrl::learner::{Learner, new_learner, resume_learner};
 
+use crate::best_policy::{self, BestPolicy};
 use crate::eval_curve::{self, EvalCurve};
 use crate::metrics::{self, MetricsWriter};
 use crate::plot;
@@ -45,6 +46,7 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
     } else {
         create_out(out)?;
         let _ = std::fs::remove_file(out.join("metrics.csv"));
+        best_policy::clear(out)?;
         new_learner(&settings.scenario, &settings.train)?
     };
     std::fs::write(out.join("config.toml"), toml::to_string(&settings)?)
@@ -52,6 +54,7 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
     let mut writer = MetricsWriter::open(&out.join("metrics.csv"))?;
     let resumed_at = resume_run.then(|| trainer.episodes_done());
     let mut evals = EvalCurve::open(out, settings, resumed_at)?;
+    let mut best = BestPolicy::open(out, settings.train.keep_best, resume_run)?;
     let total = settings.train.episodes;
     let mut progress = Progress::new(total as u64, trainer.episodes_done() as u64);
     // The training time of the episodes a resumed checkpoint kept: `wall_s` counts on from it.
@@ -84,7 +87,10 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
             .as_mut()
             .filter(|c| c.due(before, done, trainer.finished()))
         {
-            curve.record(trainer.as_ref())?;
+            let eta = curve.record(trainer.as_ref())?;
+            if let Some(b) = best.as_mut() {
+                b.offer(eta, trainer.as_ref())?;
+            }
         }
         if done / every > before / every || trainer.finished() {
             trainer.save_checkpoint(&ckpt_dir)?;
@@ -92,6 +98,20 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
     }
     let wall = started.elapsed().as_secs_f64();
     progress.finish(wall);
+    let evaluated = evals.map_or(String::new(), |c| {
+        format!(" ({:.1} s of it evaluating)", c.spent_s)
+    });
+    eprintln!(
+        "trained episodes {first_episode}..{total} in {wall:.1} s{evaluated}; run folder: {}",
+        out.display()
+    );
+    finish_run(out, best.as_ref())?;
+    Ok(Outcome::Finished)
+}
+
+/// The end of a finished run: the convergence figure from `metrics.csv` and `evals.csv`, and
+/// where its best policy is when it kept one.
+fn finish_run(out: &Path, best: Option<&BestPolicy>) -> Result<()> {
     let rows = metrics::read(&out.join("metrics.csv"))?;
     let column = |i: usize| rows.iter().map(|r| r[i]).collect::<Vec<f64>>();
     let curve = eval_curve::read(&out.join(eval_curve::FILE))?;
@@ -101,14 +121,15 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
         &column(2),
         &curve,
     )?;
-    let evaluated = evals.map_or(String::new(), |c| {
-        format!(" ({:.1} s of it evaluating)", c.spent_s)
-    });
-    eprintln!(
-        "trained episodes {first_episode}..{total} in {wall:.1} s{evaluated}; run folder: {}",
-        out.display()
-    );
-    Ok(Outcome::Finished)
+    if let Some(b) = best {
+        eprintln!(
+            "best evaluation: episode {}, η {:.3e}/s; its policy is in {}",
+            b.episode,
+            b.eta(),
+            out.join(best_policy::DIR).display()
+        );
+    }
+    Ok(())
 }
 
 /// A flag raised by Ctrl-C (SIGINT), installed once per process: the loop then saves a

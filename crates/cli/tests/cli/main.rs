@@ -2,6 +2,7 @@
 //! and plotters anew, so one binary saves most of a fresh build's link time).
 
 mod bench;
+mod best;
 mod checkpoint;
 mod config_fuzz;
 mod link;

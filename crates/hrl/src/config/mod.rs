@@ -135,6 +135,14 @@ pub struct TrainConfig {
     /// Episodes of each evaluation during training (the same episodes every time, seeded apart
     /// from the training episodes).
     pub eval_episodes: usize,
+    /// Keep, beside the last checkpoint, the checkpoint of the evaluation point of highest η
+    /// (`best/` in the run folder, rewritten whenever an evaluation beats every earlier one):
+    /// model selection on the run's evaluation episodes, which are seeded apart from those of
+    /// `hmappo eval`. A run folder's policy is then that one (`hmappo eval`, sweeps); its
+    /// `checkpoint/` stays the last, which `--resume` continues. Needs `eval_every` > 0. Left out
+    /// of the written settings when false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub keep_best: bool,
     /// Where the learner's learning rates end (both PPO levels of H-MAPPO, or MADDPG's actors
     /// and critics): they fall linearly from their configured values at episode 0 to this
     /// fraction of them at the last of `episodes` (1: constant, as Table II gives them). A
@@ -209,6 +217,7 @@ impl Default for TrainConfig {
             checkpoint_every: 100,
             eval_every: 100,
             eval_episodes: 50,
+            keep_best: false,
             lr_end_fraction: 0.0,
             end_at_delivery: false,
             greedy_flight_envs: 0,
@@ -337,6 +346,12 @@ impl TrainConfig {
         c.within("high_prior_logit", self.high_prior_logit, 0.0, 20.0);
         c.count_at_least("checkpoint_every", self.checkpoint_every, 1);
         c.count_within("eval_episodes", self.eval_episodes, 1, 100_000);
+        if self.keep_best && self.eval_every == 0 {
+            c.fail(
+                "keep_best",
+                "selects by the evaluations during training, and train.eval_every = 0 makes none",
+            );
+        }
         c.within("lr_end_fraction", self.lr_end_fraction, 0.0, 1.0);
         c.within("covert_dual_lr", self.covert_dual_lr, 0.0, 1e4);
         c.within("covert_target", self.covert_target, 0.0, 1.0);
@@ -497,6 +512,12 @@ mod tests {
             ..TrainConfig::default()
         };
         assert_refused(&c, &["lr_end_fraction"]);
+        let c = TrainConfig {
+            keep_best: true,
+            eval_every: 0,
+            ..TrainConfig::default()
+        };
+        assert_refused(&c, &["keep_best", "eval_every"]);
         let mut c = TrainConfig::default();
         c.low.power_mean_reg = Some(-1.0);
         c.high.power_mean_reg = Some(1.0);

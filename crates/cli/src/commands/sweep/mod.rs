@@ -13,6 +13,7 @@ use anyhow::Result;
 use hrl::config::Algo;
 
 use crate::args::{Overrides, SweepArgs};
+use crate::best_policy::policy_checkpoint;
 use crate::metrics;
 use crate::report::{config_name, default_out_for};
 use crate::run_lock::RunLock;
@@ -255,7 +256,7 @@ fn run_point(
     }
     // Summed over the processes that trained the point, when it was stopped and resumed.
     let train_s = Some(metrics::trained_s(&dir.join("metrics.csv"))?);
-    let (settings, agent) = load_run(&dir.join("checkpoint"), &Overrides::default())?;
+    let (settings, agent) = load_run(&policy_checkpoint(&dir), &Overrides::default())?;
     let runs = [Run {
         name: p.algo.name().to_string(),
         settings,
