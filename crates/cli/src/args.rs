@@ -225,7 +225,8 @@ fn parse_baseline(s: &str) -> Result<String, String> {
 /// `hmappo eval`.
 #[derive(Debug, Args)]
 pub struct EvalArgs {
-    /// A run folder or its `checkpoint/` folder; repeat to compare several. The run's
+    /// A run folder (its policy: `best/` when the run kept one with `train.keep_best`, else
+    /// `checkpoint/`) or one of its checkpoint folders; repeat to compare several. The run's
     /// `config.toml` gives the scenario.
     #[arg(long, value_name = "DIR", required = true)]
     pub checkpoint: Vec<PathBuf>,
