@@ -176,6 +176,25 @@ fn the_central_auvs_warm_up_resumes_bit_for_bit_on_any_thread_count() {
     a_variant_resumes_bit_for_bit_and_learns_otherwise(|c| c.high_warmup_episodes = 2);
 }
 
+// MADDPG's warm-up: in the first round the heuristic sends the teams and the slot learner stores
+// no transition, so it takes no step (no Q statistic) until the warm-up ends; the run still
+// resumes bit for bit and learns otherwise than without it.
+#[test]
+fn maddpgs_warm_up_keeps_its_slot_learner_idle_and_resumes_bit_for_bit() {
+    let (s, mut c) = tiny(Algo::Maddpg);
+    let default = train_all(&s, &c);
+    c.high_warmup_episodes = 2;
+    let warm = train_all(&s, &c);
+    let stepped = |e: &hrl::stats::EpisodeStats| e.high_update.q_mean.is_some();
+    assert!(
+        default[..2].iter().all(stepped),
+        "the test needs slot steps in round 1"
+    );
+    assert!(!warm[..2].iter().any(stepped));
+    assert!(warm[2..].iter().all(stepped));
+    assert_ne!(bits_on_any_thread_count(&s, &c), bits(&default));
+}
+
 // Covertness as a constraint: the multiplier on the breach terms moves after each round of a
 // flight that breaches (no flight prior, a tight bound), the checkpoint keeps it (a resumed run
 // ends as the uninterrupted one), and the later rounds learn otherwise than at fixed penalties.

@@ -164,11 +164,12 @@ pub struct TrainConfig {
     /// drains faster. 0: every environment samples (left out of the written settings then).
     #[serde(skip_serializing_if = "is_zero")]
     pub greedy_flight_envs: usize,
-    /// H-MAPPO only: the episodes at the start of a run in which the central AUV sends the
-    /// heuristic's team (`uwsim::heuristic::heuristic_selection`) and does not learn, while the
-    /// AUVs learn to fly those teams; from then on its own selector sends and learns, on a
-    /// flight that works (a curriculum across the two timescales). 0: none (left out of the
-    /// written settings then).
+    /// The episodes at the start of a run in which the central AUV sends the heuristic's team
+    /// (`uwsim::heuristic::heuristic_selection`) and does not learn, while the AUVs learn to fly
+    /// those teams; from then on its own selector sends and learns, on a flight that works (a
+    /// curriculum across the two timescales). H-MAPPO's selector and MADDPG's slot learner
+    /// alike: MADDPG stores no slot transition in it. 0: none (left out of the written settings
+    /// then).
     #[serde(skip_serializing_if = "is_zero")]
     pub high_warmup_episodes: usize,
     /// Covertness as a constraint (ours): the step of the multiplier λ on the AUVs' breach terms
@@ -390,12 +391,6 @@ impl TrainConfig {
     /// Refuses, naming each field, the settings only H-MAPPO reads when the learner is MADDPG
     /// (and the squash with a flight prior).
     fn check_hmappo_only(&self, c: &mut Checker) {
-        if self.high_warmup_episodes > 0 && self.algo == Algo::Maddpg {
-            c.fail(
-                "high_warmup_episodes",
-                "is H-MAPPO's central AUV's warm-up; MADDPG has no central AUV (algo = \"hmappo\")",
-            );
-        }
         if self.greedy_flight_envs > 0 && self.algo == Algo::Maddpg {
             c.fail(
                 "greedy_flight_envs",
@@ -544,16 +539,13 @@ mod tests {
             ..TrainConfig::default()
         };
         assert_refused(&c, &["greedy_flight_envs"]);
-        for (algo, warmup, why) in [
-            (Algo::Hmappo, 2000, "below train.episodes"),
-            (Algo::Maddpg, 100, "no central AUV"),
-        ] {
+        for algo in [Algo::Hmappo, Algo::Maddpg] {
             let c = TrainConfig {
                 algo,
-                high_warmup_episodes: warmup,
+                high_warmup_episodes: 2000,
                 ..TrainConfig::default()
             };
-            assert_refused(&c, &["high_warmup_episodes", why]);
+            assert_refused(&c, &["high_warmup_episodes", "below train.episodes"]);
         }
         for selector in [SelectorNet::PerAuv, SelectorNet::PerAuvRanked] {
             let c = TrainConfig {

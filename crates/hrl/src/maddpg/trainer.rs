@@ -108,16 +108,24 @@ impl RoundSteps for MaddpgSteps<'_> {
         let k_envs = ctx.envs.len();
         let views = self.slot_views(ctx.envs);
         self.close_slots(&mut round.pending, &views, false);
-        let slot_noise = round.noise * ctx.cfg.maddpg.slot_noise_scale;
-        let teams = self
-            .agent
-            .teams(&views, k_envs, Some((slot_noise, &mut *ctx.rng)))?;
+        // In the warm-up (`train.high_warmup_episodes`) the heuristic sends the teams and the
+        // slot learner stores nothing, so it does not learn; the AUVs learn to fly those teams.
+        let warmup = ctx.first < ctx.cfg.high_warmup_episodes;
+        let teams = if warmup {
+            let heuristic = |e: &Env| (uwsim::heuristic::heuristic_selection(e), Vec::new());
+            ctx.envs.iter().map(heuristic).collect()
+        } else {
+            let slot_noise = round.noise * ctx.cfg.maddpg.slot_noise_scale;
+            self.agent
+                .teams(&views, k_envs, Some((slot_noise, &mut *ctx.rng)))?
+        };
         for (k, (team, _)) in teams.iter().enumerate() {
             ctx.envs[k].begin_slot(team)?;
         }
         self.run_slot(ctx, round.noise)?;
         let width = self.agent.num_auvs() * self.agent.slot_obs_dim();
-        for (k, (_, taken)) in teams.into_iter().enumerate() {
+        let learned = teams.into_iter().enumerate().filter(|_| !warmup);
+        for (k, (_, taken)) in learned {
             if let Some(o) = ctx.envs[k].slot_outcome() {
                 round.pending[k] = Some(PendingSlot {
                     views: views[k * width..(k + 1) * width].to_vec(),
