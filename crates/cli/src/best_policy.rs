@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use hrl::checkpoint;
+use hrl::config::TrainConfig;
 use hrl::learner::Learner;
 
 use crate::eval_curve;
@@ -40,38 +41,41 @@ pub fn clear(out: &Path) -> Result<()> {
 /// The best evaluation so far of a run that keeps its best policy.
 pub struct BestPolicy {
     dir: PathBuf,
+    /// The covert share an evaluation must reach to count (`train.best_covert_floor`).
+    floor: f64,
     /// The highest mean η of the evaluations so far, 1/s (−∞ before the first).
     best_eta: f64,
     /// The episode count of that evaluation (0 before the first).
-    pub episode: usize,
+    episode: usize,
 }
 
 impl BestPolicy {
     /// The keeper of the run in `out`, or `None` when `keep_best` is off. A resumed run
     /// (`resumed`) reads its best so far from `evals.csv`, which the caller has cut back to the
     /// checkpoint's episode; a fresh one starts with none (see [`clear`]).
-    pub fn open(out: &Path, keep_best: bool, resumed: bool) -> Result<Option<Self>> {
-        if !keep_best {
+    pub fn open(out: &Path, train: &TrainConfig, resumed: bool) -> Result<Option<Self>> {
+        if !train.keep_best {
             return Ok(None);
         }
-        let dir = out.join(DIR);
         let mut keeper = Self {
-            dir,
+            dir: out.join(DIR),
+            floor: train.best_covert_floor,
             best_eta: f64::NEG_INFINITY,
             episode: 0,
         };
         if resumed {
             for p in eval_curve::read(&out.join(eval_curve::FILE))? {
-                keeper.improves(p.efficiency.mean, p.episode as usize);
+                keeper.improves(p.efficiency.mean, p.covertness, p.episode as usize);
             }
         }
         Ok(Some(keeper))
     }
 
-    /// Records an evaluation of mean η `eta` (1/s) at `episode`; true when it beats every
-    /// earlier one (a tie keeps the earlier).
-    fn improves(&mut self, eta: f64, episode: usize) -> bool {
-        if eta > self.best_eta {
+    /// Records an evaluation of mean η `eta` (1/s) and covert share `covert` at `episode`;
+    /// true when it reaches the floor and beats every earlier one that did (a tie keeps the
+    /// earlier).
+    fn improves(&mut self, eta: f64, covert: f64, episode: usize) -> bool {
+        if covert >= self.floor && eta > self.best_eta {
             self.best_eta = eta;
             self.episode = episode;
             true
@@ -80,18 +84,26 @@ impl BestPolicy {
         }
     }
 
-    /// Takes the evaluation `learner` just had (mean η `eta`, 1/s): writes its checkpoint to
-    /// `best/` when it beats every earlier one.
-    pub fn offer(&mut self, eta: f64, learner: &dyn Learner) -> Result<()> {
-        if self.improves(eta, learner.episodes_done()) {
+    /// Takes the evaluation `learner` just had (mean η `eta`, 1/s, and covert share
+    /// `covert`): writes its checkpoint to `best/` when it is the best so far.
+    pub fn offer(&mut self, (eta, covert): (f64, f64), learner: &dyn Learner) -> Result<()> {
+        if self.improves(eta, covert, learner.episodes_done()) {
             learner.save_checkpoint(&self.dir)?;
         }
         Ok(())
     }
 
-    /// The best mean η so far, 1/s.
-    pub fn eta(&self) -> f64 {
+    /// The best mean η so far (1/s) and its episode count, `None` while no evaluation reached
+    /// the floor.
+    pub fn best(&self) -> Option<(f64, usize)> {
         self.best_eta
+            .is_finite()
+            .then_some((self.best_eta, self.episode))
+    }
+
+    /// The covert share an evaluation must reach to count.
+    pub fn floor(&self) -> f64 {
+        self.floor
     }
 }
 
@@ -99,20 +111,25 @@ impl BestPolicy {
 mod tests {
     use super::*;
 
-    // The first of equal evaluations stays the best; NaN never is.
+    // The first of equal evaluations at or above the covert floor stays the best; one below
+    // the floor never is, however high its η, nor is NaN.
     #[test]
-    fn the_best_is_the_first_highest() {
+    fn the_best_is_the_first_highest_above_the_floor() {
         let mut b = BestPolicy {
             dir: PathBuf::from("unused"),
+            floor: 0.99,
             best_eta: f64::NEG_INFINITY,
             episode: 0,
         };
-        assert!(!b.improves(f64::NAN, 50));
-        assert!(b.improves(1e-3, 100));
-        assert!(!b.improves(1e-3, 200));
-        assert!(b.improves(2e-3, 300));
-        assert!(!b.improves(1.5e-3, 400));
-        assert_eq!((b.eta(), b.episode), (2e-3, 300));
+        assert!(!b.improves(5e-3, 0.98, 10));
+        assert_eq!(b.best(), None);
+        assert!(!b.improves(f64::NAN, 1.0, 50));
+        assert!(b.improves(1e-3, 0.99, 100));
+        assert!(!b.improves(1e-3, 1.0, 200));
+        assert!(b.improves(2e-3, 0.995, 300));
+        assert!(!b.improves(1.5e-3, 1.0, 400));
+        assert!(!b.improves(3e-3, 0.989, 500));
+        assert_eq!(b.best(), Some((2e-3, 300)));
     }
 
     // A run folder's policy is its best when it kept one, its last checkpoint otherwise.

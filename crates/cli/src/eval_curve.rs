@@ -95,8 +95,8 @@ impl EvalCurve {
     }
 
     /// Plays `learner`'s greedy policy on the evaluation episodes, appends its row and returns
-    /// its mean η, 1/s.
-    pub fn record(&mut self, learner: &dyn Learner) -> Result<f64> {
+    /// its mean η (1/s) and covert share.
+    pub fn record(&mut self, learner: &dyn Learner) -> Result<(f64, f64)> {
         let started = Instant::now();
         let stats = learner.evaluate_greedy(&self.scenario, self.episodes, self.seed)?;
         let seconds = started.elapsed().as_secs_f64();
@@ -115,7 +115,7 @@ impl EvalCurve {
             .with_context(|| format!("cannot open {}", self.path.display()))?;
         writeln!(file, "{line}")?;
         file.flush()?;
-        Ok(metrics["efficiency"].mean)
+        Ok((metrics["efficiency"].mean, metrics["covertness"].mean))
     }
 }
 
@@ -151,13 +151,15 @@ fn keep_rows_up_to(path: &Path, done: usize) -> Result<()> {
 }
 
 /// One point of a curve read back from `evals.csv`: the episode count, the greedy policy's η
-/// and the heuristic's, each a mean with its 95 % half-width.
+/// and the heuristic's, each a mean with its 95 % half-width, and the policy's covert share.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EvalPoint {
     /// Training episodes done when the evaluation ran.
     pub episode: f64,
     /// The learner's η, 1/s.
     pub efficiency: Estimate,
+    /// The learner's mean covert share of slices.
+    pub covertness: f64,
     /// The heuristic's η on the same episodes, 1/s.
     pub heuristic: Estimate,
 }
@@ -180,6 +182,7 @@ pub fn read(path: &Path) -> Result<Vec<EvalPoint>> {
         at("efficiency_ci95")?,
         at("heuristic_efficiency")?,
         at("heuristic_efficiency_ci95")?,
+        at("covertness")?,
     ];
     let mut points = Vec::new();
     for line in lines.filter(|l| !l.is_empty()) {
@@ -200,6 +203,7 @@ pub fn read(path: &Path) -> Result<Vec<EvalPoint>> {
                 mean: num(idx[3])?,
                 ci95: num(idx[4])?,
             },
+            covertness: num(idx[5])?,
         });
     }
     Ok(points)
@@ -278,6 +282,7 @@ mod tests {
                 mean: 2.0,
                 ci95: 0.0,
             },
+            covertness: 1.0,
         };
         // Rising steeply, then a share rising by 0.01 per 1000 episodes from episode 3000 on.
         let points: Vec<EvalPoint> = (0..=8)

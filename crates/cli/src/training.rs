@@ -54,7 +54,7 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
     let mut writer = MetricsWriter::open(&out.join("metrics.csv"))?;
     let resumed_at = resume_run.then(|| trainer.episodes_done());
     let mut evals = EvalCurve::open(out, settings, resumed_at)?;
-    let mut best = BestPolicy::open(out, settings.train.keep_best, resume_run)?;
+    let mut best = BestPolicy::open(out, &settings.train, resume_run)?;
     let total = settings.train.episodes;
     let mut progress = Progress::new(total as u64, trainer.episodes_done() as u64);
     // The training time of the episodes a resumed checkpoint kept: `wall_s` counts on from it.
@@ -87,9 +87,9 @@ fn train_on_pool(out: &Path, settings: &Settings, resume_run: bool) -> Result<Ou
             .as_mut()
             .filter(|c| c.due(before, done, trainer.finished()))
         {
-            let eta = curve.record(trainer.as_ref())?;
+            let score = curve.record(trainer.as_ref())?;
             if let Some(b) = best.as_mut() {
-                b.offer(eta, trainer.as_ref())?;
+                b.offer(score, trainer.as_ref())?;
             }
         }
         if done / every > before / every || trainer.finished() {
@@ -121,13 +121,15 @@ fn finish_run(out: &Path, best: Option<&BestPolicy>) -> Result<()> {
         &column(2),
         &curve,
     )?;
-    if let Some(b) = best {
-        eprintln!(
-            "best evaluation: episode {}, η {:.3e}/s; its policy is in {}",
-            b.episode,
-            b.eta(),
+    match best.map(|b| (b.best(), b.floor())) {
+        Some((Some((eta, episode)), _)) => eprintln!(
+            "best evaluation: episode {episode}, η {eta:.3e}/s; its policy is in {}",
             out.join(best_policy::DIR).display()
-        );
+        ),
+        Some((None, floor)) => eprintln!(
+            "no evaluation reached the covert share {floor} (train.best_covert_floor): the run's policy is its last checkpoint"
+        ),
+        None => {}
     }
     Ok(())
 }

@@ -227,6 +227,7 @@ mod tests {
                 episode: 10.0 * i as f64,
                 efficiency: at(1e-3 * (1.0 + i as f64 / 4.0)),
                 heuristic: at(1.5e-3),
+                covertness: 1.0,
             })
             .collect();
         convergence(&stem, &ys, &ys, &evals).unwrap();

@@ -123,6 +123,7 @@ mod tests {
                 mean: 2e-3,
                 ci95: 0.0,
             },
+            covertness: 1.0,
         };
         let run = |learner: &str| RunCurve {
             learner: learner.into(),

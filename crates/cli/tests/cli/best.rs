@@ -25,14 +25,19 @@ fn train_keeping_best(run: &Path, extra: &[&str]) {
     ok(&args);
 }
 
-/// The episode of the first evaluation of highest η in `run/evals.csv`.
+/// The episode of the first evaluation of highest η in `run/evals.csv` among those whose
+/// covert share reaches the default floor, 0.99.
 fn best_row_episode(run: &Path) -> u64 {
     let text = std::fs::read_to_string(run.join("evals.csv")).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let covert = header.iter().position(|c| *c == "covertness").unwrap();
     let mut best = (f64::NEG_INFINITY, 0);
-    for line in text.lines().skip(1) {
+    for line in lines {
         let cells: Vec<&str> = line.split(',').collect();
         let eta: f64 = cells[1].parse().unwrap();
-        if eta > best.0 {
+        let share: f64 = cells[covert].parse().unwrap();
+        if share >= 0.99 && eta > best.0 {
             best = (eta, cells[0].parse().unwrap());
         }
     }

@@ -143,6 +143,13 @@ pub struct TrainConfig {
     /// of the written settings when false.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub keep_best: bool,
+    /// The covert share an evaluation must reach to be kept as the best (read with
+    /// `keep_best`): the best is the highest η among the evaluations at or above it, so that a
+    /// louder policy that breaches more is not taken for a better one; while none reaches it,
+    /// the run's policy is its last checkpoint. Left out of the written settings at its
+    /// default, 0.99.
+    #[serde(skip_serializing_if = "is_default_best_covert_floor")]
+    pub best_covert_floor: f64,
     /// Where the learner's learning rates end (both PPO levels of H-MAPPO, or MADDPG's actors
     /// and critics): they fall linearly from their configured values at episode 0 to this
     /// fraction of them at the last of `episodes` (1: constant, as Table II gives them). A
@@ -219,6 +226,7 @@ impl Default for TrainConfig {
             eval_every: 100,
             eval_episodes: 50,
             keep_best: false,
+            best_covert_floor: DEFAULT_BEST_COVERT_FLOOR,
             lr_end_fraction: 0.0,
             end_at_delivery: false,
             greedy_flight_envs: 0,
@@ -252,6 +260,15 @@ fn is_zero(n: &usize) -> bool {
 /// Whether a weight is zero (a setting left out of the written settings at its default).
 fn is_zero_f64(x: &f64) -> bool {
     *x == 0.0
+}
+
+/// The covert share a kept best evaluation reaches unless `train.best_covert_floor` says
+/// otherwise.
+pub const DEFAULT_BEST_COVERT_FLOOR: f64 = 0.99;
+
+/// Whether `train.best_covert_floor` is at its default.
+fn is_default_best_covert_floor(x: &f64) -> bool {
+    *x == DEFAULT_BEST_COVERT_FLOOR
 }
 
 /// The covert share the multiplier aims at unless `train.covert_target` says otherwise.
@@ -356,6 +373,7 @@ impl TrainConfig {
         c.within("lr_end_fraction", self.lr_end_fraction, 0.0, 1.0);
         c.within("covert_dual_lr", self.covert_dual_lr, 0.0, 1e4);
         c.within("covert_target", self.covert_target, 0.0, 1.0);
+        c.within("best_covert_floor", self.best_covert_floor, 0.0, 1.0);
         check_ppo(c, "high", &self.high);
         check_ppo(c, "low", &self.low);
         if let Some(w) = self.low.power_mean_reg {
@@ -510,9 +528,10 @@ mod tests {
         let c = TrainConfig {
             keep_best: true,
             eval_every: 0,
+            best_covert_floor: 1.5,
             ..TrainConfig::default()
         };
-        assert_refused(&c, &["keep_best", "eval_every"]);
+        assert_refused(&c, &["keep_best", "eval_every", "best_covert_floor"]);
         let mut c = TrainConfig::default();
         c.low.power_mean_reg = Some(-1.0);
         c.high.power_mean_reg = Some(1.0);
