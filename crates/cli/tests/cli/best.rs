@@ -5,9 +5,9 @@ use std::path::Path;
 
 use crate::util::{SMOKE, hmappo, ok};
 
-/// The smoke config for 32 episodes with its best policy kept (four evaluations, one per
-/// round of 8), `extra` appended.
-fn train_keeping_best(run: &Path, extra: &[&str]) {
+/// `hmappo train` of the smoke config for 32 episodes in `run` with its best policy kept (four
+/// evaluations, one per round of 8), `extra` appended.
+fn keeping_best(run: &Path, extra: &[&str]) -> std::process::Output {
     let mut args = vec![
         "train",
         "--config",
@@ -22,7 +22,17 @@ fn train_keeping_best(run: &Path, extra: &[&str]) {
         "train.episodes=32",
     ];
     args.extend_from_slice(extra);
-    ok(&args);
+    hmappo(&args)
+}
+
+/// [`keeping_best`], which must succeed.
+fn train_keeping_best(run: &Path, extra: &[&str]) {
+    let out = keeping_best(run, extra);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
 }
 
 /// The episode of the first evaluation of highest η in `run/evals.csv` among those whose
@@ -100,17 +110,7 @@ fn a_run_keeps_its_best_evaluation_and_its_folder_evaluates_it() {
 fn keeping_the_best_without_evaluations_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("run");
-    let o = hmappo(&[
-        "train",
-        "--config",
-        SMOKE,
-        "--out",
-        run.to_str().unwrap(),
-        "--set",
-        "train.keep_best=true",
-        "--set",
-        "train.eval_every=0",
-    ]);
+    let o = keeping_best(&run, &["--set", "train.eval_every=0"]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
