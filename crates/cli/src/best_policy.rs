@@ -1,6 +1,7 @@
 //! The best policy of a run (`train.keep_best`): beside `checkpoint/`, the last state that
 //! `--resume` continues, a run keeps `best/`, the checkpoint written at the evaluation point of
-//! highest η on the run's evaluation episodes (`evals.csv`). It is model selection on held-out
+//! highest η on the run's evaluation episodes (`evals.csv`) among those whose covert share
+//! reaches `train.best_covert_floor`. It is model selection on held-out
 //! episodes: those episodes are seeded apart from the training episodes and from those of
 //! `hmappo eval`, so a report on `best/` is not a report on the episodes that chose it.
 //!
@@ -43,7 +44,8 @@ pub struct BestPolicy {
     dir: PathBuf,
     /// The covert share an evaluation must reach to count (`train.best_covert_floor`).
     floor: f64,
-    /// The highest mean η of the evaluations so far, 1/s (−∞ before the first).
+    /// The highest mean η of the evaluations so far at or above the floor, 1/s (−∞ before
+    /// the first).
     best_eta: f64,
     /// The episode count of that evaluation (0 before the first).
     episode: usize,
