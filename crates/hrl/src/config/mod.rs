@@ -297,6 +297,9 @@ fn check_ppo(c: &mut Checker, prefix: &str, p: &PpoConfig) {
     c.non_negative(&f("mean_reg"), p.mean_reg);
     c.count_at_least(&f("epochs"), p.epochs, 1);
     c.count_at_least(&f("minibatch"), p.minibatch, 1);
+    if let Some(least) = p.min_minibatches {
+        c.count_at_least(&f("min_minibatches"), least, 1);
+    }
 }
 
 impl TrainConfig {
@@ -532,6 +535,9 @@ mod tests {
             ..TrainConfig::default()
         };
         assert_refused(&c, &["keep_best", "eval_every", "best_covert_floor"]);
+        let mut c = TrainConfig::default();
+        c.low.min_minibatches = Some(0);
+        assert_refused(&c, &["low.min_minibatches"]);
         let mut c = TrainConfig::default();
         c.low.power_mean_reg = Some(-1.0);
         c.high.power_mean_reg = Some(1.0);

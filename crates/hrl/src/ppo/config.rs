@@ -1,5 +1,7 @@
 //! PPO's settings of one level (the `[train.high]` and `[train.low]` tables of a config).
 
+use std::ops::Range;
+
 use serde::{Deserialize, Serialize};
 
 use crate::learning_rates::LearningRates;
@@ -36,8 +38,18 @@ pub struct PpoConfig {
     pub max_grad_norm: f64,
     /// Passes over the batch per update.
     pub epochs: usize,
-    /// Rows per minibatch.
+    /// Rows per minibatch (at most; see `min_minibatches`).
     pub minibatch: usize,
+    /// The fewest minibatches per epoch: when the update's rows are fewer than this many
+    /// minibatches of `minibatch` rows, each epoch splits them into this many near-equal
+    /// minibatches instead. The AUVs' rows per round grow with the team (every selected AUV's
+    /// slices), so with `minibatch` alone a fleet that sends lone AUVs takes a fraction of the
+    /// gradient steps per round of one that sends teams of five; the floor gives small teams
+    /// the steps of larger ones. With a `minibatch` above any round's rows it is the fixed
+    /// count of MAPPO's reference code (`num_mini_batch`). Absent: `minibatch` rows alone
+    /// (left out of the written settings).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub min_minibatches: Option<usize>,
     /// Adam ε (1e-5).
     pub adam_eps: f64,
     /// Whether each update scales its advantages to zero mean and unit variance (true, as the
@@ -72,6 +84,7 @@ impl Default for PpoConfig {
             max_grad_norm: 10.0,
             epochs: 5,
             minibatch: 512,
+            min_minibatches: None,
             adam_eps: 1e-5,
             normalize_advantages: true,
             normalize_values: true,
@@ -79,8 +92,80 @@ impl Default for PpoConfig {
     }
 }
 
+impl PpoConfig {
+    /// The row ranges of one epoch's minibatches over `rows` rows: consecutive runs of
+    /// `minibatch` rows (the last one shorter); with `min_minibatches`, the larger of that
+    /// count and the number of `minibatch`-row runs, as runs whose lengths differ by at most one
+    /// (never more runs than rows).
+    pub fn minibatch_ranges(&self, rows: usize) -> Vec<Range<usize>> {
+        let size = self.minibatch.max(1);
+        match self.min_minibatches {
+            Some(least) => {
+                let parts = least.max(rows.div_ceil(size)).clamp(1, rows.max(1));
+                (0..parts)
+                    .map(|i| i * rows / parts..(i + 1) * rows / parts)
+                    .filter(|r| !r.is_empty())
+                    .collect()
+            }
+            None => (0..rows)
+                .step_by(size)
+                .map(|start| start..(start + size).min(rows))
+                .collect(),
+        }
+    }
+}
+
 impl LearningRates for PpoConfig {
     fn rates_mut(&mut self) -> [&mut f64; 2] {
         [&mut self.lr_actor, &mut self.lr_critic]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The ranges cover `rows` in order, without gaps or overlaps.
+    fn assert_tiles(ranges: &[Range<usize>], rows: usize) {
+        let mut next = 0;
+        for r in ranges {
+            assert_eq!(r.start, next, "{ranges:?}");
+            assert!(!r.is_empty(), "{ranges:?}");
+            next = r.end;
+        }
+        assert_eq!(next, rows, "{ranges:?}");
+    }
+
+    #[test]
+    fn fixed_rows_give_runs_of_that_length_and_a_shorter_last() {
+        let cfg = PpoConfig {
+            minibatch: 4,
+            ..PpoConfig::default()
+        };
+        assert_eq!(cfg.minibatch_ranges(10), vec![0..4, 4..8, 8..10]);
+        assert!(cfg.minibatch_ranges(0).is_empty());
+    }
+
+    // Below the floor the rows split into that many near-equal minibatches; above it into
+    // runs of at most `minibatch` rows, as many as without the floor.
+    #[test]
+    fn the_floor_splits_small_batches_into_that_many_near_equal_parts() {
+        for least in 1..9 {
+            let cfg = PpoConfig {
+                minibatch: 5,
+                min_minibatches: Some(least),
+                ..PpoConfig::default()
+            };
+            for rows in 0..60 {
+                let ranges = cfg.minibatch_ranges(rows);
+                assert_tiles(&ranges, rows);
+                let want = least.max(rows.div_ceil(5)).min(rows);
+                assert_eq!(ranges.len(), want, "{least} over {rows}");
+                let lens: Vec<usize> = ranges.iter().map(|r| r.len()).collect();
+                assert!(lens.iter().all(|&l| l <= 5), "{lens:?}");
+                let (lo, hi) = (lens.iter().min(), lens.iter().max());
+                assert!(hi.zip(lo).is_none_or(|(h, l)| h - l <= 1), "{lens:?}");
+            }
+        }
     }
 }

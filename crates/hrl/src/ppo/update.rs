@@ -137,7 +137,7 @@ impl<P: DensePolicy> ActorCritic<P> {
     /// A full PPO update on `samples` (advantages and returns filled): folds the returns into
     /// the value normalizer and normalizes the advantages (each unless `cfg` turns it off; a
     /// normalizer never fed stays the identity), then runs `cfg.epochs` passes of
-    /// shuffled minibatches of `cfg.minibatch` rows.
+    /// shuffled minibatches ([`PpoConfig::minibatch_ranges`]).
     /// Returns the mean statistics.
     pub fn train(
         &mut self,
@@ -170,9 +170,10 @@ impl<P: DensePolicy> ActorCritic<P> {
             .collect();
         let mut order: Vec<usize> = (0..n).collect();
         let mut stats = Vec::new();
+        let ranges = cfg.minibatch_ranges(n);
         for _ in 0..cfg.epochs {
             order.shuffle(rng);
-            for chunk in order.chunks(cfg.minibatch.max(1)) {
+            for chunk in ranges.iter().map(|r| &order[r.clone()]) {
                 let gather = Gather {
                     samples,
                     idx: chunk,
