@@ -42,7 +42,8 @@ pub struct PpoConfig {
     pub minibatch: usize,
     /// The fewest minibatches per epoch: when the update's rows are fewer than this many
     /// minibatches of `minibatch` rows, each epoch splits them into this many near-equal
-    /// minibatches instead. The AUVs' rows per round grow with the team (every selected AUV's
+    /// minibatches instead (above it, into as many as `minibatch` rows give, near-equal too).
+    /// The AUVs' rows per round grow with the team (every selected AUV's
     /// slices), so with `minibatch` alone a fleet that sends lone AUVs takes a fraction of the
     /// gradient steps per round of one that sends teams of five; the floor gives small teams
     /// the steps of larger ones. With a `minibatch` above any round's rows it is the fixed
