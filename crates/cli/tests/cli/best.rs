@@ -5,9 +5,9 @@ use std::path::Path;
 
 use crate::util::{SMOKE, hmappo, ok};
 
-/// `hmappo train` of the smoke config for 32 episodes in `run` with its best policy kept (four
-/// evaluations, one per round of 8), `extra` appended.
-fn keeping_best(run: &Path, extra: &[&str]) -> std::process::Output {
+/// The arguments of `hmappo train` of the smoke config for 32 episodes in `run` with its best
+/// policy kept (four evaluations, one per round of 8), `extra` appended.
+fn keeping_best<'a>(run: &'a Path, extra: &[&'a str]) -> Vec<&'a str> {
     let mut args = vec![
         "train",
         "--config",
@@ -22,17 +22,12 @@ fn keeping_best(run: &Path, extra: &[&str]) -> std::process::Output {
         "train.episodes=32",
     ];
     args.extend_from_slice(extra);
-    hmappo(&args)
+    args
 }
 
-/// [`keeping_best`], which must succeed.
+/// [`keeping_best`]'s run, which must succeed.
 fn train_keeping_best(run: &Path, extra: &[&str]) {
-    let out = keeping_best(run, extra);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&keeping_best(run, extra));
 }
 
 /// The episode of the first evaluation of highest η in `run/evals.csv` among those whose
@@ -110,7 +105,7 @@ fn a_run_keeps_its_best_evaluation_and_its_folder_evaluates_it() {
 fn keeping_the_best_without_evaluations_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let run = dir.path().join("run");
-    let o = keeping_best(&run, &["--set", "train.eval_every=0"]);
+    let o = hmappo(&keeping_best(&run, &["--set", "train.eval_every=0"]));
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
